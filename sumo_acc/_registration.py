@@ -1,0 +1,16 @@
+"""Gymnasium registration by string entry point (nothing is imported until ``gym.make``)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+_ENVS = {
+    "sumo_acc/CarFollowing-v0": "sumo_acc.envs.com_env:CarFollowingEnv",
+}
+
+
+def register_envs() -> None:
+    """Register the package's environments once (idempotent)."""
+    for env_id, entry_point in _ENVS.items():
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=entry_point)

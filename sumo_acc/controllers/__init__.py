@@ -1,0 +1,63 @@
+"""Controllers behind one protocol, and the names users give them (CLI, batch files).
+
+Adding a controller: one module implementing :class:`Controller`, plus one entry in
+:data:`CONTROLLERS` mapping its name to a factory.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from sumo_acc.controllers.base import Controller, NonFiniteActionError
+from sumo_acc.controllers.ipo import IPO
+from sumo_acc.controllers.mpc import MPC
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A controller as a user names it."""
+
+    kind: str
+    horizon: float = 5.0  # MPC prediction horizon [s]
+    agent: Path | None = None  # trained DRL agent (zip); None = the shipped one
+    n_steps: int | None = None  # IPO plan length [steps]; None = the episode length
+
+
+def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
+    return MPC(params, horizon=spec.horizon)
+
+
+def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
+    return IPO(params, n_steps=spec.n_steps)
+
+
+CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {
+    "mpc": _make_mpc,
+    "ipo": _make_ipo,
+}
+
+
+def make_controller(spec: ControllerSpec, params: ACCParams | None = None) -> Controller:
+    """Build the controller ``spec`` names, or raise a one-line error listing the known ones."""
+    try:
+        factory = CONTROLLERS[spec.kind]
+    except KeyError:
+        raise UserInputError(
+            f"unknown controller {spec.kind!r}; choose one of {', '.join(sorted(CONTROLLERS))}"
+        ) from None
+    return factory(spec, params or ACCParams())
+
+
+__all__ = [
+    "CONTROLLERS",
+    "Controller",
+    "ControllerSpec",
+    "IPO",
+    "MPC",
+    "NonFiniteActionError",
+    "make_controller",
+]

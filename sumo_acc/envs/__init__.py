@@ -1,0 +1,1 @@
+"""Gymnasium environments (registered by string entry point in ``sumo_acc._registration``)."""

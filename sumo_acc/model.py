@@ -1,0 +1,103 @@
+"""The control-oriented model (COM) and the stage cost: one definition for numpy and CasADi.
+
+Every function here takes plain floats / numpy arrays *or* CasADi symbols and returns the same
+kind, so the numeric simulation and the MPC's symbolic model share one text (PAPER.md sections
+1-2). Nothing here knows about traffic, controllers or plants.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from sumo_acc.params import ACCParams
+
+_SYMBOLIC = (ca.SX, ca.MX, ca.DM)
+
+
+def _is_symbolic(*values: Any) -> bool:
+    return any(isinstance(v, _SYMBOLIC) for v in values)
+
+
+def _sqrt(x: Any) -> Any:
+    return ca.sqrt(x) if _is_symbolic(x) else np.sqrt(x)
+
+
+def _vec(parts: Sequence[Any]) -> Any:
+    return ca.vertcat(*parts) if _is_symbolic(*parts) else np.array(parts, dtype=float)
+
+
+def accel_rate(a: Any, u: Any, p: ACCParams) -> Any:
+    """First-order powertrain lag da/dt = (u - a) / tau [m/s^3] (PAPER.md section 1).
+
+    This is also the jerk j used by the cost (section 2).
+    """
+    return (u - a) / p.tau
+
+
+def com_rhs(x: Any, u: Any, a_lead: Any, p: ACCParams) -> Any:
+    """COM error dynamics d[e, e_v, a]/dt (PAPER.md section 1).
+
+    Args:
+        x: state [e [m], e_v [m/s], a [m/s^2]].
+        u: commanded acceleration [m/s^2].
+        a_lead: lead acceleration a_{i-1} [m/s^2] (0 in the COM).
+        p: problem parameters.
+    """
+    e_v, a = x[1], x[2]
+    return _vec([e_v - p.t_g * a, a_lead - a, accel_rate(a, u, p)])
+
+
+def ego_rhs(x: Any, u: Any, p: ACCParams) -> Any:
+    """COM ego motion d[s, v, a]/dt: position [m], speed [m/s], acceleration [m/s^2]."""
+    v, a = x[1], x[2]
+    return _vec([v, a, accel_rate(a, u, p)])
+
+
+def rk4(f: Callable[[Any, Any], Any], x: Any, u: Any, h: float) -> Any:
+    """One classical Runge-Kutta step of length ``h`` [s] with ``u`` held constant (ZOH)."""
+    k1 = f(x, u)
+    k2 = f(x + (h / 2) * k1, u)
+    k3 = f(x + (h / 2) * k2, u)
+    k4 = f(x + h * k3, u)
+    return x + (h / 6) * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def com_step(x: Any, u: Any, p: ACCParams, a_lead: Any = 0.0, h: float | None = None) -> Any:
+    """Advance the COM error state by one step (default ``p.dt``) with RK4 and ZOH on u and a_lead."""
+    return rk4(lambda xx, uu: com_rhs(xx, uu, a_lead, p), x, u, p.dt if h is None else h)
+
+
+def ego_step(x: Any, u: Any, p: ACCParams, h: float | None = None) -> Any:
+    """Advance the COM ego motion [s, v, a] by one step (default ``p.dt``) with RK4 and ZOH."""
+    return rk4(lambda xx, uu: ego_rhs(xx, uu, p), x, u, p.dt if h is None else h)
+
+
+def cost_terms(e: Any, u: Any, a: Any, p: ACCParams) -> tuple[Any, Any, Any]:
+    """The three weighted stage-cost terms (gap error, input, jerk), each in [0, 1/3] by default.
+
+    PAPER.md section 2: c = alpha sqrt((e/e_nmax)^2 + eps) + beta sqrt((u/u_min)^2 + eps)
+    + gamma sqrt((j / ((u_max - u_min)/dt))^2 + eps), with j = (u - a) / tau.
+    """
+    j = accel_rate(a, u, p)
+    c_e = p.alpha * _sqrt((e / p.e_nmax) ** 2 + p.eps)
+    c_u = p.beta * _sqrt((u / p.u_min) ** 2 + p.eps)
+    c_j = p.gamma * _sqrt((j / p.j_max) ** 2 + p.eps)
+    return c_e, c_u, c_j
+
+
+def stage_cost(x: Any, u: Any, p: ACCParams) -> Any:
+    """Stage cost c(x, u) of PAPER.md section 2 for state [e, e_v, a] and input u."""
+    c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
+    return c_e + c_u + c_j
+
+
+def gap_error(gap: Any, v_ego: Any, p: ACCParams) -> Any:
+    """Gap-keeping error e = gap - (d_0 + t_g v_i) [m].
+
+    ``gap`` is the bumper-to-bumper distance l_{i-1} - l_i - b_{i-1} [m] (PAPER.md section 1).
+    """
+    return gap - (p.d0 + p.t_g * v_ego)

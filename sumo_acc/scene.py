@@ -1,0 +1,130 @@
+"""The traffic side of the control loop: where the ego's leader is.
+
+A scene answers two questions each control step: what does the ego's sensor see ahead
+(:meth:`Scene.observe`), and what happens when the ego moves (:meth:`Scene.advance`). The pure-COM
+scene below is a point lead with a scripted acceleration; the SUMO scene (``sumo_acc.traffic``)
+implements the same protocol over libsumo.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.plants.base import EgoState
+
+
+@dataclass(frozen=True)
+class LeadView:
+    """What the ego's range sensor reports about its leader."""
+
+    gap: float  # bumper-to-bumper distance l_{i-1} - l_i - b_{i-1} [m]
+    v: float  # leader speed [m/s]
+    a: float  # leader acceleration [m/s^2]
+    vehicle: str = "lead"  # leader id ('' when no real vehicle is in range)
+
+
+@dataclass(frozen=True)
+class StepEvents:
+    """What happened in the traffic during one step."""
+
+    collision: bool = False
+    vehicles: tuple[str, ...] = ()
+    detail: str = ""
+    extra: dict[str, float] = field(default_factory=dict)
+
+
+@runtime_checkable
+class Scene(Protocol):
+    """Traffic around the ego, as the control loop sees it."""
+
+    def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> EgoState:
+        """Place the ego and its leader so the ACC state is ``x0`` with ego speed ``v0`` [m/s].
+
+        Returns the ego's initial state for the plant.
+        """
+        ...
+
+    def observe(self) -> LeadView:
+        """The ego's leader now."""
+        ...
+
+    def advance(self, ego: EgoState) -> StepEvents:
+        """Write the ego's new motion, move everything else by one control step."""
+        ...
+
+    def close(self) -> None:
+        """Release resources (a SUMO simulation, files)."""
+        ...
+
+
+LeadAccel = Callable[[float], float] | Sequence[float] | np.ndarray | None
+
+
+class PointLeadScene:
+    """A lead point on an empty road: constant speed, or a scripted acceleration a_{i-1}(t).
+
+    ``lead_accel`` is either a function of time [s] -> [m/s^2] or one value per control step
+    (held over the step; zero after its end). The lead integrates exactly (constant acceleration
+    over a step). The COM has no collision model, so by default a negative gap is only recorded;
+    ``detect_collisions=True`` ends the episode there instead.
+    """
+
+    def __init__(self, lead_accel: LeadAccel = None, detect_collisions: bool = False) -> None:
+        if lead_accel is not None and not callable(lead_accel):
+            arr = np.asarray(lead_accel, dtype=float).reshape(-1)
+            if not np.all(np.isfinite(arr)):
+                raise UserInputError("lead acceleration profile must be finite")
+            lead_accel = arr
+        self._profile = lead_accel
+        self.detect_collisions = detect_collisions
+        self._dt = 0.1
+        self._k = 0
+        self._s_lead = 0.0
+        self._v_lead = 0.0
+        self._ego = EgoState(0.0, 0.0, 0.0)
+
+    def _a_lead(self, k: int) -> float:
+        prof = self._profile
+        if prof is None:
+            return 0.0
+        if callable(prof):
+            return float(prof(k * self._dt))
+        return float(prof[k]) if k < len(prof) else 0.0
+
+    def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> EgoState:
+        """Ego at s = 0 with speed ``v0``; lead where the gap error is ``x0[0]``."""
+        self._dt = params.dt
+        self._k = 0
+        e0, ev0, a0 = (float(v) for v in x0)
+        self._ego = EgoState(0.0, float(v0), a0)
+        self._s_lead = e0 + params.d0 + params.t_g * v0  # lead rear bumper = gap from s = 0
+        self._v_lead = v0 + ev0
+        return self._ego
+
+    def observe(self) -> LeadView:
+        """The lead's gap, speed and (this step's) acceleration."""
+        return LeadView(
+            gap=self._s_lead - self._ego.s, v=self._v_lead, a=self._a_lead(self._k)
+        )
+
+    def advance(self, ego: EgoState) -> StepEvents:
+        """Move the lead one step with its acceleration held; record the ego."""
+        a = self._a_lead(self._k)
+        dt = self._dt
+        self._s_lead += self._v_lead * dt + 0.5 * a * dt * dt
+        self._v_lead += a * dt
+        self._k += 1
+        self._ego = ego
+        gap = self._s_lead - ego.s
+        if self.detect_collisions and gap <= 0.0:
+            return StepEvents(True, ("ego", "lead"), f"gap {gap:.3f} m")
+        return StepEvents()
+
+    def close(self) -> None:
+        """Nothing to release."""
