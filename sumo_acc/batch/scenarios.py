@@ -1,0 +1,268 @@
+"""Scenario kinds a batch file can name, and how one episode of each kind runs.
+
+A scenario kind is an entry of :data:`SCENARIO_KINDS`: the keys it accepts in a batch file, a
+function expanding one ``[[scenarios]]`` table into cases (one per initial state and ego speed),
+a check that what it needs is installed, and the episode function. Kinds:
+
+``com``
+    A point lead on an empty road (PAPER.md sections 4.1-4.4): ``grid`` (a name of
+    :data:`sumo_acc.params.GRIDS`) or ``x0`` (one state [e, e_v, a] or a list of them), ``v0``
+    (ego initial speed [m/s], one value or a list; the lead starts at ``v0 + e_v``), and an optional
+    ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step.
+``sumo``
+    A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
+    batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults
+    [0, 0, 0] and 0 m/s: a drive cycle starts at rest). It runs through the SUMO scene of
+    ``sumo_acc.traffic`` (imported only when an episode runs) inside the same
+    :class:`~sumo_acc.loop.ControlLoop` as every other episode.
+
+Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sumo_acc.controllers import Controller
+from sumo_acc.errors import UserInputError
+from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
+from sumo_acc.params import GRIDS, ACCParams
+from sumo_acc.paths import project_root
+from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.scene import PointLeadScene
+
+
+@dataclass(frozen=True)
+class ScenarioCase:
+    """One initial condition of one scenario: what an episode starts from."""
+
+    scenario: str  # the scenario's name in the batch file
+    kind: str  # key of SCENARIO_KINDS
+    x0: tuple[float, float, float]  # initial ACC state [m, m/s, m/s^2]
+    v0: float  # ego initial speed [m/s]
+    state_index: int = 0  # position of x0 in its grid or list [-]
+    grid: str = ""  # grid name, when the states come from one
+    route: str = ""  # route file (resolved path), for SUMO scenarios
+    lead_accel: float | tuple[float, ...] | None = None  # lead acceleration [m/s^2]
+
+    def config(self) -> dict[str, Any]:
+        """The case as plain values (for episode ids and result columns)."""
+        la = self.lead_accel
+        return {
+            "scenario": self.scenario,
+            "scenario_kind": self.kind,
+            "grid": self.grid,
+            "route": self.route,
+            "state_index": self.state_index,
+            "e0": self.x0[0],
+            "ev0": self.x0[1],
+            "a0": self.x0[2],
+            "v0": self.v0,
+            "lead_accel": "" if la is None else (
+                f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"
+            ),
+        }
+
+
+EpisodeFn = Callable[[ScenarioCase, Controller, PlantSpec, ACCParams, int], EpisodeResult]
+ExpandFn = Callable[[Mapping[str, Any], str, Path, ACCParams], list[ScenarioCase]]
+
+
+@dataclass(frozen=True)
+class ScenarioKind:
+    """What a scenario kind accepts and how its episodes run."""
+
+    keys: frozenset[str]  # keys allowed in its [[scenarios]] table besides name and kind
+    expand: ExpandFn  # table -> cases; raises UserInputError naming the key
+    available: Callable[[], str | None]  # None when usable, else why not
+    episode: EpisodeFn  # (case, controller, plant spec, params, seed) -> result
+
+
+# ---------------------------------------------------------------- value parsing helpers
+
+
+def _number(value: Any, where: str, key: str, minimum: float | None = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise UserInputError(f"{where}: {key} must be a finite number, got {value!r}")
+    if minimum is not None and value < minimum:
+        raise UserInputError(f"{where}: {key} must be >= {minimum:g}, got {value!r}")
+    return float(value)
+
+
+def _numbers(value: Any, where: str, key: str, minimum: float | None = None) -> list[float]:
+    """One number or a non-empty list of numbers."""
+    if isinstance(value, list):
+        if not value:
+            raise UserInputError(f"{where}: {key} must not be an empty list")
+        return [_number(v, where, f"{key}[{i}]", minimum) for i, v in enumerate(value)]
+    return [_number(value, where, key, minimum)]
+
+
+def _states(value: Any, where: str) -> list[tuple[float, float, float]]:
+    """``x0`` as one state [e, e_v, a] or a list of states."""
+    if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
+        rows = value
+    elif isinstance(value, list):
+        rows = [value]
+    else:
+        raise UserInputError(f"{where}: x0 must be [e, e_v, a] or a list of them, got {value!r}")
+    out = []
+    for i, row in enumerate(rows):
+        key = "x0" if len(rows) == 1 else f"x0[{i}]"
+        if len(row) != 3:
+            raise UserInputError(f"{where}: {key} must have 3 values [e, e_v, a], got {row!r}")
+        e, ev, a = (_number(v, where, key) for v in row)
+        out.append((e, ev, a))
+    return out
+
+
+def resolve_path(value: Any, where: str, key: str, base: Path) -> Path:
+    """A file named in a batch file: absolute, beside the batch file, or in the project."""
+    if not isinstance(value, str) or not value:
+        raise UserInputError(f"{where}: {key} must be a file path, got {value!r}")
+    path = Path(value).expanduser()
+    candidates = [path] if path.is_absolute() else [base / path, project_root() / path]
+    for cand in candidates:
+        if cand.is_file():
+            return cand.resolve()
+    looked = ", ".join(str(c) for c in candidates)
+    raise UserInputError(f"{where}: {key} file {value!r} not found (looked in {looked})")
+
+
+# ---------------------------------------------------------------- kind "com"
+
+
+def _expand_com(
+    table: Mapping[str, Any], where: str, base: Path, params: ACCParams
+) -> list[ScenarioCase]:
+    name = table["name"]
+    if ("grid" in table) == ("x0" in table):
+        raise UserInputError(f"{where}: give exactly one of grid (a name) or x0 (states)")
+    grid = ""
+    if "grid" in table:
+        grid = table["grid"]
+        if grid not in GRIDS:
+            raise UserInputError(
+                f"{where}: grid {grid!r} is not known; choose one of {', '.join(sorted(GRIDS))}"
+            )
+        states = [tuple(float(v) for v in row) for row in GRIDS[grid].states()]
+    else:
+        states = _states(table["x0"], where)
+    speeds = _numbers(table.get("v0", 20.0), where, "v0", minimum=0.0)
+    lead: float | tuple[float, ...] | None = None
+    if "lead_accel" in table:
+        la = table["lead_accel"]
+        lead = tuple(_numbers(la, where, "lead_accel")) if isinstance(la, list) else _number(
+            la, where, "lead_accel"
+        )
+    for v0 in speeds:
+        for e, ev, _a in states:
+            if v0 + ev < 0:
+                raise UserInputError(
+                    f"{where}: v0 {v0:g} with e_v0 {ev:g} gives a negative lead speed"
+                )
+            if e + params.d0 + params.t_g * v0 < 0:
+                raise UserInputError(
+                    f"{where}: x0 e {e:g} with v0 {v0:g} puts the lead behind the ego"
+                )
+    return [
+        ScenarioCase(name, "com", x0, v0, i, grid=grid, lead_accel=lead)  # type: ignore[arg-type]
+        for v0 in speeds
+        for i, x0 in enumerate(states)
+    ]
+
+
+def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
+    if value is None or isinstance(value, tuple):
+        return value
+    const = float(value)
+    return lambda t: const
+
+
+def com_episode_fn(
+    case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
+) -> EpisodeResult:
+    """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
+    scene = PointLeadScene(_lead_accel_fn(case.lead_accel))
+    with ControlLoop(scene, make_plant(plant, params), params) as loop:
+        return run_episode(controller, loop, np.array(case.x0), case.v0)
+
+
+# ---------------------------------------------------------------- kind "sumo"
+
+SUMO_SCENE_MODULE = "sumo_acc.traffic"
+SUMO_SCENE_CLASS = "SumoScene"
+
+
+def _sumo_available() -> str | None:
+    try:
+        spec = importlib.util.find_spec(SUMO_SCENE_MODULE)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None:
+        return f"the SUMO scene ({SUMO_SCENE_MODULE}.{SUMO_SCENE_CLASS}) is not installed yet"
+    module = importlib.import_module(SUMO_SCENE_MODULE)
+    if not hasattr(module, SUMO_SCENE_CLASS):
+        return f"{SUMO_SCENE_MODULE} has no {SUMO_SCENE_CLASS} yet"
+    return None
+
+
+def _expand_sumo(
+    table: Mapping[str, Any], where: str, base: Path, params: ACCParams
+) -> list[ScenarioCase]:
+    name = table["name"]
+    if "route" not in table:
+        raise UserInputError(f"{where}: route (a .rou.xml file) is required for kind 'sumo'")
+    routes = table["route"] if isinstance(table["route"], list) else [table["route"]]
+    if not routes:
+        raise UserInputError(f"{where}: route must not be an empty list")
+    paths = [resolve_path(r, where, "route", base) for r in routes]
+    states = _states(table.get("x0", [0.0, 0.0, 0.0]), where)
+    speeds = _numbers(table.get("v0", 0.0), where, "v0", minimum=0.0)
+    return [
+        ScenarioCase(name, "sumo", x0, v0, i, route=str(path))
+        for path in paths
+        for v0 in speeds
+        for i, x0 in enumerate(states)
+    ]
+
+
+def sumo_episode_fn(
+    case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
+) -> EpisodeResult:
+    """A SUMO episode: the route file's scene in the common control loop.
+
+    The episode lasts as long as the scene says (a drive cycle sets its own length) when the
+    scene reports ``duration_s``; otherwise ``params.episode_s``.
+    """
+    module = importlib.import_module(SUMO_SCENE_MODULE)
+    scene_cls = getattr(module, SUMO_SCENE_CLASS)
+    scene = scene_cls(Path(case.route), seed=seed)
+    with ControlLoop(scene, make_plant(plant, params), params) as loop:
+        duration = getattr(scene, "duration_s", None)
+        n_steps = params.steps(float(duration), "scene duration") if duration else None
+        return run_episode(controller, loop, np.array(case.x0), case.v0, n_steps)
+
+
+SCENARIO_KINDS: dict[str, ScenarioKind] = {
+    "com": ScenarioKind(
+        keys=frozenset({"grid", "x0", "v0", "lead_accel"}),
+        expand=_expand_com,
+        available=lambda: None,
+        episode=com_episode_fn,
+    ),
+    "sumo": ScenarioKind(
+        keys=frozenset({"route", "x0", "v0"}),
+        expand=_expand_sumo,
+        available=_sumo_available,
+        episode=sumo_episode_fn,
+    ),
+}

@@ -1,0 +1,448 @@
+"""Batch definitions: a TOML file naming scenarios x controllers x plants x seeds.
+
+Everything in the file is checked when it is loaded, before any episode runs: unknown tables and
+keys, wrong types and bad values raise a one-line :class:`~sumo_acc.errors.UserInputError` naming
+the file, the table and the key. The file format::
+
+    [batch]
+    name = "sec4_2_grids"           # results go to OUT/<name>/ (letters, digits, - and _)
+    description = "..."              # optional
+    seeds = [0]                      # optional, default [0]
+    trajectories = true              # optional: keep the per-step logs (default true)
+
+    [params]                         # optional: any field of ACCParams, e.g.
+    episode_s = 20.0                 # episode length [s]
+
+    [[scenarios]]                    # one or more; see sumo_acc.batch.scenarios for the kinds
+    name = "normal"
+    kind = "com"
+    grid = "normal"
+
+    [[controllers]]                  # one or more: kind plus any ControllerSpec field;
+    kind = "mpc"                     # a list of values is a sweep
+    horizon = [2.5, 5.0]
+
+    [[plants]]                       # optional (default: the COM): kind plus any PlantSpec field
+    kind = "com"
+    delay = [0.1, 0.2]
+
+    [quick]                          # optional: how `sumo-acc reproduce --quick` reduces it
+    max_states = 3                   # at most this many initial states per scenario
+    episode_s = 5.0                  # a shorter episode
+
+Controller and plant kinds are looked up by name in ``CONTROLLERS`` and ``PLANTS`` when the
+batch runs (:meth:`BatchSpec.unavailable` lists the ones not registered), so a new controller or
+plant needs no change here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import itertools
+import json
+import math
+import re
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, resolve_path
+from sumo_acc.controllers import CONTROLLERS, ControllerSpec
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.paths import project_root
+from sumo_acc.plants import PLANTS, PlantSpec, make_plant
+
+_TOP = {"batch", "params", "scenarios", "controllers", "plants", "quick"}
+_BATCH_KEYS = {"name", "description", "seeds", "trajectories"}
+_QUICK_KEYS = {"max_states", "episode_s"}
+_SHORT = {"horizon": "h", "n_steps": "n", "delay": "delay"}
+_NAME_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
+
+
+def portable(path: str | Path) -> str:
+    """A path as recorded: relative to the project folder when inside it, else absolute."""
+    if not path:
+        return ""
+    p = Path(path)
+    try:
+        return p.resolve().relative_to(project_root()).as_posix()
+    except ValueError:
+        return str(p)
+
+
+@dataclass(frozen=True)
+class ControllerEntry:
+    """One controller of the batch (one point of a sweep)."""
+
+    spec: ControllerSpec
+    label: str  # how tables name it, e.g. "mpc h=5"
+    given: tuple[str, ...]  # ControllerSpec fields the file set
+
+
+@dataclass(frozen=True)
+class PlantEntry:
+    """One plant of the batch."""
+
+    spec: PlantSpec
+    label: str  # e.g. "com delay=0.2"
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One episode of a batch: a case, a controller, a plant, a seed."""
+
+    index: int  # position in the batch's cross product [-]
+    batch: str
+    case: ScenarioCase
+    controller: ControllerEntry
+    plant: PlantEntry
+    seed: int
+    params: ACCParams
+    trajectory: bool  # keep the per-step log
+
+    @property
+    def id(self) -> str:
+        """A stable id from the episode's configuration (not its position): resume key."""
+        case = dataclasses.asdict(self.case)
+        case["route"] = portable(case["route"])
+        cfg = {
+            "batch": self.batch,
+            "case": case,
+            "controller": {k: portable(v) if isinstance(v, Path) else v
+                           for k, v in dataclasses.asdict(self.controller.spec).items()},
+            "plant": dataclasses.asdict(self.plant.spec),
+            "seed": self.seed,
+            "params": dataclasses.asdict(self.params),
+        }
+        text = json.dumps(cfg, sort_keys=True, default=str)
+        return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+    def config(self) -> dict[str, Any]:
+        """Flat configuration columns of the episode's result row."""
+        spec = self.controller.spec
+        out: dict[str, Any] = {
+            "batch": self.batch,
+            "episode_id": self.id,
+            "index": self.index,
+            **self.case.config(),
+            "controller": self.controller.label,
+            "controller_kind": spec.kind,
+            "horizon": spec.horizon if "horizon" in self.controller.given else math.nan,
+            "route": portable(self.case.route),
+            "agent": portable(spec.agent) if spec.agent is not None else "",
+            "n_steps": spec.n_steps if spec.n_steps is not None else -1,
+            "plant": self.plant.label,
+            "plant_kind": self.plant.spec.kind,
+            "delay": math.nan if self.plant.spec.delay is None else self.plant.spec.delay,
+            "seed": self.seed,
+            "episode_s": self.params.episode_s,
+        }
+        return out
+
+
+@dataclass(frozen=True)
+class BatchSpec:
+    """A validated batch file."""
+
+    name: str
+    source: Path  # the file it came from
+    description: str
+    seeds: tuple[int, ...]
+    trajectories: bool
+    params: ACCParams
+    scenarios: tuple[tuple[str, str, tuple[ScenarioCase, ...]], ...]  # (name, kind, cases)
+    controllers: tuple[ControllerEntry, ...]
+    plants: tuple[PlantEntry, ...]
+    quick: Mapping[str, Any] = field(default_factory=dict, compare=False)
+
+    def episodes(self) -> list[Episode]:
+        """The cross product scenarios x controllers x plants x seeds, in a fixed order."""
+        cases = [c for _, _, cs in self.scenarios for c in cs]
+        combos = itertools.product(cases, self.controllers, self.plants, self.seeds)
+        return [
+            Episode(i, self.name, case, ctrl, plant, seed, self.params, self.trajectories)
+            for i, (case, ctrl, plant, seed) in enumerate(combos)
+        ]
+
+    def unavailable(self) -> list[str]:
+        """Parts of the batch whose kind is not registered (yet), one message each."""
+        out = []
+        for name, kind, _ in self.scenarios:
+            why = SCENARIO_KINDS[kind].available()
+            if why:
+                out.append(f"scenario {name!r} (kind {kind!r}): {why}")
+        for c in self.controllers:
+            if c.spec.kind not in CONTROLLERS:
+                out.append(f"controller {c.label!r}: kind {c.spec.kind!r} is not registered "
+                           f"(have {', '.join(sorted(CONTROLLERS))})")
+        for p in self.plants:
+            if p.spec.kind not in PLANTS:
+                out.append(f"plant {p.label!r}: kind {p.spec.kind!r} is not registered "
+                           f"(have {', '.join(sorted(PLANTS))})")
+        return out
+
+    def available_only(self) -> BatchSpec | None:
+        """This batch without its unregistered parts, or None when nothing is left to run."""
+        scen = tuple(s for s in self.scenarios if SCENARIO_KINDS[s[1]].available() is None)
+        ctrl = tuple(c for c in self.controllers if c.spec.kind in CONTROLLERS)
+        plants = tuple(p for p in self.plants if p.spec.kind in PLANTS)
+        if not (scen and ctrl and plants):
+            return None
+        return dataclasses.replace(self, scenarios=scen, controllers=ctrl, plants=plants)
+
+    def reduced(self) -> BatchSpec:
+        """The ``[quick]`` version: fewer initial states, shorter episodes (as the file says)."""
+        spec = self
+        if "episode_s" in self.quick:
+            params = dataclasses.replace(self.params, episode_s=self.quick["episode_s"])
+            spec = dataclasses.replace(spec, params=params)
+        if "max_states" in self.quick:
+            m = self.quick["max_states"]
+            scen = []
+            for name, kind, cases in spec.scenarios:
+                scen.append((name, kind, _subsample(cases, m)))
+            spec = dataclasses.replace(spec, scenarios=tuple(scen))
+        return spec
+
+
+def _subsample(cases: tuple[ScenarioCase, ...], m: int) -> tuple[ScenarioCase, ...]:
+    """At most ``m`` cases per (route, v0) group, evenly spaced over its states."""
+    groups: dict[tuple[str, float], list[ScenarioCase]] = {}
+    for c in cases:
+        groups.setdefault((c.route, c.v0), []).append(c)
+    out: list[ScenarioCase] = []
+    for group in groups.values():
+        if len(group) <= m:
+            out += group
+        else:
+            idx = sorted({round(i * (len(group) - 1) / max(m - 1, 1)) for i in range(m)})
+            out += [group[i] for i in idx]
+    return tuple(out)
+
+
+# ---------------------------------------------------------------- parsing
+
+
+def _check_keys(table: Any, allowed: set[str] | frozenset[str], where: str) -> None:
+    if not isinstance(table, dict):
+        raise UserInputError(f"{where} must be a table, got {type(table).__name__}")
+    for key in table:
+        if key not in allowed:
+            raise UserInputError(
+                f"{where}: unknown key {key!r}; allowed: {', '.join(sorted(allowed))}"
+            )
+
+
+def _tables(doc: Mapping[str, Any], key: str, src: str, required: bool) -> list[dict[str, Any]]:
+    value = doc.get(key, [])
+    if not isinstance(value, list) or not all(isinstance(t, dict) for t in value):
+        raise UserInputError(f"{src}: {key} must be an array of tables ([[{key}]])")
+    if required and not value:
+        raise UserInputError(f"{src}: at least one [[{key}]] table is required")
+    return value
+
+
+def _kind(table: Mapping[str, Any], where: str) -> str:
+    kind = table.get("kind")
+    if not isinstance(kind, str) or not kind:
+        raise UserInputError(f"{where}: kind (a name) is required")
+    return kind
+
+
+def _sweep_values(value: Any, where: str, key: str, typ: Any) -> list[Any]:
+    values = value if isinstance(value, list) else [value]
+    if not values:
+        raise UserInputError(f"{where}: {key} must not be an empty list")
+    out = []
+    for v in values:
+        if v is None:
+            out.append(None)
+            continue
+        if typ in (float, "float|None") and not isinstance(v, bool) and isinstance(v, (int, float)):
+            if not math.isfinite(v):
+                raise UserInputError(f"{where}: {key} must be finite, got {v!r}")
+            out.append(float(v))
+        elif typ in (int, "int|None") and isinstance(v, int) and not isinstance(v, bool):
+            out.append(int(v))
+        elif typ in ("Path|None",) and isinstance(v, str):
+            out.append(v)
+        elif typ in (str,) and isinstance(v, str):
+            out.append(v)
+        else:
+            raise UserInputError(f"{where}: {key} has a bad value {v!r}")
+    return out
+
+
+def _field_types(cls: type) -> dict[str, str]:
+    types = {}
+    for f in dataclasses.fields(cls):
+        t = str(f.type).replace(" ", "")
+        if t.startswith("Path"):
+            types[f.name] = "Path|None"
+        elif t.startswith("int"):
+            types[f.name] = "int|None" if "None" in t else int
+        elif t.startswith("float"):
+            types[f.name] = "float|None" if "None" in t else float
+        else:
+            types[f.name] = str
+    return types
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:g}"
+    if isinstance(v, str) and ("/" in v or v.endswith(".zip")):
+        return Path(v).stem
+    return str(v)
+
+
+def _parse_entries(
+    tables: list[dict[str, Any]], section: str, cls: type, src: str, base: Path
+) -> list[tuple[Any, str, tuple[str, ...], str]]:
+    types = _field_types(cls)
+    allowed = set(types) | {"name"}
+    out = []
+    for i, table in enumerate(tables):
+        where = f"{src}: [[{section}]] #{i + 1}"
+        _check_keys(table, allowed, where)
+        kind = _kind(table, where)
+        label = table.get("name", kind)
+        if not isinstance(label, str) or not label:
+            raise UserInputError(f"{where}: name must be a non-empty string")
+        given = tuple(k for k in table if k not in ("kind", "name"))
+        sweeps = {k: _sweep_values(table[k], where, k, types[k]) for k in given}
+        for combo in itertools.product(*sweeps.values()) if sweeps else [()]:
+            values = dict(zip(sweeps, combo, strict=True))
+            for k, v in list(values.items()):
+                if types[k] == "Path|None" and v is not None:
+                    values[k] = resolve_path(v, where, k, base)
+            lab = " ".join([label] + [f"{_SHORT.get(k, k)}={_fmt(v)}" for k, v in values.items()])
+            out.append((cls(kind=kind, **values), lab, given, where))
+    return out
+
+
+def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
+    """Validate a parsed TOML document; see the module docstring for the format."""
+    src = str(source)
+    _check_keys(doc, _TOP, src)
+    if "batch" not in doc:
+        raise UserInputError(f"{src}: a [batch] table with a name is required")
+    batch = doc["batch"]
+    _check_keys(batch, _BATCH_KEYS, f"{src}: [batch]")
+    name = batch.get("name")
+    if not isinstance(name, str) or not _NAME_RE.match(name):
+        raise UserInputError(
+            f"{src}: [batch] name must be letters, digits, '.', '-' or '_', got {name!r}"
+        )
+    description = batch.get("description", "")
+    if not isinstance(description, str):
+        raise UserInputError(f"{src}: [batch] description must be a string")
+    seeds = batch.get("seeds", [0])
+    if (not isinstance(seeds, list) or not seeds
+            or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)):
+        raise UserInputError(f"{src}: [batch] seeds must be a non-empty list of integers >= 0")
+    if len(set(seeds)) != len(seeds):
+        raise UserInputError(f"{src}: [batch] seeds has duplicates: {seeds}")
+    traj = batch.get("trajectories", True)
+    if not isinstance(traj, bool):
+        raise UserInputError(f"{src}: [batch] trajectories must be true or false")
+
+    raw_params = doc.get("params", {})
+    _check_keys(raw_params, {f.name for f in dataclasses.fields(ACCParams)}, f"{src}: [params]")
+    for key, value in raw_params.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise UserInputError(f"{src}: [params] {key} must be a number, got {value!r}")
+    try:
+        params = ACCParams(**{k: float(v) for k, v in raw_params.items()})
+    except UserInputError as exc:
+        raise UserInputError(f"{src}: [params]: {exc}") from None
+
+    quick = doc.get("quick", {})
+    _check_keys(quick, _QUICK_KEYS, f"{src}: [quick]")
+    if "max_states" in quick and not (
+        isinstance(quick["max_states"], int) and not isinstance(quick["max_states"], bool)
+        and quick["max_states"] >= 1
+    ):
+        raise UserInputError(f"{src}: [quick] max_states must be an integer >= 1")
+    if "episode_s" in quick:
+        try:
+            dataclasses.replace(params, episode_s=float(quick["episode_s"]))
+        except (UserInputError, TypeError, ValueError):
+            raise UserInputError(
+                f"{src}: [quick] episode_s must be a positive multiple of dt, "
+                f"got {quick['episode_s']!r}"
+            ) from None
+
+    base = source.parent
+    scenarios = []
+    seen: set[str] = set()
+    for i, table in enumerate(_tables(doc, "scenarios", src, required=True)):
+        where = f"{src}: [[scenarios]] #{i + 1}"
+        if not isinstance(table.get("name"), str) or not table["name"]:
+            raise UserInputError(f"{where}: name (a string) is required")
+        if table["name"] in seen:
+            raise UserInputError(f"{where}: name {table['name']!r} is used twice")
+        seen.add(table["name"])
+        kind = _kind(table, where)
+        if kind not in SCENARIO_KINDS:
+            raise UserInputError(
+                f"{where}: kind {kind!r} is not known; choose one of {', '.join(SCENARIO_KINDS)}"
+            )
+        sk = SCENARIO_KINDS[kind]
+        _check_keys(table, sk.keys | {"name", "kind"}, where)
+        scenarios.append((table["name"], kind, tuple(sk.expand(table, where, base, params))))
+
+    controllers = []
+    for spec, label, given, where in _parse_entries(
+        _tables(doc, "controllers", src, required=True), "controllers", ControllerSpec, src, base
+    ):
+        if "horizon" in given:
+            try:
+                params.steps(spec.horizon, "horizon")
+            except UserInputError as exc:
+                raise UserInputError(f"{where}: {exc}") from None
+        if spec.n_steps is not None and spec.n_steps < 1:
+            raise UserInputError(f"{where}: n_steps must be >= 1, got {spec.n_steps}")
+        controllers.append(ControllerEntry(spec, label, given))
+    plant_tables = _tables(doc, "plants", src, required=False) or [{"kind": "com"}]
+    plants = []
+    for spec, label, _given, where in _parse_entries(
+        plant_tables, "plants", PlantSpec, src, base
+    ):
+        if spec.kind in PLANTS:  # build it once: the plant validates its own values
+            try:
+                make_plant(spec, params)
+            except UserInputError as exc:
+                raise UserInputError(f"{where}: {exc}") from None
+        plants.append(PlantEntry(spec, label))
+    labels = [c.label for c in controllers]
+    if len(set(labels)) != len(labels):
+        raise UserInputError(f"{src}: two [[controllers]] have the same name; set name = ...")
+    return BatchSpec(
+        name=name, source=source, description=description, seeds=tuple(seeds),
+        trajectories=traj, params=params, scenarios=tuple(scenarios),
+        controllers=tuple(controllers), plants=tuple(plants), quick=dict(quick),
+    )
+
+
+def load_batch(path: str | Path) -> BatchSpec:
+    """Read and validate a batch file, or raise a one-line error naming the file and key."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UserInputError(f"cannot read batch file {path}: {exc.strerror}") from None
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise UserInputError(f"{path}: not valid TOML: {exc}") from None
+    return parse_batch(doc, path.resolve())

@@ -1,0 +1,121 @@
+"""Results of a batch on disk: one Parquet row per episode, per-step logs beside them.
+
+Layout of ``OUT/<batch name>/``::
+
+    episodes.parquet            the batch's table, one row per planned episode (consolidated)
+    parts/<episode id>.parquet  one row per finished episode, written as soon as it finishes
+    trajectories/<id>.parquet   the episode's per-step log (when the batch keeps them)
+    batch.json                  the batch file's text, provenance, timings and counts
+
+Every file is written to a temporary name in the same folder and moved into place with
+:func:`os.replace`, so a file either exists whole or not at all: a batch killed at any moment
+(Ctrl-C or ``kill -9``) leaves only whole parts, and a rerun skips exactly the episodes that have
+one. ``episodes.parquet`` is rebuilt from the parts, so it never holds a duplicate.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+EPISODES = "episodes.parquet"
+PARTS = "parts"
+TRAJECTORIES = "trajectories"
+MANIFEST = "batch.json"
+_TMP_PREFIX = ".tmp-"
+
+
+def _atomic_write(path: Path, write: Any) -> None:
+    """Call ``write(tmp_path)`` then move the result onto ``path`` in one step."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def write_parquet(df: pd.DataFrame, path: Path) -> None:
+    """Write ``df`` to ``path`` atomically."""
+    table = pa.Table.from_pandas(df, preserve_index=False)
+    _atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+
+
+def write_json(obj: Mapping[str, Any], path: Path) -> None:
+    """Write ``obj`` as JSON to ``path`` atomically."""
+    text = json.dumps(obj, indent=2, default=str)
+    _atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+class ResultStore:
+    """The results folder of one batch."""
+
+    def __init__(self, root: str | Path, batch: str) -> None:
+        self.dir = Path(root) / batch
+        self.parts = self.dir / PARTS
+        self.trajectories = self.dir / TRAJECTORIES
+
+    def prepare(self) -> None:
+        """Create the folders and drop temporary files a killed run left behind."""
+        for d in (self.dir, self.parts, self.trajectories):
+            d.mkdir(parents=True, exist_ok=True)
+            for tmp in d.glob(f"{_TMP_PREFIX}*"):
+                with contextlib.suppress(OSError):
+                    tmp.unlink()
+
+    def done(self) -> set[str]:
+        """Ids of the episodes that already have a result row."""
+        if not self.parts.is_dir():
+            return set()
+        return {p.stem for p in self.parts.glob("*.parquet") if not p.name.startswith(_TMP_PREFIX)}
+
+    def save(self, record: Mapping[str, Any], trajectory: pd.DataFrame | None) -> None:
+        """Store one finished episode: its log first, then its row (the row marks it done)."""
+        eid = str(record["episode_id"])
+        if trajectory is not None and len(trajectory):
+            traj = trajectory.copy()
+            traj.insert(0, "episode_id", eid)
+            write_parquet(traj, self.trajectories / f"{eid}.parquet")
+        write_parquet(pd.DataFrame([dict(record)]), self.parts / f"{eid}.parquet")
+
+    def consolidate(self, ids: Iterable[str]) -> pd.DataFrame:
+        """Rebuild ``episodes.parquet`` from the parts of ``ids`` (sorted by batch index)."""
+        frames = []
+        for eid in sorted(set(ids)):
+            path = self.parts / f"{eid}.parquet"
+            if path.exists():
+                frames.append(pq.read_table(path).to_pandas())
+        df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+        if len(df):
+            df = df.sort_values("index", kind="stable").reset_index(drop=True)
+        write_parquet(df, self.dir / EPISODES)
+        return df
+
+    def write_manifest(self, manifest: Mapping[str, Any]) -> None:
+        """Write ``batch.json``."""
+        write_json(manifest, self.dir / MANIFEST)
+
+
+def load_episodes(results_dir: str | Path) -> pd.DataFrame:
+    """The consolidated table of a batch folder (``OUT/<batch>``)."""
+    return pd.read_parquet(Path(results_dir) / EPISODES)
+
+
+def load_trajectory(results_dir: str | Path, episode_id: str) -> pd.DataFrame:
+    """The per-step log of one episode of a batch folder."""
+    return pd.read_parquet(Path(results_dir) / TRAJECTORIES / f"{episode_id}.parquet")
