@@ -232,7 +232,7 @@ def _dask(episodes: list[Episode], address: Any) -> Iterator[tuple[Episode, Outc
             for ep in episodes
         }
         try:
-            for fut in as_completed(futures):
+            for fut in as_completed(list(futures), loop=client.loop):
                 ep = futures[fut]
                 try:
                     out = fut.result()

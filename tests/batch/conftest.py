@@ -1,0 +1,52 @@
+"""Small batch files for the batch tests: cheap episodes (short MPC horizons, 1-2 s episodes)."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+SMALL = """
+[batch]
+name = "small"
+seeds = [0]
+
+[params]
+episode_s = 1.0
+
+[[scenarios]]
+name = "pair"
+kind = "com"
+x0 = [[5.0, 5.0, 0.0], [-2.5, 0.0, 2.0]]
+
+[[controllers]]
+kind = "mpc"
+horizon = [0.5, 1.0]
+
+[[plants]]
+kind = "com"
+delay = [0.0, 0.2]
+"""
+
+
+def _write(tmp_path: Path, text: str, name: str = "batch.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text), encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def write(tmp_path: Path):
+    """write(text, name="batch.toml") -> path of a batch file in tmp_path."""
+    return lambda text, name="batch.toml": _write(tmp_path, text, name)
+
+
+@pytest.fixture
+def small_text() -> str:
+    return SMALL
+
+
+@pytest.fixture
+def small_batch(tmp_path: Path) -> Path:
+    return _write(tmp_path, SMALL)

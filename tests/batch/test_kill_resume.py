@@ -1,0 +1,75 @@
+"""kill -9 in the middle of a batch, then the same command again: nothing lost, nothing doubled."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from sumo_acc.batch import load_batch, run_batch
+from sumo_acc.batch.store import PARTS
+
+VOLATILE = {"wall_s", "episode_wall_s", "build_s", "started_utc", "pid", "host",
+            "solve_s_median", "solve_s_p99", "solve_s_max", "solve_s_total"}
+
+KILL_BATCH = """
+[batch]
+name = "killme"
+
+[params]
+episode_s = 2.0
+
+[[scenarios]]
+name = "grid"
+kind = "com"
+grid = "normal"
+
+[quick]
+max_states = 12
+
+[[controllers]]
+kind = "mpc"
+horizon = 1.0
+"""
+
+
+def stable(df: pd.DataFrame) -> pd.DataFrame:
+    return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
+
+
+def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> None:
+    path = write(KILL_BATCH)
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "sumo_acc.cli", "batch", str(path), "--quick",
+           "--workers", "2", "--out", str(out), "--no-progress"]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    parts = out / "killme" / PARTS
+    deadline = time.monotonic() + 120
+    try:
+        while time.monotonic() < deadline:
+            if parts.is_dir() and len(list(parts.glob("*.parquet"))) >= 3:
+                break
+            assert proc.poll() is None, proc.stderr.read().decode()
+            time.sleep(0.02)
+        os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-episode
+    finally:
+        proc.wait(timeout=30)
+        proc.stderr.close()
+    n_killed = len(list(parts.glob("*.parquet")))
+    assert 3 <= n_killed < 12, "the kill must land mid-batch"
+
+    resumed = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    spec = load_batch(path).reduced()
+    after = pd.read_parquet(out / "killme" / "episodes.parquet")
+    assert len(after) == 12 and after["episode_id"].is_unique
+    assert not any(p.name.startswith(".tmp-") for p in parts.iterdir())
+
+    reference = run_batch(spec, tmp_path / "clean", workers=0, progress=False).table
+    pd.testing.assert_frame_equal(stable(after), stable(reference))

@@ -1,0 +1,124 @@
+"""The batch runner: results equal single episodes, failures recorded, resume, process pool."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from sumo_acc.batch import load_batch, load_episodes, load_trajectory, run_batch
+from sumo_acc.batch.runner import cached_controller
+from sumo_acc.cli import main
+from sumo_acc.controllers import ControllerSpec
+from sumo_acc.experiment import com_episode
+from sumo_acc.params import ACCParams
+from sumo_acc.plants import PlantSpec
+
+# Columns that differ between two runs of the same episode (timings, process, clock).
+VOLATILE = {"wall_s", "episode_wall_s", "build_s", "started_utc", "pid", "host",
+            "solve_s_median", "solve_s_p99", "solve_s_max", "solve_s_total"}
+
+
+def stable(df: pd.DataFrame) -> pd.DataFrame:
+    return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
+
+
+def test_serial_run_matches_single_episodes(small_batch: Path, tmp_path: Path) -> None:
+    spec = load_batch(small_batch)
+    rep = run_batch(spec, tmp_path, workers=0, progress=False)
+    df = load_episodes(rep.out_dir)
+    assert len(df) == rep.planned == 8 and rep.failed == 0
+    assert (df["status"] == "ok").all() and (df["steps"] == 10).all()
+    params = ACCParams(episode_s=1.0)
+    for row in df.itertuples():
+        res = com_episode(ControllerSpec("mpc", horizon=row.horizon),
+                          (row.e0, row.ev0, row.a0), PlantSpec("com", row.delay), params=params)
+        assert row.cost == pytest.approx(res.summary["cost"], rel=1e-9)
+        traj = load_trajectory(rep.out_dir, row.episode_id)
+        assert len(traj) == 10 and traj["cost"].sum() == pytest.approx(row.cost, rel=1e-12)
+    # provenance and config in every row
+    assert df["git_revision"].str.len().min() > 0 and df["versions"].str.contains("casadi").all()
+    assert set(df["seed"]) == {0}
+
+
+def test_failing_episode_is_recorded_and_the_rest_finish(write, tmp_path: Path) -> None:
+    # IPO with a 5-step plan in a 10-step episode raises at step 5: a real run-time failure.
+    path = write("""
+        [batch]
+        name = "fails"
+        [params]
+        episode_s = 1.0
+        [[scenarios]]
+        name = "pair"
+        kind = "com"
+        x0 = [[5.0, 5.0, 0.0], [0.0, 0.0, 0.0]]
+        [[controllers]]
+        kind = "ipo"
+        n_steps = [5, 10]
+        """)
+    rep = run_batch(load_batch(path), tmp_path, workers=0, progress=False)
+    df = rep.table
+    assert len(df) == 4 and rep.failed == 2
+    failed = df[df["status"] == "failed"]
+    assert set(failed["n_steps"]) == {5}
+    assert failed["error"].str.contains("IPO plan covers 5 steps").all()
+    assert failed["traceback"].str.contains("RuntimeError").all()
+    ok = df[df["status"] == "ok"]
+    assert len(ok) == 2 and np.isfinite(ok["cost"]).all() and (ok["error"] == "").all()
+    # a rerun skips everything, failed ones included; --retry-failed reruns just those
+    again = run_batch(load_batch(path), tmp_path, workers=0, progress=False)
+    assert again.ran == 0 and len(again.table) == 4
+    retry = run_batch(load_batch(path), tmp_path, workers=0, progress=False, retry_failed=True)
+    assert retry.ran == 2 and len(retry.table) == 4
+
+
+def test_resume_skips_done_episodes_without_duplicates(small_batch: Path, tmp_path: Path) -> None:
+    spec = load_batch(small_batch)
+    full = run_batch(spec, tmp_path / "full", workers=0, progress=False).table
+    seen = []
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_three(ep, outcome):
+        seen.append(ep.id)
+        if len(seen) == 3:
+            raise Stop
+
+    with pytest.raises(Stop):
+        run_batch(spec, tmp_path / "part", workers=0, progress=False, on_result=stop_after_three)
+    assert len(load_episodes(tmp_path / "part" / "small")) == 3
+    rep = run_batch(spec, tmp_path / "part", workers=0, progress=False)
+    assert rep.skipped == 3 and rep.ran == 5
+    pd.testing.assert_frame_equal(stable(rep.table), stable(full))
+
+
+def test_process_pool_equals_serial(small_batch: Path, tmp_path: Path) -> None:
+    spec = load_batch(small_batch)
+    serial = run_batch(spec, tmp_path / "a", workers=0, progress=False).table
+    pooled = run_batch(spec, tmp_path / "b", workers=2, progress=False).table
+    pd.testing.assert_frame_equal(stable(pooled), stable(serial))
+    assert pooled["pid"].nunique() >= 1
+    # controllers are built once per process: the other rows of a process report build_s = 0
+    built = pooled.groupby(["pid", "controller"])["build_s"].apply(lambda s: int((s > 0).sum()))
+    assert (built <= 1).all()
+
+
+def test_controller_cache_reuses_solvers() -> None:
+    p = ACCParams(episode_s=0.7)  # a key no other test of this process has used
+    a, build_a = cached_controller(ControllerSpec("mpc", horizon=0.3), p)
+    b, build_b = cached_controller(ControllerSpec("mpc", horizon=0.3), p)
+    c, _ = cached_controller(ControllerSpec("mpc", horizon=0.4), p)
+    assert a is b and build_a > 0 and build_b == 0.0 and c is not a
+
+
+def test_cli_batch(small_batch: Path, tmp_path: Path, capsys) -> None:
+    code = main(["batch", str(small_batch), "--out", str(tmp_path), "--workers", "0",
+                 "--no-progress"])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "small: 8 episodes" in out and "mpc h=0.5" in out
+    assert (tmp_path / "small" / "episodes.parquet").is_file()
+    assert (tmp_path / "small" / "batch.json").is_file()
