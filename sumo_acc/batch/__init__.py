@@ -5,7 +5,13 @@ local process pool or a Dask cluster. See :mod:`sumo_acc.batch.spec` for the fil
 :mod:`sumo_acc.batch.store` for the results layout.
 """
 
-from sumo_acc.batch.runner import BatchReport, default_workers, execute, run_batch
+from sumo_acc.batch.runner import (
+    BatchReport,
+    WorkerPool,
+    default_workers,
+    execute,
+    run_batch,
+)
 from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, ScenarioKind
 from sumo_acc.batch.spec import BatchSpec, Episode, load_batch, parse_batch
 from sumo_acc.batch.store import ResultStore, load_episodes, load_trajectory
@@ -18,6 +24,7 @@ __all__ = [
     "ResultStore",
     "ScenarioCase",
     "ScenarioKind",
+    "WorkerPool",
     "default_workers",
     "execute",
     "load_batch",

@@ -161,19 +161,63 @@ def _serial(episodes: list[Episode]) -> Iterator[tuple[Episode, Outcome]]:
         yield ep, execute(ep)
 
 
-def _local_pool(episodes: list[Episode], workers: int) -> Iterator[tuple[Episode, Outcome]]:
-    """A process pool; up to 2 episodes queued per worker; dead workers retried once."""
+class WorkerPool:
+    """Local worker processes, kept across batches so each keeps its built controllers.
+
+    A context manager: ``with WorkerPool(2) as pool: run_batch(a, out, pool=pool); ...``.
+    """
+
+    def __init__(self, workers: int) -> None:
+        if workers < 1:
+            raise UserInputError(f"a worker pool needs at least 1 worker, got {workers}")
+        self.workers = int(workers)
+        self._executor: cf.ProcessPoolExecutor | None = None
+
+    @property
+    def executor(self) -> cf.ProcessPoolExecutor:
+        """The running executor (started on first use, restarted after a crash)."""
+        if self._executor is None:
+            self._executor = cf.ProcessPoolExecutor(
+                self.workers, mp_context=_mp_context(), initializer=_worker_init
+            )
+        return self._executor
+
+    def restart(self) -> None:
+        """Stop the processes (after a crash or an interruption); the next use starts anew."""
+        if self._executor is not None:
+            _stop_pool(self._executor)
+            self._executor = None
+
+    def close(self) -> None:
+        """Let the workers finish and exit."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
+
+    def __enter__(self) -> WorkerPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if exc[0] is None:
+            self.close()
+        else:
+            self.restart()
+
+
+def _local_pool(episodes: list[Episode], pool: WorkerPool) -> Iterator[tuple[Episode, Outcome]]:
+    """Run on ``pool``; up to 2 episodes queued per worker; dead workers retried once."""
     attempts: dict[str, int] = collections.Counter()
     pending = collections.deque(episodes)
-    while pending:
-        pool = cf.ProcessPoolExecutor(workers, mp_context=_mp_context(), initializer=_worker_init)
-        running: dict[cf.Future, Episode] = {}
-        broken = False
-        try:
+    finished = False
+    try:
+        while pending:
+            executor = pool.executor
+            running: dict[cf.Future, Episode] = {}
+            broken = False
             while pending or running:
-                while pending and len(running) < 2 * workers and not broken:
+                while pending and len(running) < 2 * pool.workers and not broken:
                     ep = pending.popleft()
-                    running[pool.submit(execute, ep)] = ep
+                    running[executor.submit(execute, ep)] = ep
                 done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
                 for fut in done:
                     ep = running.pop(fut)
@@ -189,9 +233,12 @@ def _local_pool(episodes: list[Episode], workers: int) -> Iterator[tuple[Episode
                         continue
                     yield ep, out
                 if broken and not running:
+                    pool.restart()
                     break
-        finally:
-            _stop_pool(pool)
+        finished = True
+    finally:
+        if not finished:  # interrupted: stop the episodes still running
+            pool.restart()
 
 
 def _died(ep: Episode) -> Outcome:
@@ -271,13 +318,14 @@ def run_batch(
     progress: bool = True,
     retry_failed: bool = False,
     on_result: Callable[[Episode, Outcome], None] | None = None,
+    pool: WorkerPool | None = None,
 ) -> BatchReport:
     """Run (or resume) ``spec``, storing results under ``out/<spec.name>/``.
 
     ``workers=0`` runs in this process; ``None`` sizes the local pool to the machine.
     ``scheduler`` (an address such as ``tcp://host:8786``) sends the episodes to a Dask cluster
-    instead. Episodes that already have a result are skipped (failed ones too, unless
-    ``retry_failed``).
+    instead; ``pool`` reuses running local workers (``workers`` is then ignored). Episodes that
+    already have a result are skipped (failed ones too, unless ``retry_failed``).
     """
     missing = spec.unavailable()
     if missing:
@@ -294,9 +342,12 @@ def run_batch(
         done -= _failed_ids(store, done & set(ids))
     todo = [ep for ep in episodes if ep.id not in done]
     skipped = len(episodes) - len(todo)
-    if workers is None:
+    if pool is not None:
+        workers = pool.workers
+    elif workers is None:
         workers = default_workers()
     workers = max(0, min(int(workers), len(todo)))
+    own_pool = None
     manifest = {
         "batch": spec.name,
         "description": spec.description,
@@ -316,12 +367,14 @@ def run_batch(
     if scheduler is not None:
         stream: Iterable[tuple[Episode, Outcome]] = _dask(todo, scheduler)
         where = f"Dask scheduler {scheduler}"
-    elif workers <= 1:
-        stream = _serial(todo) if workers == 0 or len(todo) <= 1 else _local_pool(todo, 1)
-        where = "this process" if workers == 0 or len(todo) <= 1 else "1 worker"
+    elif workers == 0:
+        stream = _serial(todo)
+        where = "this process"
     else:
-        stream = _local_pool(todo, workers)
-        where = f"{workers} workers"
+        if pool is None:
+            pool = own_pool = WorkerPool(workers)
+        stream = _local_pool(todo, pool)
+        where = f"{workers} worker" + ("s" if workers > 1 else "")
     if progress:
         print(f"{spec.name}: {len(episodes)} episodes, {skipped} already done, "
               f"running {len(todo)} on {where}", file=sys.stderr)
@@ -347,6 +400,11 @@ def run_batch(
         close = getattr(stream, "close", None)
         if close is not None:
             close()
+        if own_pool is not None:
+            if state == "complete":
+                own_pool.close()
+            else:
+                own_pool.restart()
         wall = time.perf_counter() - t0
         table = store.consolidate(ids)
         manifest.update({

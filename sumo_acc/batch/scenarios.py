@@ -14,7 +14,9 @@ a check that what it needs is installed, and the episode function. Kinds:
     batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults
     [0, 0, 0] and 0 m/s: a drive cycle starts at rest). It runs through the SUMO scene of
     ``sumo_acc.traffic`` (imported only when an episode runs) inside the same
-    :class:`~sumo_acc.loop.ControlLoop` as every other episode.
+    :class:`~sumo_acc.loop.ControlLoop` as every other episode. The episode lasts ``duration_s``
+    [s] if given, else as long as the scene says (a drive cycle sets its own length), else
+    ``episode_s``.
 
 Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
 """
@@ -52,6 +54,7 @@ class ScenarioCase:
     grid: str = ""  # grid name, when the states come from one
     route: str = ""  # route file (resolved path), for SUMO scenarios
     lead_accel: float | tuple[float, ...] | None = None  # lead acceleration [m/s^2]
+    duration_s: float | None = None  # episode length [s]; None = the scene's or episode_s
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns)."""
@@ -69,6 +72,7 @@ class ScenarioCase:
             "lead_accel": "" if la is None else (
                 f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"
             ),
+            "duration_s": math.nan if self.duration_s is None else self.duration_s,
         }
 
 
@@ -227,8 +231,12 @@ def _expand_sumo(
     paths = [resolve_path(r, where, "route", base) for r in routes]
     states = _states(table.get("x0", [0.0, 0.0, 0.0]), where)
     speeds = _numbers(table.get("v0", 0.0), where, "v0", minimum=0.0)
+    duration = None
+    if "duration_s" in table:
+        duration = _number(table["duration_s"], where, "duration_s", minimum=params.dt)
+        params.steps(duration, f"{where}: duration_s")
     return [
-        ScenarioCase(name, "sumo", x0, v0, i, route=str(path))
+        ScenarioCase(name, "sumo", x0, v0, i, route=str(path), duration_s=duration)
         for path in paths
         for v0 in speeds
         for i, x0 in enumerate(states)
@@ -240,15 +248,15 @@ def sumo_episode_fn(
 ) -> EpisodeResult:
     """A SUMO episode: the route file's scene in the common control loop.
 
-    The episode lasts as long as the scene says (a drive cycle sets its own length) when the
-    scene reports ``duration_s``; otherwise ``params.episode_s``.
+    Length: the case's ``duration_s``, else the scene's ``duration_s`` (a drive cycle), else
+    ``params.episode_s``.
     """
     module = importlib.import_module(SUMO_SCENE_MODULE)
     scene_cls = getattr(module, SUMO_SCENE_CLASS)
     scene = scene_cls(Path(case.route), seed=seed)
     with ControlLoop(scene, make_plant(plant, params), params) as loop:
-        duration = getattr(scene, "duration_s", None)
-        n_steps = params.steps(float(duration), "scene duration") if duration else None
+        duration = case.duration_s or getattr(scene, "duration_s", None)
+        n_steps = round(float(duration) / params.dt) if duration else None
         return run_episode(controller, loop, np.array(case.x0), case.v0, n_steps)
 
 
@@ -260,7 +268,7 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
         episode=com_episode_fn,
     ),
     "sumo": ScenarioKind(
-        keys=frozenset({"route", "x0", "v0"}),
+        keys=frozenset({"route", "x0", "v0", "duration_s"}),
         expand=_expand_sumo,
         available=_sumo_available,
         episode=sumo_episode_fn,

@@ -27,8 +27,9 @@ the file, the table and the key. The file format::
     delay = [0.1, 0.2]
 
     [quick]                          # optional: how `sumo-acc reproduce --quick` reduces it
-    max_states = 3                   # at most this many initial states per scenario
+    max_states = 3                   # at most this many initial states per scenario and speed
     episode_s = 5.0                  # a shorter episode
+    duration_s = 60.0                # SUMO scenarios (drive cycles) cut to this length [s]
 
 Controller and plant kinds are looked up by name in ``CONTROLLERS`` and ``PLANTS`` when the
 batch runs (:meth:`BatchSpec.unavailable` lists the ones not registered), so a new controller or
@@ -57,13 +58,13 @@ else:  # pragma: no cover - Python 3.10
 from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, resolve_path
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec
 from sumo_acc.errors import UserInputError
-from sumo_acc.params import ACCParams
+from sumo_acc.params import ACCParams, is_multiple
 from sumo_acc.paths import project_root
 from sumo_acc.plants import PLANTS, PlantSpec, make_plant
 
 _TOP = {"batch", "params", "scenarios", "controllers", "plants", "quick"}
 _BATCH_KEYS = {"name", "description", "seeds", "trajectories"}
-_QUICK_KEYS = {"max_states", "episode_s"}
+_QUICK_KEYS = {"max_states", "episode_s", "duration_s"}
 _SHORT = {"horizon": "h", "n_steps": "n", "delay": "delay"}
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
 
@@ -211,6 +212,14 @@ class BatchSpec:
             for name, kind, cases in spec.scenarios:
                 scen.append((name, kind, _subsample(cases, m)))
             spec = dataclasses.replace(spec, scenarios=tuple(scen))
+        if "duration_s" in self.quick:
+            cap = float(self.quick["duration_s"])
+            spec = dataclasses.replace(spec, scenarios=tuple(
+                (name, kind, tuple(
+                    dataclasses.replace(c, duration_s=min(c.duration_s or cap, cap))
+                    if kind == "sumo" else c for c in cases))
+                for name, kind, cases in spec.scenarios
+            ))
         return spec
 
 
@@ -373,6 +382,14 @@ def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
         and quick["max_states"] >= 1
     ):
         raise UserInputError(f"{src}: [quick] max_states must be an integer >= 1")
+    if "duration_s" in quick:
+        d = quick["duration_s"]
+        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (
+            math.isfinite(d) and d > 0 and is_multiple(float(d), params.dt)
+        ):
+            raise UserInputError(
+                f"{src}: [quick] duration_s must be a positive multiple of dt, got {d!r}"
+            )
     if "episode_s" in quick:
         try:
             dataclasses.replace(params, episode_s=float(quick["episode_s"]))

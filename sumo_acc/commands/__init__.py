@@ -7,6 +7,6 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from sumo_acc.commands import batch, episode, table
+from sumo_acc.commands import batch, episode, reproduce, table
 
-COMMANDS: tuple[ModuleType, ...] = (episode, table, batch)
+COMMANDS: tuple[ModuleType, ...] = (episode, table, batch, reproduce)

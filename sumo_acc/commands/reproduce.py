@@ -1,0 +1,159 @@
+"""``sumo-acc reproduce``: the paper's experiments (PAPER.md sections 4.1-4.5), then the report.
+
+Each section is a batch file in ``experiments/``, run (or resumed) with ``sumo-acc batch``'s
+runner into ``OUT/<batch name>/``; ``--quick`` runs each file's reduced ``[quick]`` version into
+``OUT/quick/``. A part whose controller, plant or scenario kind is not available in this install
+is skipped with a message saying which and why. Afterwards ``analysis/report.py`` (which only
+reads the stored results) writes the tables, figures and ``report.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import datetime as _dt
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from sumo_acc.batch import WorkerPool, default_workers, load_batch, run_batch
+from sumo_acc.batch.store import write_json
+from sumo_acc.commands._common import format_table
+from sumo_acc.commands.batch import _non_negative_int
+from sumo_acc.errors import UserInputError
+from sumo_acc.paths import data_dir, project_root
+from sumo_acc.provenance import provenance
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One section of the paper and the batch file that runs it."""
+
+    section: str
+    title: str
+    file: str  # in experiments/
+
+
+EXPERIMENTS = (
+    Experiment("4.1", "COM single state: MPC horizon sweep, IPO, DRL", "sec4_1_single.toml"),
+    Experiment("4.2", "COM grids normal and cut-in", "sec4_2_grids.toml"),
+    Experiment("4.3", "COM control-delay sweep", "sec4_3_delay.toml"),
+    Experiment("4.4", "HFM constant-speed lead at six speeds", "sec4_4_hfm_speeds.toml"),
+    Experiment("4.5", "HFM drive cycles in SUMO", "sec4_5_hfm_cycles.toml"),
+)
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register the sub-command."""
+    p = sub.add_parser("reproduce", help="run the paper's experiments and write the report")
+    p.add_argument("--out", type=Path, default=Path("results"), help="results folder")
+    p.add_argument("--quick", action="store_true",
+                   help="reduced versions (smoke test), stored under OUT/quick/")
+    p.add_argument("--workers", type=_non_negative_int, default=None,
+                   help="local worker processes (default: one per core)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run on a Dask cluster instead of local processes")
+    p.add_argument("--only", nargs="+", default=None, metavar="SECTION",
+                   help="run only these sections, e.g. --only 4.1 4.2")
+    p.add_argument("--no-report", action="store_true", help="skip analysis/report.py")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.set_defaults(run=run)
+
+
+def run_experiments(
+    out: Path,
+    quick: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    only: list[str] | None = None,
+    progress: bool = True,
+) -> list[dict[str, Any]]:
+    """Run every available section; return one status row per section."""
+    known = {e.section for e in EXPERIMENTS}
+    for section in only or []:
+        if section not in known:
+            raise UserInputError(
+                f"--only: unknown section {section!r}; choose from {', '.join(sorted(known))}"
+            )
+    folder = data_dir("experiments")
+    rows: list[dict[str, Any]] = []
+    n = default_workers() if workers is None else workers
+    # One pool for every section: workers start once and keep their built controllers.
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(WorkerPool(n)) if scheduler is None and n > 0 else None
+        for exp in EXPERIMENTS:
+            if only and exp.section not in only:
+                continue
+            rows.append(_run_one(exp, folder, out, quick, workers, scheduler, pool, progress))
+    return rows
+
+
+def _run_one(
+    exp: Experiment, folder: Path, out: Path, quick: bool, workers: int | None,
+    scheduler: str | None, pool: WorkerPool | None, progress: bool,
+) -> dict[str, Any]:
+    """Run one section (or say why it is skipped); its status row."""
+    row: dict[str, Any] = {"section": exp.section, "title": exp.title, "file": exp.file,
+                           "batch": "", "episodes": 0, "ran": 0, "failed": 0,
+                           "wall_s": 0.0, "state": "", "skipped_parts": []}
+    try:
+        spec = load_batch(folder / exp.file)
+    except UserInputError as exc:
+        row["state"] = "skipped"
+        row["skipped_parts"] = [str(exc)]
+        print(f"[{exp.section}] skipped: {exc}")
+        return row
+    row["batch"] = spec.name
+    if quick:
+        spec = spec.reduced()
+    missing = spec.unavailable()
+    for msg in missing:
+        print(f"[{exp.section}] skipping {msg}")
+    row["skipped_parts"] = missing
+    runnable = spec.available_only()
+    if runnable is None:
+        row["state"] = "skipped"
+        print(f"[{exp.section}] skipped: nothing of {exp.file} is available yet")
+        return row
+    print(f"[{exp.section}] {exp.title}: {len(runnable.episodes())} episodes")
+    t0 = time.perf_counter()
+    report = run_batch(runnable, out, workers=workers, scheduler=scheduler,
+                       progress=progress, pool=pool)
+    row.update({"episodes": report.planned, "ran": report.ran,
+                "failed": int((report.table["status"] == "failed").sum()),
+                "wall_s": time.perf_counter() - t0,
+                "state": "partial" if missing else "complete"})
+    print(f"[{exp.section}] done in {row['wall_s']:.1f} s "
+          f"({report.ran} run, {report.skipped} already stored, {row['failed']} failed)")
+    return row
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the suite, print per-experiment wall times, write the report."""
+    out = args.out / "quick" if args.quick else args.out
+    t0 = time.perf_counter()
+    started = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    rows = run_experiments(out, quick=args.quick, workers=args.workers,
+                           scheduler=args.scheduler, only=args.only,
+                           progress=not args.no_progress)
+    total = time.perf_counter() - t0
+    write_json({"started_utc": started, "quick": args.quick, "total_wall_s": total,
+                "workers": args.workers, "scheduler": args.scheduler, "experiments": rows,
+                **provenance()}, out / "reproduce.json")
+    print()
+    print(format_table(
+        [{**r, "wall [s]": r["wall_s"], "skipped parts": len(r["skipped_parts"])} for r in rows],
+        ["section", "title", "state", "episodes", "ran", "failed", "wall [s]", "skipped parts"],
+    ))
+    print(f"total wall time: {total:.1f} s")
+    if not args.no_report:
+        script = project_root() / "analysis" / "report.py"
+        cmd = [sys.executable, str(script), "--results", str(out)]
+        done = subprocess.run(cmd, check=False)
+        if done.returncode != 0:
+            print(f"analysis/report.py failed with exit code {done.returncode}", file=sys.stderr)
+            return done.returncode
+    return 0
