@@ -11,6 +11,7 @@ from collections.abc import Sequence
 
 from sumo_acc.commands import COMMANDS
 from sumo_acc.errors import UserInputError
+from sumo_acc.threads import single_threaded_blas
 
 
 class _Parser(argparse.ArgumentParser):
@@ -32,7 +33,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.run(args) or 0)
+        with single_threaded_blas():
+            return int(args.run(args) or 0)
     except UserInputError as exc:
         print(f"sumo-acc {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -25,14 +25,15 @@ class ControllerSpec:
     horizon: float = 5.0  # MPC prediction horizon [s]
     agent: Path | None = None  # trained DRL agent (zip); None = the shipped one
     n_steps: int | None = None  # IPO plan length [steps]; None = the episode length
+    solver: str = "newton"  # MPC/IPO solver: "newton" (tailored) or "ipopt"
 
 
 def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
-    return MPC(params, horizon=spec.horizon)
+    return MPC(params, horizon=spec.horizon, solver=spec.solver)
 
 
 def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
-    return IPO(params, n_steps=spec.n_steps)
+    return IPO(params, n_steps=spec.n_steps, solver=spec.solver)
 
 
 CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {

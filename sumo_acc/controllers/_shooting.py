@@ -1,7 +1,14 @@
-"""Direct single shooting of the COM problem with IPOPT via CasADi (PAPER.md section 3).
+"""Direct single shooting of the COM problem (PAPER.md section 3), with two solvers.
 
-Shared by the receding-horizon MPC and the whole-episode IPO benchmark: the same NLP, only the
-horizon and how it is used differ.
+Both minimise the same NLP, sum_{k<n} c(x_k, u_k) with x_{k+1} the RK4/ZOH COM step from the
+shared model and u_k in [u_min, u_max], no discounting:
+
+- :class:`IpoptShooting`: the NLP built symbolically in CasADi by rolling the model forward, solved
+  by IPOPT through ``nlpsol`` (the paper's method; also the reference for the fast solver).
+- :class:`NewtonShooting`: the same problem in condensed form solved by the tailored primal-dual
+  projected Newton of :mod:`sumo_acc.controllers._condensed` (no per-solve set-up cost).
+
+Shared by the receding-horizon MPC and the whole-episode IPO benchmark.
 """
 
 from __future__ import annotations
@@ -12,22 +19,22 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from sumo_acc.controllers._condensed import CondensedProblem
 from sumo_acc.model import com_step, stage_cost
 from sumo_acc.params import ACCParams
 
-# IPOPT's own defaults except where noted: tol 1e-8 keeps the result within ~1e-9 relative of
-# the converged optimum, and silent output.
-_BASE_OPTS = {
+SOLVERS = ("newton", "ipopt")
+
+_IPOPT_OPTS = {
     "print_time": False,
     "ipopt.print_level": 0,
     "ipopt.sb": "yes",
-    "ipopt.tol": 1e-8,
-    "ipopt.max_iter": 200,
+    "ipopt.max_iter": 1000,
 }
 
 # Warm starts from the shifted previous solution: start the barrier small and keep the
 # bound multipliers, otherwise IPOPT pushes the guess back to the interior and loses the start.
-_WARM_OPTS = {
+_IPOPT_WARM_OPTS = {
     "ipopt.warm_start_init_point": "yes",
     "ipopt.warm_start_bound_push": 1e-6,
     "ipopt.warm_start_bound_frac": 1e-6,
@@ -38,8 +45,26 @@ _WARM_OPTS = {
 }
 
 
-def episode_cost_expr(n: int, p: ACCParams) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """Symbolic single-shooting cost sum_{k<n} c(x_k, u_k) with x_{k+1} = RK4 COM step."""
+@dataclass(frozen=True)
+class Solution:
+    """One solve of the shooting problem."""
+
+    u: np.ndarray  # input sequence [m/s^2], shape (n,)
+    dual: np.ndarray  # solver-specific multipliers (IPOPT: bounds; Newton: cost-term duals)
+    cost: float  # predicted cost of ``u``
+    success: bool
+    status: str
+    iterations: int
+    wall_s: float
+
+
+def shift_plan(u: np.ndarray) -> np.ndarray:
+    """Drop the applied input and repeat the last one: the receding-horizon warm start."""
+    return np.concatenate([u[1:], u[-1:]])
+
+
+def shooting_cost_expr(n: int, p: ACCParams) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """Symbolic single-shooting cost sum_{k<n} c(x_k, u_k) with x_{k+1} = COM step (a_lead = 0)."""
     u = ca.SX.sym("u", n)
     x0 = ca.SX.sym("x0", 3)
     x = x0
@@ -50,51 +75,40 @@ def episode_cost_expr(n: int, p: ACCParams) -> tuple[ca.SX, ca.SX, ca.SX]:
     return u, x0, cost
 
 
-@dataclass
-class SolveResult:
-    """One NLP solve."""
+class IpoptShooting:
+    """The n-step NLP as a CasADi ``nlpsol`` with IPOPT, built once and reused."""
 
-    u: np.ndarray  # optimal input sequence [m/s^2]
-    lam_x: np.ndarray  # bound multipliers
-    cost: float  # optimal objective
-    success: bool
-    status: str
-    iterations: int
-    wall_s: float
-
-
-class ShootingSolver:
-    """The single-shooting NLP for ``n`` steps, built once and reused for every solve."""
+    name = "ipopt"
 
     def __init__(self, n: int, params: ACCParams, warm: bool = True, tol: float = 1e-8) -> None:
         self.n = n
         self.params = params
-        u, x0, cost = episode_cost_expr(n, params)
-        opts = dict(_BASE_OPTS)
+        self.warm = warm
+        u, x0, cost = shooting_cost_expr(n, params)
+        opts = dict(_IPOPT_OPTS)
         opts["ipopt.tol"] = tol
         if warm:
-            opts.update(_WARM_OPTS)
+            opts.update(_IPOPT_WARM_OPTS)
         self._solver = ca.nlpsol("acc_shooting", "ipopt", {"x": u, "p": x0, "f": cost}, opts)
         self._lbx = np.full(n, params.u_min)
         self._ubx = np.full(n, params.u_max)
         self._cost_fn = ca.Function("J", [u, x0], [cost])
         self._grad_fn = ca.Function("dJ", [u, x0], [ca.gradient(cost, u)])
 
-    def solve(
-        self, x0: np.ndarray, u_guess: np.ndarray | None = None, lam_guess: np.ndarray | None = None
-    ) -> SolveResult:
-        """Solve from state ``x0``; ``u_guess``/``lam_guess`` warm-start the solver."""
-        args = {"p": x0, "lbx": self._lbx, "ubx": self._ubx}
-        args["x0"] = np.zeros(self.n) if u_guess is None else u_guess
-        if lam_guess is not None:
-            args["lam_x0"] = lam_guess
+    def solve(self, x0: np.ndarray, warm: Solution | None = None) -> Solution:
+        """Solve from state ``x0``, warm-started from ``warm`` (a shifted previous solution)."""
+        args = {"p": x0, "lbx": self._lbx, "ubx": self._ubx, "x0": np.zeros(self.n)}
+        if warm is not None:
+            args["x0"] = warm.u
+            if self.warm and warm.dual.shape == (self.n,):  # Newton's duals mean nothing here
+                args["lam_x0"] = warm.dual
         t0 = time.perf_counter()
         sol = self._solver(**args)
         wall = time.perf_counter() - t0
         stats = self._solver.stats()
-        return SolveResult(
+        return Solution(
             u=np.asarray(sol["x"]).reshape(-1),
-            lam_x=np.asarray(sol["lam_x"]).reshape(-1),
+            dual=np.asarray(sol["lam_x"]).reshape(-1),
             cost=float(sol["f"]),
             success=bool(stats["success"]),
             status=str(stats["return_status"]),
@@ -102,10 +116,56 @@ class ShootingSolver:
             wall_s=wall,
         )
 
+    def shifted(self, sol: Solution) -> Solution:
+        """``sol`` moved one step on (plan, and bound multipliers if they are IPOPT's)."""
+        dual = shift_plan(sol.dual) if sol.dual.shape == (self.n,) else np.zeros(0)
+        return Solution(shift_plan(sol.u), dual, sol.cost, sol.success, sol.status,
+                        sol.iterations, sol.wall_s)
+
     def cost(self, u: np.ndarray, x0: np.ndarray) -> float:
-        """Predicted episode cost of input sequence ``u`` from ``x0``."""
+        """Predicted cost of input sequence ``u`` from ``x0`` (symbolic model)."""
         return float(self._cost_fn(u, x0))
 
     def gradient(self, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
-        """Gradient of the predicted cost with respect to ``u``."""
+        """Gradient of the predicted cost with respect to ``u`` (symbolic model)."""
         return np.asarray(self._grad_fn(u, x0)).reshape(-1)
+
+
+class NewtonShooting:
+    """The n-step problem in condensed form, solved by primal-dual projected Newton."""
+
+    name = "newton"
+
+    def __init__(self, n: int, params: ACCParams, tol: float = 1e-9, max_iter: int = 500) -> None:
+        self.n = n
+        self.params = params
+        self.tol = tol
+        self.max_iter = max_iter
+        self.problem = CondensedProblem(n, params)
+
+    def solve(self, x0: np.ndarray, warm: Solution | None = None) -> Solution:
+        """Solve from state ``x0``, warm-started from ``warm`` (a shifted previous solution)."""
+        t0 = time.perf_counter()
+        u0 = None if warm is None else warm.u
+        y0 = None if warm is None or warm.dual.shape != (3 * self.n,) else warm.dual
+        u, y, info = self.problem.solve(np.asarray(x0, dtype=float), u0, y0, self.tol, self.max_iter)
+        wall = time.perf_counter() - t0
+        return Solution(u, y, info.cost, info.success, info.status, info.iterations, wall)
+
+    def shifted(self, sol: Solution) -> Solution:
+        """``sol`` moved one step on (plan, and each block of cost-term duals if they are ours)."""
+        if sol.dual.shape == (3 * self.n,):
+            y = sol.dual.reshape(3, self.n)
+            y = np.concatenate([y[:, 1:], y[:, -1:]], axis=1).reshape(-1)
+        else:
+            y = np.zeros(0)
+        return Solution(shift_plan(sol.u), y, sol.cost, sol.success, sol.status,
+                        sol.iterations, sol.wall_s)
+
+    def cost(self, u: np.ndarray, x0: np.ndarray) -> float:
+        """Predicted cost of input sequence ``u`` from ``x0``."""
+        return self.problem.cost(u, np.asarray(x0, dtype=float))
+
+    def gradient(self, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        """Gradient of the predicted cost with respect to ``u``."""
+        return self.problem.gradient(u, np.asarray(x0, dtype=float))

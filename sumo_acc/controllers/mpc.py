@@ -1,4 +1,4 @@
-"""Receding-horizon MPC on the COM with IPOPT (PAPER.md section 3, "MPC")."""
+"""Receding-horizon MPC on the COM (PAPER.md section 3, "MPC")."""
 
 from __future__ import annotations
 
@@ -6,69 +6,83 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.controllers._shooting import ShootingSolver
+from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
+from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
 
 class MPC:
     """Direct single shooting over ``horizon`` seconds, no discounting, u in [u_min, u_max].
 
-    The NLP is built once per horizon and reused. Each solve is warm-started from the previous
-    plan shifted by one step (and its bound multipliers). When IPOPT fails or stops at its
-    iteration limit the controller applies the next input of the previous plan (0 if there is
-    none) and counts the event in :meth:`diagnostics`.
+    The problem is built once per horizon and reused; each solve is warm-started from the
+    previous solution shifted by one step. ``solver="newton"`` (default) uses the tailored
+    primal-dual projected Newton, ``"ipopt"`` uses IPOPT through CasADi ``nlpsol`` (the paper's
+    method). If the Newton solve fails, IPOPT retries it from the same warm start; if IPOPT
+    fails or stops at its iteration limit, the controller applies the next input of the previous
+    plan (0 if there is none). :meth:`diagnostics` counts each event.
     """
 
     name = "mpc"
 
-    def __init__(self, params: ACCParams | None = None, horizon: float = 5.0) -> None:
+    def __init__(
+        self, params: ACCParams | None = None, horizon: float = 5.0, solver: str = "newton"
+    ) -> None:
         self.params = params or ACCParams()
+        if solver not in SOLVERS:
+            raise UserInputError(f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}")
         self.horizon = float(horizon)
         self.n = self.params.steps(horizon, "MPC horizon")
-        self._solver = ShootingSolver(self.n, self.params, warm=True)
+        self.solver = solver
+        self._ipopt: IpoptShooting | None = None
+        self._primary = NewtonShooting(self.n, self.params) if solver == "newton" else self._get_ipopt()
         self.reset()
+
+    def _get_ipopt(self) -> IpoptShooting:
+        if self._ipopt is None:
+            self._ipopt = IpoptShooting(self.n, self.params, warm=True)
+        return self._ipopt
 
     def reset(self) -> None:
         """Drop the warm start and the counters."""
-        self._plan: np.ndarray | None = None
-        self._lam: np.ndarray | None = None
+        self._warm: Solution | None = None
+        self._warm_ipopt: Solution | None = None
         self.failures = 0
+        self.fallbacks = 0
         self.solves = 0
-        self.last_status = ""
-        self.last_iterations = 0
-        self.last_solve_s = 0.0
         self.iterations_total = 0
+        self.last: Solution | None = None
 
     def act(self, state: np.ndarray) -> float:
         """Solve the horizon problem from ``state`` and return its first input [m/s^2]."""
         x0 = np.asarray(state, dtype=float)
-        res = self._solver.solve(x0, self._plan, self._lam)
+        sol = self._primary.solve(x0, self._warm)
         self.solves += 1
-        self.last_status = res.status
-        self.last_iterations = res.iterations
-        self.iterations_total += max(res.iterations, 0)
-        self.last_solve_s = res.wall_s
-        if res.success and np.all(np.isfinite(res.u)):
-            plan, lam = res.u, res.lam_x
-        else:
-            self.failures += 1
-            if self._plan is None:
-                plan, lam = np.zeros(self.n), None
-            else:
-                # The previous plan was already shifted for this step: its head is due now.
-                plan, lam = self._plan, self._lam
-        u = float(plan[0])
-        self._plan = np.r_[plan[1:], plan[-1]]
-        self._lam = None if lam is None else np.r_[lam[1:], lam[-1]]
+        self.iterations_total += max(sol.iterations, 0)
+        if not (sol.success and np.all(np.isfinite(sol.u))) and self.solver == "newton":
+            self.fallbacks += 1
+            sol = self._get_ipopt().solve(x0, self._warm)
+        self.last = sol
+        if sol.success and np.all(np.isfinite(sol.u)):
+            self._warm = self._primary.shifted(sol)
+            return float(sol.u[0])
+        self.failures += 1
+        if self._warm is None:
+            return 0.0
+        # The previous plan was already shifted for this step: its head is due now.
+        u = float(self._warm.u[0])
+        self._warm = self._primary.shifted(self._warm)
         return u
 
     def diagnostics(self) -> dict[str, Any]:
-        """Solves, failures (fallback to the shifted plan), last status and IPOPT iterations."""
+        """Solves, IPOPT fallbacks, failures (shifted plan applied), last status, iterations."""
+        last = self.last
         return {
+            "solver": self.solver,
             "solves": self.solves,
+            "newton_fallbacks": self.fallbacks,
             "solver_failures": self.failures,
-            "last_status": self.last_status,
-            "last_iterations": self.last_iterations,
+            "last_status": last.status if last else "",
+            "last_iterations": last.iterations if last else 0,
             "mean_iterations": self.iterations_total / self.solves if self.solves else 0.0,
-            "last_solve_s": self.last_solve_s,
+            "last_solve_s": last.wall_s if last else 0.0,
         }

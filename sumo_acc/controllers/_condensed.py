@@ -1,0 +1,161 @@
+"""The single-shooting COM problem in condensed form, and a tailored projected-Newton solver.
+
+The COM is linear, so single shooting makes every predicted state an affine function of the
+input sequence: x_k = Phi_k x_0 + G_k U. The matrices come from the shared model
+(:func:`sumo_acc.model.com_step`) by exact differentiation with CasADi, so they describe the same
+RK4/ZOH discretisation the simulation and the IPOPT formulation use (tests check all three agree).
+
+The episode cost of PAPER.md section 2 is then sum_i w_i sqrt(z_i^2 + eps) with z = M U + C x_0:
+smooth and convex, with box bounds on U. :func:`solve` minimises it by projected Newton
+(Bertsekas 1982) with an Armijo search along the projection arc; each iteration costs one dense
+Cholesky of an n x n matrix, which is why it runs in a fraction of IPOPT's per-solve overhead.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from sumo_acc.model import com_step
+from sumo_acc.params import ACCParams
+
+
+@functools.cache
+def discrete_matrices(params: ACCParams) -> tuple[np.ndarray, np.ndarray]:
+    """A_d (3x3) and B_d (3,) of one RK4/ZOH step of the COM with a_lead = 0 (exact: linear)."""
+    x = ca.SX.sym("x", 3)
+    u = ca.SX.sym("u")
+    f = com_step(x, u, params)
+    a_d = np.array(ca.evalf(ca.jacobian(f, x)), dtype=float)
+    b_d = np.array(ca.evalf(ca.jacobian(f, u)), dtype=float).reshape(3)
+    return a_d, b_d
+
+
+@dataclass(frozen=True)
+class SolveInfo:
+    """How a solve ended."""
+
+    success: bool
+    iterations: int
+    status: str
+    cost: float
+
+
+class CondensedProblem:
+    """Cost, gradient and Hessian of the n-step single-shooting problem as dense linear algebra."""
+
+    def __init__(self, n: int, params: ACCParams) -> None:
+        self.n = n
+        self.params = p = params
+        a_d, b_d = discrete_matrices(params)
+        phi = np.empty((n, 3, 3))
+        g = np.zeros((n, 3, n))
+        power = np.eye(3)
+        for k in range(n):
+            phi[k] = power
+            if k > 0:
+                g[k] = a_d @ g[k - 1]
+                g[k][:, k - 1] = b_d
+            power = a_d @ power
+        self.phi = phi  # x_k = phi[k] @ x0 + g[k] @ U
+        self.g = g
+        eye = np.eye(n)
+        jerk_scale = 1.0 / (p.tau * p.j_max)
+        # z = [e / e_nmax; u / u_min; (u - a) / (tau j_max)] = M U + C x0
+        self.M = np.vstack([g[:, 0, :] / p.e_nmax, eye / p.u_min, (eye - g[:, 2, :]) * jerk_scale])
+        self.C = np.vstack(
+            [phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale]
+        )
+        self.w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
+        self.lb = np.full(n, p.u_min)
+        self.ub = np.full(n, p.u_max)
+
+    def predict(self, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        """Predicted states x_0..x_{n-1}, shape (n, 3)."""
+        return self.phi @ x0 + self.g @ u
+
+    def cost(self, u: np.ndarray, x0: np.ndarray) -> float:
+        """Episode cost sum_{k<n} c(x_k, u_k)."""
+        z = self.M @ u + self.C @ x0
+        return float(self.w @ np.sqrt(z * z + self.params.eps))
+
+    def gradient(self, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        """Gradient of :meth:`cost` with respect to u."""
+        z = self.M @ u + self.C @ x0
+        return self.M.T @ (self.w * z / np.sqrt(z * z + self.params.eps))
+
+    def solve(
+        self,
+        x0: np.ndarray,
+        u0: np.ndarray | None = None,
+        y0: np.ndarray | None = None,
+        tol: float = 1e-9,
+        max_iter: int = 100,
+    ) -> tuple[np.ndarray, np.ndarray, SolveInfo]:
+        """Minimise the cost over lb <= U <= ub from ``u0`` (default 0); returns (U, y, info).
+
+        Primal-dual Newton in the manner of Chan, Golub and Mulet (1999) for smoothed absolute
+        values: besides U it carries one dual y_i in [-w_i, w_i] per cost term (at the optimum
+        y_i = w_i z_i / sqrt(z_i^2 + eps)), whose linearisation keeps Newton's model accurate
+        across the kinks where plain Newton crawls. Bounds by projected Newton (Bertsekas 1982)
+        with an Armijo search on the cost along the projection arc. ``y0`` warm-starts the
+        duals. Stops when the projected gradient's largest entry is below ``tol``, a first-order
+        KKT residual.
+        """
+        eps = self.params.eps
+        lb, ub, w, M = self.lb, self.ub, self.w, self.M
+        c = self.C @ np.asarray(x0, dtype=float)
+        u = np.zeros(self.n) if u0 is None else np.clip(np.asarray(u0, dtype=float), lb, ub)
+        z = M @ u + c
+        r = np.sqrt(z * z + eps)
+        f = float(w @ r)
+        y = w * z / r if y0 is None else np.clip(np.asarray(y0, dtype=float), -w, w)
+        for it in range(max_iter):
+            grad = M.T @ (w * z / r)
+            pg = u - np.clip(u - grad, lb, ub)
+            res = float(np.max(np.abs(pg)))
+            if res < tol:
+                return u, w * z / r, SolveInfo(True, it, "converged", f)
+            act_tol = min(1e-3, res)
+            active = ((u <= lb + act_tol) & (grad > 0)) | ((u >= ub - act_tol) & (grad < 0))
+            free = ~active
+            dmat = (w - y * z / r) / r
+            d = np.zeros(self.n)
+            if free.any():
+                mf = M[:, free]
+                hff = (mf.T * dmat) @ mf
+                # A tiny ridge keeps the factorisation defined where every term is in its linear
+                # regime; the line search takes care of the step length.
+                hff[np.diag_indices_from(hff)] += 1e-12 + 1e-12 * np.max(np.diag(hff))
+                try:
+                    d[free] = -np.linalg.solve(hff, grad[free])
+                except np.linalg.LinAlgError:
+                    d[free] = -grad[free]
+            if active.any():
+                d[active] = -grad[active]
+            alpha = 1.0
+            for _ in range(60):
+                u_new = np.clip(u + alpha * d, lb, ub)
+                z_new = M @ u_new + c
+                r_new = np.sqrt(z_new * z_new + eps)
+                f_new = float(w @ r_new)
+                step = u - u_new
+                decrease = float(grad[free] @ step[free]) + float(grad[active] @ step[active])
+                if f - f_new >= 1e-4 * decrease and f_new <= f:
+                    break
+                alpha *= 0.5
+            else:
+                # No decrease is left to find in double precision: converged if the residual
+                # is already small, otherwise a genuine failure.
+                ok = res < 1e3 * tol
+                return u, w * z / r, SolveInfo(ok, it, "stalled" if ok else "line search failed", f)
+            if f - f_new <= 1e-15 * abs(f) and res < 1e3 * tol:
+                return u_new, w * z_new / r_new, SolveInfo(True, it + 1, "stalled", f_new)
+            # Dual Newton update for the step taken, kept inside |y| <= w.
+            dz = z_new - z
+            y = np.clip(w * z / r + dmat * dz, -w, w)
+            u, z, r, f = u_new, z_new, r_new, f_new
+        return u, y, SolveInfo(False, max_iter, "iteration limit", f)
