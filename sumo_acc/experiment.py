@@ -27,6 +27,12 @@ def com_episode(
     """
     params = params or ACCParams()
     x0 = validate_state(x0)
-    ctrl = controller if not isinstance(controller, ControllerSpec) else make_controller(controller, params)
-    with ControlLoop(PointLeadScene(lead_accel), make_plant(plant or PlantSpec(), params), params) as loop:
+    ctrl = (
+        controller
+        if not isinstance(controller, ControllerSpec)
+        else make_controller(controller, params)
+    )
+    with ControlLoop(
+        PointLeadScene(lead_accel), make_plant(plant or PlantSpec(), params), params
+    ) as loop:
         return run_episode(ctrl, loop, x0, v0)

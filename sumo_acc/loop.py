@@ -166,7 +166,10 @@ def run_episode(
         u = controller.act(state)
         solve[k] = time.perf_counter() - t0
         if not math.isfinite(u):
-            status, detail = "nonfinite_action", f"controller {controller.name} returned {u} at t={k * loop.params.dt:.1f} s"
+            status, detail = (
+                "nonfinite_action",
+                f"controller {controller.name} returned {u} at t={k * loop.params.dt:.1f} s",
+            )
             break
         out = loop.step(float(u))
         rows.append(out.row)

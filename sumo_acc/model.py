@@ -67,7 +67,7 @@ def rk4(f: Callable[[Any, Any], Any], x: Any, u: Any, h: float) -> Any:
 
 
 def com_step(x: Any, u: Any, p: ACCParams, a_lead: Any = 0.0, h: float | None = None) -> Any:
-    """Advance the COM error state by one step (default ``p.dt``) with RK4 and ZOH on u and a_lead."""
+    """Advance the COM error state one step (default ``p.dt``): RK4, ZOH on u and a_lead."""
     return rk4(lambda xx, uu: com_rhs(xx, uu, a_lead, p), x, u, p.dt if h is None else h)
 
 

@@ -18,14 +18,18 @@ def _check_positive(obj: object, *names: str) -> None:
     for name in names:
         value = getattr(obj, name)
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise UserInputError(f"{type(obj).__name__}.{name} must be a positive finite number, got {value!r}")
+            raise UserInputError(
+                f"{type(obj).__name__}.{name} must be a positive finite number, got {value!r}"
+            )
 
 
 def _check_finite(obj: object, *names: str) -> None:
     for name in names:
         value = getattr(obj, name)
         if not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise UserInputError(f"{type(obj).__name__}.{name} must be a finite number, got {value!r}")
+            raise UserInputError(
+                f"{type(obj).__name__}.{name} must be a finite number, got {value!r}"
+            )
 
 
 def is_multiple(value: float, step: float, rel: float = 1e-9) -> bool:
@@ -115,7 +119,9 @@ class StateRange:
         for f in fields(self):
             lo, hi = getattr(self, f.name)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-                raise UserInputError(f"StateRange.{f.name} must be a finite [low, high], got {(lo, hi)}")
+                raise UserInputError(
+                    f"StateRange.{f.name} must be a finite [low, high], got {(lo, hi)}"
+                )
 
     @property
     def low(self) -> np.ndarray:

@@ -109,9 +109,7 @@ class PointLeadScene:
 
     def observe(self) -> LeadView:
         """The lead's gap, speed and (this step's) acceleration."""
-        return LeadView(
-            gap=self._s_lead - self._ego.s, v=self._v_lead, a=self._a_lead(self._k)
-        )
+        return LeadView(gap=self._s_lead - self._ego.s, v=self._v_lead, a=self._a_lead(self._k))
 
     def advance(self, ego: EgoState) -> StepEvents:
         """Move the lead one step with its acceleration held; record the ego."""

@@ -16,8 +16,19 @@ from sumo_acc.plants import PLANTS, PlantSpec
 from sumo_acc.provenance import provenance
 
 SUMMARY_KEYS = (
-    "cost", "e_min", "e_mean", "e_max", "jerk_min", "jerk_mean", "jerk_max",
-    "solve_s_median", "solve_s_p99", "solver_failures", "steps", "status", "wall_s",
+    "cost",
+    "e_min",
+    "e_mean",
+    "e_max",
+    "jerk_min",
+    "jerk_mean",
+    "jerk_max",
+    "solve_s_median",
+    "solve_s_p99",
+    "solver_failures",
+    "steps",
+    "status",
+    "wall_s",
 )
 
 
@@ -27,13 +38,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--controller", required=True, choices=sorted(CONTROLLERS))
     p.add_argument("--horizon", type=positive_float, default=5.0, help="MPC horizon [s]")
     p.add_argument("--agent", type=Path, default=None, help="DRL agent (.zip)")
-    p.add_argument("--x0", type=finite_float, nargs="+", default=[5.0, 5.0, 0.0],
-                   metavar=("E", "EV"), help="initial state e [m] e_v [m/s] a [m/s^2]")
+    p.add_argument(
+        "--x0",
+        type=finite_float,
+        nargs="+",
+        default=[5.0, 5.0, 0.0],
+        metavar=("E", "EV"),
+        help="initial state e [m] e_v [m/s] a [m/s^2]",
+    )
     p.add_argument("--plant", choices=sorted(PLANTS), default="com")
-    p.add_argument("--v0", type=finite_float, default=DEFAULT_V0,
-                   help="ego initial speed [m/s] (the COM ignores it; the HFM needs it)")
+    p.add_argument(
+        "--v0",
+        type=finite_float,
+        default=DEFAULT_V0,
+        help="ego initial speed [m/s] (the COM ignores it; the HFM needs it)",
+    )
     p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
-    p.add_argument("--seed", type=int, default=0, help="seed (recorded; COM runs are deterministic)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed (recorded; COM runs are deterministic)"
+    )
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run)
@@ -46,7 +69,9 @@ def run(args: argparse.Namespace) -> int:
     if args.delay is not None and args.delay < 0:
         raise UserInputError(f"--delay must be >= 0 s, got {args.delay}")
     t0 = time.perf_counter()
-    ctrl = make_controller(ControllerSpec(args.controller, horizon=args.horizon, agent=args.agent), params)
+    ctrl = make_controller(
+        ControllerSpec(args.controller, horizon=args.horizon, agent=args.agent), params
+    )
     build_s = time.perf_counter() - t0
     res = com_episode(ctrl, x0, PlantSpec(args.plant, args.delay), v0=args.v0, params=params)
     summary = dict(res.summary)
@@ -57,8 +82,13 @@ def run(args: argparse.Namespace) -> int:
         out = {
             **summary,
             "config": {
-                "controller": args.controller, "horizon": args.horizon, "plant": args.plant,
-                "x0": x0.tolist(), "v0": args.v0, "delay": args.delay, "seed": args.seed,
+                "controller": args.controller,
+                "horizon": args.horizon,
+                "plant": args.plant,
+                "x0": x0.tolist(),
+                "v0": args.v0,
+                "delay": args.delay,
+                "seed": args.seed,
                 "agent": str(args.agent) if args.agent else None,
             },
             "diagnostics": res.diagnostics,

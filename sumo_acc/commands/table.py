@@ -3,9 +3,74 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+
+from sumo_acc.commands._common import dump_json, finite_float, format_table
+from sumo_acc.params import GRIDS
+from sumo_acc.provenance import provenance
+from sumo_acc.tables import SINGLE_HORIZONS, com_grid, com_single, default_methods
+
+_SINGLE_COLS = (
+    "method",
+    "cost",
+    "vs_ipo_pct",
+    "paper_vs_ipo_pct",
+    "wall_s",
+    "paper_wall_s",
+    "solver_failures",
+)
+_GRID_COLS = (
+    "method",
+    "mean_cost",
+    "vs_ipo_pct",
+    "paper_vs_ipo_pct",
+    "mean_state_vs_ipo_pct",
+    "worst_state_vs_ipo_pct",
+    "solver_failures",
+    "wall_s",
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the sub-command."""
-    p = sub.add_parser("table", help="rebuild a table of the paper (computed in this command)")
-    p.set_defaults(run=lambda args: 0)
+    p = sub.add_parser("table", help="rebuild a COM table of the paper (computed in this command)")
+    p.add_argument("name", choices=("com-single", "com-grid"))
+    p.add_argument(
+        "--scenario",
+        choices=sorted(GRIDS),
+        default="normal",
+        help="grid for com-grid (section 4.2)",
+    )
+    p.add_argument(
+        "--delay",
+        type=finite_float,
+        default=None,
+        help="actuation delay of the test plant [s] (section 4.3; com-grid only)",
+    )
+    p.add_argument("--agent", type=Path, default=None, help="DRL agent (default: the shipped one)")
+    p.add_argument("--solver", choices=("newton", "ipopt"), default="newton", help="MPC/IPO solver")
+    p.add_argument("--json", action="store_true", help="print JSON (com-grid: per-state rows too)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compute the table and print it."""
+    if args.name == "com-single":
+        out = com_single(default_methods(SINGLE_HORIZONS, args.agent, args.solver))
+        cols = _SINGLE_COLS
+        title = f"PAPER.md section 4.1: COM, x0 = {out['x0']}"
+    else:
+        out = com_grid(
+            args.scenario, default_methods((5.0,), args.agent, args.solver), delay=args.delay
+        )
+        cols = _GRID_COLS
+        title = (
+            f"PAPER.md section 4.{3 if args.delay else 2}: COM grid '{args.scenario}', "
+            f"{out['n_states']} initial states, delay {args.delay or 0} s"
+        )
+    if args.json:
+        print(dump_json({**out, **provenance()}))
+    else:
+        print(title)
+        print(format_table(out["rows"], cols))
+    return 0

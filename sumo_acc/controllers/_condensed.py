@@ -66,9 +66,7 @@ class CondensedProblem:
         jerk_scale = 1.0 / (p.tau * p.j_max)
         # z = [e / e_nmax; u / u_min; (u - a) / (tau j_max)] = M U + C x0
         self.M = np.vstack([g[:, 0, :] / p.e_nmax, eye / p.u_min, (eye - g[:, 2, :]) * jerk_scale])
-        self.C = np.vstack(
-            [phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale]
-        )
+        self.C = np.vstack([phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale])
         self.w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self.lb = np.full(n, p.u_min)
         self.ub = np.full(n, p.u_max)

@@ -29,7 +29,6 @@ _IPOPT_OPTS = {
     "print_time": False,
     "ipopt.print_level": 0,
     "ipopt.sb": "yes",
-    "ipopt.max_iter": 1000,
 }
 
 # Warm starts from the shifted previous solution: start the barrier small and keep the
@@ -80,13 +79,16 @@ class IpoptShooting:
 
     name = "ipopt"
 
-    def __init__(self, n: int, params: ACCParams, warm: bool = True, tol: float = 1e-8) -> None:
+    def __init__(
+        self, n: int, params: ACCParams, warm: bool = True, tol: float = 1e-8, max_iter: int = 1000
+    ) -> None:
         self.n = n
         self.params = params
         self.warm = warm
         u, x0, cost = shooting_cost_expr(n, params)
         opts = dict(_IPOPT_OPTS)
         opts["ipopt.tol"] = tol
+        opts["ipopt.max_iter"] = max_iter
         if warm:
             opts.update(_IPOPT_WARM_OPTS)
         self._solver = ca.nlpsol("acc_shooting", "ipopt", {"x": u, "p": x0, "f": cost}, opts)
@@ -119,8 +121,9 @@ class IpoptShooting:
     def shifted(self, sol: Solution) -> Solution:
         """``sol`` moved one step on (plan, and bound multipliers if they are IPOPT's)."""
         dual = shift_plan(sol.dual) if sol.dual.shape == (self.n,) else np.zeros(0)
-        return Solution(shift_plan(sol.u), dual, sol.cost, sol.success, sol.status,
-                        sol.iterations, sol.wall_s)
+        return Solution(
+            shift_plan(sol.u), dual, sol.cost, sol.success, sol.status, sol.iterations, sol.wall_s
+        )
 
     def cost(self, u: np.ndarray, x0: np.ndarray) -> float:
         """Predicted cost of input sequence ``u`` from ``x0`` (symbolic model)."""
@@ -148,7 +151,9 @@ class NewtonShooting:
         t0 = time.perf_counter()
         u0 = None if warm is None else warm.u
         y0 = None if warm is None or warm.dual.shape != (3 * self.n,) else warm.dual
-        u, y, info = self.problem.solve(np.asarray(x0, dtype=float), u0, y0, self.tol, self.max_iter)
+        u, y, info = self.problem.solve(
+            np.asarray(x0, dtype=float), u0, y0, self.tol, self.max_iter
+        )
         wall = time.perf_counter() - t0
         return Solution(u, y, info.cost, info.success, info.status, info.iterations, wall)
 
@@ -159,8 +164,9 @@ class NewtonShooting:
             y = np.concatenate([y[:, 1:], y[:, -1:]], axis=1).reshape(-1)
         else:
             y = np.zeros(0)
-        return Solution(shift_plan(sol.u), y, sol.cost, sol.success, sol.status,
-                        sol.iterations, sol.wall_s)
+        return Solution(
+            shift_plan(sol.u), y, sol.cost, sol.success, sol.status, sol.iterations, sol.wall_s
+        )
 
     def cost(self, u: np.ndarray, x0: np.ndarray) -> float:
         """Predicted cost of input sequence ``u`` from ``x0``."""

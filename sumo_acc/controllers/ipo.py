@@ -1,4 +1,4 @@
-"""The IPO benchmark: the whole-episode problem solved once, replayed open loop (PAPER.md sec. 3)."""
+"""The IPO benchmark: the whole episode solved once, replayed open loop (PAPER.md section 3)."""
 
 from __future__ import annotations
 
@@ -28,14 +28,17 @@ class IPO:
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
-            raise UserInputError(f"unknown IPO solver {solver!r}; choose one of {', '.join(SOLVERS)}")
+            raise UserInputError(
+                f"unknown IPO solver {solver!r}; choose one of {', '.join(SOLVERS)}"
+            )
         self.n = int(n_steps or self.params.n_steps)
         if self.n <= 0:
             raise UserInputError(f"IPO n_steps must be positive, got {self.n}")
         self.solver = solver
         if solver == "newton":
             self._solver: NewtonShooting | IpoptShooting = NewtonShooting(
-                self.n, self.params, tol=1e-9, max_iter=5000)
+                self.n, self.params, tol=1e-9, max_iter=5000
+            )
         else:
             self._solver = IpoptShooting(self.n, self.params, warm=False, tol=1e-10)
         self.reset()

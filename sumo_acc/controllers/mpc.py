@@ -25,21 +25,32 @@ class MPC:
     name = "mpc"
 
     def __init__(
-        self, params: ACCParams | None = None, horizon: float = 5.0, solver: str = "newton"
+        self,
+        params: ACCParams | None = None,
+        horizon: float = 5.0,
+        solver: str = "newton",
+        ipopt_max_iter: int = 1000,
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
-            raise UserInputError(f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}")
+            raise UserInputError(
+                f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}"
+            )
         self.horizon = float(horizon)
         self.n = self.params.steps(horizon, "MPC horizon")
         self.solver = solver
+        self.ipopt_max_iter = ipopt_max_iter
         self._ipopt: IpoptShooting | None = None
-        self._primary = NewtonShooting(self.n, self.params) if solver == "newton" else self._get_ipopt()
+        self._primary = (
+            NewtonShooting(self.n, self.params) if solver == "newton" else self._get_ipopt()
+        )
         self.reset()
 
     def _get_ipopt(self) -> IpoptShooting:
         if self._ipopt is None:
-            self._ipopt = IpoptShooting(self.n, self.params, warm=True)
+            self._ipopt = IpoptShooting(
+                self.n, self.params, warm=True, max_iter=self.ipopt_max_iter
+            )
         return self._ipopt
 
     def reset(self) -> None:

@@ -109,7 +109,13 @@ class CarFollowingEnv(gym.Env):
         reward = float(np.clip(-row["cost"], -1.0, 0.0))
         terminated = bool(out.events.collision)
         truncated = (not terminated) and self._k >= self.params.n_steps
-        info = {"c_e": row["c_e"], "c_u": row["c_u"], "c_j": row["c_j"], "cost": row["cost"], "u": u}
+        info = {
+            "c_e": row["c_e"],
+            "c_u": row["c_u"],
+            "c_j": row["c_j"],
+            "cost": row["cost"],
+            "u": u,
+        }
         return out.state.astype(np.float32), reward, terminated, truncated, info
 
     def close(self) -> None:

@@ -1,0 +1,138 @@
+"""The control loop: one state read-out, stage costs, summaries, and faults."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sumo_acc.controllers import IPO, MPC
+from sumo_acc.loop import ControlLoop, run_episode
+from sumo_acc.model import com_step, stage_cost
+from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants.com import COMPlant
+from sumo_acc.scene import PointLeadScene
+
+COLUMNS = {"t", "e", "e_v", "a", "u", "jerk", "c_e", "c_u", "c_j", "cost", "v_ego", "v_lead", "gap"}
+SUMMARY = {
+    "cost",
+    "e_min",
+    "e_mean",
+    "e_max",
+    "jerk_min",
+    "jerk_mean",
+    "jerk_max",
+    "wall_s",
+    "steps",
+    "status",
+    "collision",
+    "solver_failures",
+    "solve_s_median",
+    "solve_s_p99",
+}
+
+
+class Replay:
+    """A fixed input sequence (a baseline controller for loop tests)."""
+
+    name = "replay"
+
+    def __init__(self, us):
+        self.us = list(us)
+
+    def reset(self):
+        self.k = 0
+
+    def act(self, state):
+        u = self.us[self.k]
+        self.k += 1
+        return u
+
+    def diagnostics(self):
+        return {}
+
+
+def _controllers(params):
+    return {"mpc": lambda: MPC(params, 2.0), "ipo": lambda: IPO(params)}
+
+
+@pytest.mark.parametrize("controller", ["mpc", "ipo"])
+@pytest.mark.parametrize("plant", [PlantSpec("com"), PlantSpec("com", 0.2)])
+def test_episode_summary_and_log(params, controller, plant):
+    ctrl = _controllers(params)[controller]()
+    with ControlLoop(PointLeadScene(), make_plant(plant, params), params) as loop:
+        res = run_episode(ctrl, loop, [5.0, 5.0, 0.0])
+    assert SUMMARY <= set(res.summary)
+    assert COLUMNS <= set(res.trajectory.columns)
+    assert res.summary["steps"] == params.n_steps == len(res.trajectory)
+    assert res.summary["status"] == "ok" and not res.summary["collision"]
+    assert res.summary["cost"] == pytest.approx(res.trajectory["cost"].sum())
+    tr = res.trajectory
+    np.testing.assert_allclose(tr["jerk"], (tr["u"] - tr["a"]) / params.tau)
+    np.testing.assert_allclose(tr["c_e"] + tr["c_u"] + tr["c_j"], tr["cost"])
+    assert tr["t"].iloc[-1] == pytest.approx(params.episode_s - params.dt)
+
+
+def test_loop_state_is_the_com_error_model(params):
+    # Plant (ego motion) + scene (lead point) + acc_state == the COM error recursion.
+    rng = np.random.default_rng(3)
+    us = rng.uniform(-3, 2, params.n_steps)
+    x0 = np.array([-2.5, 2.5, -3.0])
+    with ControlLoop(PointLeadScene(), COMPlant(params), params) as loop:
+        res = run_episode(Replay(us), loop, x0, v0=15.0)
+    x = x0.copy()
+    cost = 0.0
+    for k, u in enumerate(us):
+        row = res.trajectory.iloc[k]
+        np.testing.assert_allclose([row.e, row.e_v, row.a], x, rtol=0, atol=1e-9)
+        cost += stage_cost(x, u, params)
+        x = com_step(x, u, params)
+    assert res.summary["cost"] == pytest.approx(cost, rel=1e-12)
+
+
+def test_lead_acceleration_disturbance(params):
+    # Lead brakes at 1 m/s^2 for 2 s: the error model with a_lead = -1 over those steps.
+    prof = np.r_[np.full(20, -1.0), np.zeros(params.n_steps - 20)]
+    us = np.zeros(params.n_steps)
+    with ControlLoop(PointLeadScene(prof), COMPlant(params), params) as loop:
+        res = run_episode(Replay(us), loop, [0.0, 0.0, 0.0])
+    x = np.zeros(3)
+    for k in range(40):
+        np.testing.assert_allclose(res.trajectory[["e", "e_v", "a"]].iloc[k], x, atol=1e-9)
+        x = com_step(x, 0.0, params, a_lead=prof[k])
+    assert res.trajectory["e_v"].iloc[-1] == pytest.approx(-2.0)
+
+
+def test_callable_disturbance_equals_array(params):
+    arr = [0.5 * math.sin(0.1 * k) for k in range(params.n_steps)]
+    fn = lambda t: 0.5 * math.sin(t)  # noqa: E731  t = k * dt, dt = 0.1
+    us = np.full(params.n_steps, 0.3)
+    out = []
+    for prof in (arr, fn):
+        with ControlLoop(PointLeadScene(prof), COMPlant(params), params) as loop:
+            out.append(run_episode(Replay(us), loop, [1.0, 0.0, 0.0]).summary["cost"])
+    assert out[0] == pytest.approx(out[1], rel=1e-12)
+
+
+def test_nonfinite_action_is_reported_not_applied(params):
+    us = [0.5, 0.5, math.nan, 0.5]
+    with ControlLoop(PointLeadScene(), COMPlant(params), params) as loop:
+        res = run_episode(Replay(us), loop, [0.0, 0.0, 0.0], n_steps=4)
+    assert res.summary["status"] == "nonfinite_action"
+    assert "nan" in res.summary["detail"]
+    assert res.summary["steps"] == 2
+    assert np.all(np.isfinite(res.trajectory["u"]))
+
+
+def test_collision_ends_the_episode_when_detected(params):
+    scene = PointLeadScene(detect_collisions=True)
+    with ControlLoop(scene, COMPlant(params), params) as loop:
+        # Gap 0.5 m at 20 m/s, lead 5 m/s slower, ego does nothing: contact within 0.2 s.
+        res = run_episode(
+            Replay(np.zeros(params.n_steps)),
+            loop,
+            [0.5 - params.d0 - params.t_g * 20.0, -5.0, 0.0],
+            v0=20.0,
+        )
+    assert res.summary["status"] == "collision" and res.summary["collision"]
+    assert res.summary["collision_time"] <= 0.2 + 1e-9
+    assert res.summary["steps"] < params.n_steps
