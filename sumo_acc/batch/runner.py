@@ -44,6 +44,7 @@ from sumo_acc.controllers import Controller, ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.provenance import git_revision, versions
+from sumo_acc.threads import single_threaded_blas
 
 _CACHE_SIZE = 16  # controllers kept per process (one IPOPT solver each)
 _cache: collections.OrderedDict[tuple[ControllerSpec, ACCParams], Controller] = (
@@ -87,8 +88,14 @@ class Outcome:
 
 
 def execute(episode: Episode) -> Outcome:
-    """Run one episode in this process and return its row (never raises for episode errors)."""
-    with _lock:
+    """Run one episode in this process and return its row (never raises for episode errors).
+
+    BLAS runs single-threaded inside (parallelism is by processes; see sumo_acc.threads).
+    """
+    with _lock, single_threaded_blas():
+        torch = sys.modules.get("torch")  # a DRL policy: one intra-op thread as well
+        if torch is not None and torch.get_num_threads() != 1:
+            torch.set_num_threads(1)
         return _execute(episode)
 
 
@@ -130,14 +137,6 @@ def _execute(episode: Episode) -> Outcome:
 def _worker_init() -> None:
     """Pool workers leave Ctrl-C to the parent, which stops them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    # Each worker is one core: keep numerical libraries from starting their own threads.
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:
-        pass
 
 
 def default_workers() -> int:
