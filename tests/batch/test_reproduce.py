@@ -1,0 +1,65 @@
+"""The paper suite: shipped batch files load, unavailable parts are skipped, the report builds."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sumo_acc.batch import SCENARIO_KINDS, load_batch
+from sumo_acc.cli import main
+from sumo_acc.commands.reproduce import EXPERIMENTS, run_experiments
+from sumo_acc.controllers import CONTROLLERS
+from sumo_acc.errors import UserInputError
+from sumo_acc.paths import data_dir, project_root
+
+
+@pytest.mark.parametrize("exp", EXPERIMENTS, ids=[e.section for e in EXPERIMENTS])
+def test_shipped_batch_files_are_valid(exp) -> None:
+    path = data_dir("experiments") / exp.file
+    try:
+        spec = load_batch(path)
+    except UserInputError as exc:  # only a SUMO route file that has not landed yet may be missing
+        assert "route file" in str(exc) and SCENARIO_KINDS["sumo"].available() is not None
+        return
+    assert spec.episodes()
+    assert spec.reduced().episodes()
+    assert len(spec.reduced().episodes()) <= len(spec.episodes())
+
+
+def test_grid_sections_hold_the_papers_rows() -> None:
+    spec = load_batch(data_dir("experiments") / "sec4_2_grids.toml")
+    eps = spec.episodes()
+    per = {(e.case.scenario, e.controller.label) for e in eps}
+    assert {("normal", "mpc h=5"), ("normal", "ipo"), ("cutin", "drl")} <= per
+    assert sum(e.case.scenario == "normal" and e.controller.label == "ipo" for e in eps) == 75
+    delay = load_batch(data_dir("experiments") / "sec4_3_delay.toml")
+    assert {p.spec.delay for p in delay.plants} == {0.1, 0.2, 0.4}
+    single = load_batch(data_dir("experiments") / "sec4_1_single.toml")
+    assert {c.label for c in single.controllers} >= {
+        "mpc h=2.5", "mpc h=2.7", "mpc h=2.8", "mpc h=3", "mpc h=5", "ipo"}
+
+
+def test_reproduce_quick_41_and_report(tmp_path: Path, capsys) -> None:
+    rows = run_experiments(tmp_path, quick=True, workers=0, only=["4.1"], progress=False)
+    out = capsys.readouterr().out
+    assert [r["section"] for r in rows] == ["4.1"]
+    assert rows[0]["failed"] == 0 and rows[0]["ran"] == rows[0]["episodes"] > 0
+    if "drl" not in CONTROLLERS:
+        assert "skipping controller 'drl'" in out and rows[0]["state"] == "partial"
+    done = subprocess.run([sys.executable, str(project_root() / "analysis" / "report.py"),
+                           "--results", str(tmp_path)], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    report = (tmp_path / "report" / "report.md").read_text()
+    assert "mpc h=2.5" in report and "paper vs IPO [%]" in report and "1413.10" in report
+    assert (tmp_path / "report" / "figures" / "sec4_1_cost_vs_horizon.png").stat().st_size > 0
+    assert (tmp_path / "report" / "figures" / "sec4_1_timeseries.png").stat().st_size > 0
+    assert "Claims of the paper" in report
+
+
+def test_reproduce_rejects_unknown_section(tmp_path: Path, capsys) -> None:
+    assert main(["reproduce", "--out", str(tmp_path), "--only", "9.9"]) == 2
+    assert "unknown section '9.9'" in capsys.readouterr().err
