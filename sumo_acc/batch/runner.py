@@ -374,9 +374,8 @@ def run_batch(
             pool = own_pool = WorkerPool(workers)
         stream = _local_pool(todo, pool)
         where = f"{workers} worker" + ("s" if workers > 1 else "")
-    if progress:
-        print(f"{spec.name}: {len(episodes)} episodes, {skipped} already done, "
-              f"running {len(todo)} on {where}", file=sys.stderr)
+    print(f"{spec.name}: {len(episodes)} episodes, {skipped} already done, "
+          f"running {len(todo)} on {where}", file=sys.stderr)
     failed = 0
     ran = 0
     bar = _progress_bar(spec.name, len(todo), progress)
@@ -416,7 +415,7 @@ def run_batch(
             "ended_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         })
         store.write_manifest(manifest)
-        if state != "complete" and progress:
+        if state != "complete":
             print(f"{spec.name}: stopped with {len(table)} of {len(episodes)} episodes stored; "
                   "run the same command again to resume", file=sys.stderr)
     return BatchReport(spec.name, len(episodes), skipped, ran, failed, wall, table,

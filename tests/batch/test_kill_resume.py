@@ -38,6 +38,13 @@ horizon = 1.0
 """
 
 
+def n_parts(parts: Path) -> int:
+    """Whole part files (temporary ones being written start with a dot)."""
+    if not parts.is_dir():
+        return 0
+    return sum(1 for p in parts.glob("*.parquet") if not p.name.startswith("."))
+
+
 def stable(df: pd.DataFrame) -> pd.DataFrame:
     return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
 
@@ -53,7 +60,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> N
     deadline = time.monotonic() + 120
     try:
         while time.monotonic() < deadline:
-            if parts.is_dir() and len(list(parts.glob("*.parquet"))) >= 3:
+            if n_parts(parts) >= 3:
                 break
             assert proc.poll() is None, proc.stderr.read().decode()
             time.sleep(0.02)
@@ -61,7 +68,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> N
     finally:
         proc.wait(timeout=30)
         proc.stderr.close()
-    n_killed = len(list(parts.glob("*.parquet")))
+    n_killed = n_parts(parts)
     assert 3 <= n_killed < 12, "the kill must land mid-batch"
 
     resumed = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
@@ -70,6 +77,33 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> N
     after = pd.read_parquet(out / "killme" / "episodes.parquet")
     assert len(after) == 12 and after["episode_id"].is_unique
     assert not any(p.name.startswith(".tmp-") for p in parts.iterdir())
+    assert len(after) == n_parts(parts)
 
     reference = run_batch(spec, tmp_path / "clean", workers=0, progress=False).table
     pd.testing.assert_frame_equal(stable(after), stable(reference))
+
+
+def test_ctrl_c_stops_cleanly_and_resumes(write, tmp_path: Path) -> None:
+    path = write(KILL_BATCH)
+    out = tmp_path / "interrupted"
+    cmd = [sys.executable, "-m", "sumo_acc.cli", "batch", str(path), "--quick",
+           "--workers", "2", "--out", str(out), "--no-progress"]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    parts = out / "killme" / PARTS
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if n_parts(parts) >= 2:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal does
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "run the same command again to resume" in err and "Traceback" not in err
+    stored = len(pd.read_parquet(out / "killme" / "episodes.parquet"))
+    assert 2 <= stored <= 12
+    resumed = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"{stored} already done" in resumed.stderr
+    after = pd.read_parquet(out / "killme" / "episodes.parquet")
+    assert len(after) == 12 and after["episode_id"].is_unique
