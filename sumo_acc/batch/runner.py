@@ -37,41 +37,22 @@ from typing import Any
 
 import pandas as pd
 
+from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.scenarios import SCENARIO_KINDS
 from sumo_acc.batch.spec import BatchSpec, Episode
 from sumo_acc.batch.store import ResultStore
-from sumo_acc.controllers import Controller, ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
-from sumo_acc.params import ACCParams
 from sumo_acc.provenance import git_revision, versions
 from sumo_acc.threads import single_threaded_blas
 
-_CACHE_SIZE = 16  # controllers kept per process (one IPOPT solver each)
-_cache: collections.OrderedDict[tuple[ControllerSpec, ACCParams], Controller] = (
-    collections.OrderedDict()
-)
 _lock = threading.Lock()
-
-
-def cached_controller(spec: ControllerSpec, params: ACCParams) -> tuple[Controller, float]:
-    """This process's controller for ``spec`` (built on first use) and its build time [s]."""
-    key = (spec, params)
-    ctrl = _cache.get(key)
-    if ctrl is not None:
-        _cache.move_to_end(key)
-        return ctrl, 0.0
-    t0 = time.perf_counter()
-    ctrl = make_controller(spec, params)
-    build = time.perf_counter() - t0
-    _cache[key] = ctrl
-    while len(_cache) > _CACHE_SIZE:
-        _cache.popitem(last=False)
-    return ctrl, build
 
 
 def _scalar(value: Any) -> Any:
     if isinstance(value, (list, tuple)):
-        return ",".join(str(v) for v in value)
+        if all(isinstance(v, (str, int, float)) for v in value):
+            return ",".join(str(v) for v in value)
+        return json.dumps(value, default=str)
     if isinstance(value, dict):
         return json.dumps(value, default=str)
     if hasattr(value, "item") and callable(value.item):
@@ -103,6 +84,7 @@ def _execute(episode: Episode) -> Outcome:
     t0 = time.perf_counter()
     started = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
     record: dict[str, Any] = episode.config()
+    config_keys = set(record)
     record.update({"status": "failed", "error": "", "collisions": 0, "solver_failures": 0,
                    "steps": 0})
     traj = None
@@ -119,7 +101,9 @@ def _execute(episode: Episode) -> Outcome:
         summary = dict(result.summary)
         summary["collisions"] = int(bool(summary.pop("collision", False)))
         summary["solver_failures"] = int(summary.get("solver_failures", 0))
-        record.update({k: _scalar(v) for k, v in summary.items()})
+        # summary keys never overwrite the configuration columns (e.g. a scene's "scenario")
+        record.update({(f"summary_{k}" if k in config_keys else k): _scalar(v)
+                       for k, v in summary.items()})
         record["episode_wall_s"] = summary.get("wall_s", math.nan)
         record["error"] = ""
         if episode.trajectory:

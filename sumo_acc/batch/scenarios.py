@@ -11,18 +11,18 @@ a check that what it needs is installed, and the episode function. Kinds:
     ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step.
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
-    batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults
-    [0, 0, 0] and 0 m/s: a drive cycle starts at rest). It runs through the SUMO scene of
-    ``sumo_acc.traffic`` (imported only when an episode runs) inside the same
-    :class:`~sumo_acc.loop.ControlLoop` as every other episode. The episode lasts ``duration_s``
-    [s] if given, else as long as the scene says (a drive cycle sets its own length), else
-    ``episode_s``.
+    batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults: the
+    route file's own). It runs through ``sumo_acc.traffic.sumo_episode`` (imported only when
+    needed), i.e. the SUMO scene inside the same :class:`~sumo_acc.loop.ControlLoop` as every
+    other episode. The episode lasts as long as the scenario says (a drive cycle sets its own
+    length), or ``duration_s`` [s] if that is shorter.
 
 Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import importlib.util
 import math
@@ -202,26 +202,36 @@ def com_episode_fn(
 
 # ---------------------------------------------------------------- kind "sumo"
 
-SUMO_SCENE_MODULE = "sumo_acc.traffic"
-SUMO_SCENE_CLASS = "SumoScene"
+SUMO_MODULE = "sumo_acc.traffic"  # the SUMO helper's package, imported only when needed
 
 
-def _sumo_available() -> str | None:
+def _traffic() -> Any:
+    """The SUMO traffic package, or None when it is not installed (yet)."""
     try:
-        spec = importlib.util.find_spec(SUMO_SCENE_MODULE)
+        spec = importlib.util.find_spec(SUMO_MODULE)
     except (ImportError, ValueError):
         spec = None
     if spec is None:
-        return f"the SUMO scene ({SUMO_SCENE_MODULE}.{SUMO_SCENE_CLASS}) is not installed yet"
-    module = importlib.import_module(SUMO_SCENE_MODULE)
-    if not hasattr(module, SUMO_SCENE_CLASS):
-        return f"{SUMO_SCENE_MODULE} has no {SUMO_SCENE_CLASS} yet"
+        return None
+    module = importlib.import_module(SUMO_MODULE)
+    needed = ("load_scenario", "sumo_episode", "initial_speed")
+    return module if all(hasattr(module, n) for n in needed) else None
+
+
+def _sumo_available() -> str | None:
+    if _traffic() is None:
+        return f"the SUMO scenarios ({SUMO_MODULE}.sumo_episode) are not installed yet"
     return None
 
 
 def _expand_sumo(
     table: Mapping[str, Any], where: str, base: Path, params: ACCParams
 ) -> list[ScenarioCase]:
+    """Route files x ego speeds x states; each route file is read and checked now.
+
+    ``x0`` and ``v0`` default to the route file's own (its ``x0`` param and the ego's
+    ``departSpeed``, or with a lead cycle the cycle's first speed minus e_v0).
+    """
     name = table["name"]
     if "route" not in table:
         raise UserInputError(f"{where}: route (a .rou.xml file) is required for kind 'sumo'")
@@ -229,35 +239,52 @@ def _expand_sumo(
     if not routes:
         raise UserInputError(f"{where}: route must not be an empty list")
     paths = [resolve_path(r, where, "route", base) for r in routes]
-    states = _states(table.get("x0", [0.0, 0.0, 0.0]), where)
-    speeds = _numbers(table.get("v0", 0.0), where, "v0", minimum=0.0)
+    given_states = _states(table["x0"], where) if "x0" in table else None
+    given_speeds = (_numbers(table["v0"], where, "v0", minimum=0.0) if "v0" in table
+                    else None)
     duration = None
     if "duration_s" in table:
         duration = _number(table["duration_s"], where, "duration_s", minimum=params.dt)
         params.steps(duration, f"{where}: duration_s")
-    return [
-        ScenarioCase(name, "sumo", x0, v0, i, route=str(path), duration_s=duration)
-        for path in paths
-        for v0 in speeds
-        for i, x0 in enumerate(states)
-    ]
+    traffic = _traffic()
+    cases = []
+    for path in paths:
+        scenario = None
+        if traffic is not None:
+            try:
+                scenario = traffic.load_scenario(path)
+            except UserInputError as exc:
+                raise UserInputError(f"{where}: route {path.name}: {exc}") from None
+        states = given_states or [tuple(scenario.x0) if scenario else (0.0, 0.0, 0.0)]
+        for i, x0 in enumerate(states):
+            if given_speeds is not None:
+                speeds = given_speeds
+            elif scenario is not None:
+                speeds = [float(traffic.initial_speed(scenario, x0))]
+            else:
+                speeds = [0.0]
+            cases += [
+                ScenarioCase(name, "sumo", x0, v0, i, route=str(path), duration_s=duration)
+                for v0 in speeds
+            ]
+    return cases
 
 
 def sumo_episode_fn(
     case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
 ) -> EpisodeResult:
-    """A SUMO episode: the route file's scene in the common control loop.
+    """A SUMO episode through the SUMO helper's ``sumo_episode`` (the common control loop).
 
-    Length: the case's ``duration_s``, else the scene's ``duration_s`` (a drive cycle), else
-    ``params.episode_s``.
+    Length: the scenario's (a drive cycle sets its own), cut to ``duration_s`` if the case has one.
     """
-    module = importlib.import_module(SUMO_SCENE_MODULE)
-    scene_cls = getattr(module, SUMO_SCENE_CLASS)
-    scene = scene_cls(Path(case.route), seed=seed)
-    with ControlLoop(scene, make_plant(plant, params), params) as loop:
-        duration = case.duration_s or getattr(scene, "duration_s", None)
-        n_steps = round(float(duration) / params.dt) if duration else None
-        return run_episode(controller, loop, np.array(case.x0), case.v0, n_steps)
+    traffic = _traffic()
+    if traffic is None:
+        raise RuntimeError(_sumo_available())
+    scenario = traffic.load_scenario(Path(case.route))
+    if case.duration_s is not None and case.duration_s < scenario.duration:
+        scenario = dataclasses.replace(scenario, duration=case.duration_s)
+    return traffic.sumo_episode(controller, scenario, plant, x0=np.array(case.x0), v0=case.v0,
+                                params=params, seed=seed)
 
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {

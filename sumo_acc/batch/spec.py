@@ -55,6 +55,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
+from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, resolve_path
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec
 from sumo_acc.errors import UserInputError
@@ -429,6 +430,11 @@ def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
                 raise UserInputError(f"{where}: {exc}") from None
         if spec.n_steps is not None and spec.n_steps < 1:
             raise UserInputError(f"{where}: n_steps must be >= 1, got {spec.n_steps}")
+        if spec.kind in CONTROLLERS:  # build it now: the controller checks its own values
+            try:
+                cached_controller(spec, params)
+            except UserInputError as exc:
+                raise UserInputError(f"{where}: {exc}") from None
         controllers.append(ControllerEntry(spec, label, given))
     plant_tables = _tables(doc, "plants", src, required=False) or [{"kind": "com"}]
     plants = []

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from sumo_acc.batch import load_batch, load_episodes, load_trajectory, run_batch
-from sumo_acc.batch.runner import cached_controller
+from sumo_acc.batch.cache import cached_controller
 from sumo_acc.cli import main
 from sumo_acc.controllers import ControllerSpec
 from sumo_acc.experiment import com_episode

@@ -100,6 +100,8 @@ BAD += [
      "horizon has a bad value 'long'"),
     ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon=[]\n",
      "horizon must not be an empty list"),
+    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nsolver='magic'\n",
+     "[[controllers]] #1: unknown MPC solver 'magic'"),
     ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='ipo'\nn_steps=0\n",
      "n_steps must be >= 1"),
     ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nhorizon=1.0\n", "kind (a name) is required"),
@@ -130,12 +132,12 @@ def test_missing_file() -> None:
 
 
 def test_malformed_file_rejected_before_anything_runs(write, small_text, tmp_path, capsys) -> None:
-    bad = small_text.replace("horizon = [0.5, 1.0]", "horizon = [0.5, 1.0]\nsolver = 'x'")
+    bad = small_text.replace("horizon = [0.5, 1.0]", "horizon = [0.5, 1.0]\nsolvr = 'x'")
     out = tmp_path / "results"
     code = main(["batch", str(write(bad)), "--out", str(out), "--no-progress"])
     err = capsys.readouterr().err
     assert code == 2
-    assert "unknown key 'solver'" in err and "Traceback" not in err
+    assert "unknown key 'solvr'" in err and "Traceback" not in err
     assert not out.exists()  # nothing ran, nothing was written
 
 
