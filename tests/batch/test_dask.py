@@ -6,11 +6,10 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from dask import distributed
 
 from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.errors import UserInputError
-
-distributed = pytest.importorskip("dask.distributed", reason="needs the [dask] extra")
 
 VOLATILE = {"wall_s", "episode_wall_s", "build_s", "started_utc", "pid", "host",
             "solve_s_median", "solve_s_p99", "solve_s_max", "solve_s_total"}

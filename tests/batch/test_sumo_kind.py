@@ -1,0 +1,62 @@
+"""The "sumo" scenario kind: route files through the SUMO helper's episode, or a clear refusal.
+
+Before ``sumo_acc.traffic`` is installed the kind reports itself unavailable and a batch naming
+it refuses to start; once it is, a short constant-speed-lead batch equals the SUMO helper's own
+episode run directly (real SUMO through libsumo).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from sumo_acc.batch import SCENARIO_KINDS, load_batch, run_batch
+from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.paths import data_dir
+from sumo_acc.plants import PlantSpec
+
+CONSTANT = data_dir("routes") / "constant.rou.xml"
+
+BATCH = f"""
+[batch]
+name = "sumo_constant"
+[[scenarios]]
+name = "constant"
+kind = "sumo"
+route = "{CONSTANT}"
+duration_s = 2.0
+[[controllers]]
+kind = "mpc"
+horizon = 1.0
+"""
+
+
+def test_sumo_kind(write, tmp_path: Path) -> None:
+    why = SCENARIO_KINDS["sumo"].available()
+    if why is not None or not CONSTANT.is_file():
+        assert why is not None and "not installed yet" in why
+        if CONSTANT.is_file():
+            spec = load_batch(write(BATCH))
+            assert spec.unavailable() and spec.available_only() is None
+            with pytest.raises(UserInputError, match="not installed yet"):
+                run_batch(spec, tmp_path, workers=0, progress=False)
+        return
+    from sumo_acc.traffic import load_scenario, sumo_episode
+
+    spec = load_batch(write(BATCH))
+    rep = run_batch(spec, tmp_path, workers=0, progress=False)
+    row = rep.table.iloc[0]
+    assert row["status"] == "ok" and row["steps"] == 20 and row["collisions"] == 0
+    scenario = load_scenario(CONSTANT)
+    assert (row["e0"], row["ev0"], row["a0"]) == tuple(scenario.x0)  # the route file's x0
+    short = dataclasses.replace(scenario, duration=2.0)
+    ctrl = make_controller(ControllerSpec("mpc", horizon=1.0), ACCParams())
+    direct = sumo_episode(ctrl, short, PlantSpec("com"), x0=scenario.x0, v0=row["v0"])
+    assert row["cost"] == pytest.approx(direct.summary["cost"], rel=1e-9)
+    traj = pd.read_parquet(Path(rep.out_dir) / "trajectories" / f"{row['episode_id']}.parquet")
+    assert len(traj) == 20
