@@ -167,11 +167,22 @@ def _expand_com(
         lead = tuple(_numbers(la, where, "lead_accel")) if isinstance(la, list) else _number(
             la, where, "lead_accel"
         )
+    if lead is None:
+        dv_lead = 0.0
+    elif isinstance(lead, tuple):
+        dv_lead = min(0.0, float(np.min(np.cumsum(lead))) * params.dt)
+    else:
+        dv_lead = min(0.0, lead * params.episode_s)
     for v0 in speeds:
         for e, ev, _a in states:
             if v0 + ev < 0:
                 raise UserInputError(
                     f"{where}: v0 {v0:g} with e_v0 {ev:g} gives a negative lead speed"
+                )
+            if v0 + ev + dv_lead < -1e-9:
+                raise UserInputError(
+                    f"{where}: lead_accel drives the lead backwards (from {v0 + ev:g} m/s it "
+                    f"loses {-dv_lead:g} m/s in the episode)"
                 )
             if e + params.d0 + params.t_g * v0 < 0:
                 raise UserInputError(

@@ -122,3 +122,30 @@ def test_cli_batch(small_batch: Path, tmp_path: Path, capsys) -> None:
     assert "small: 8 episodes" in out and "mpc h=0.5" in out
     assert (tmp_path / "small" / "episodes.parquet").is_file()
     assert (tmp_path / "small" / "batch.json").is_file()
+
+
+def test_lead_acceleration_matches_closed_form(write, tmp_path: Path) -> None:
+    # Ego held at its speed would see e_v fall by a_lead * t; with a controller the batch row
+    # must equal the library episode with the same constant lead acceleration.
+    path = write("""
+        [batch]
+        name = "braking"
+        [params]
+        episode_s = 2.0
+        [[scenarios]]
+        name = "lead brakes"
+        kind = "com"
+        x0 = [0.0, 0.0, 0.0]
+        v0 = 20.0
+        lead_accel = -1.0
+        [[controllers]]
+        kind = "mpc"
+        horizon = 1.0
+        """)
+    rep = run_batch(load_batch(path), tmp_path, workers=0, progress=False)
+    row = rep.table.iloc[0]
+    res = com_episode(ControllerSpec("mpc", horizon=1.0), (0.0, 0.0, 0.0),
+                      params=ACCParams(episode_s=2.0), lead_accel=lambda t: -1.0)
+    assert row["cost"] == pytest.approx(res.summary["cost"], rel=1e-12)
+    traj = load_trajectory(rep.out_dir, row["episode_id"])
+    np.testing.assert_allclose(traj["v_lead"], 20.0 - 1.0 * traj["t"], atol=1e-12)

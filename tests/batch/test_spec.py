@@ -90,6 +90,8 @@ BAD += [
      + CTRL, "unknown key 'route'"),
     ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nv0=-1.0\n" + CTRL,
      "v0 must be >= 0"),
+    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nv0=5.0\n"
+     "lead_accel=-1.0\n" + CTRL, "drives the lead backwards"),
     ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\nroute='nowhere.rou.xml'\n"
      + CTRL, "route file 'nowhere.rou.xml' not found"),
     ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizn=1.0\n",
