@@ -496,6 +496,12 @@ def build_report(results: Path, out: Path) -> Path:
             "", "Versions: " + ", ".join(f"{k} {v}" for k, v in
                                          meta.get("versions", {}).items()), ""]
     lines += sections
+    lines += ["## Timings per controller", "",
+              "Wall time per episode and compute per control step, as stored in each row "
+              "(this machine, shared with other jobs while it ran).", "",
+              md_table(timings(res), ["section", "controller", "plant", "episodes",
+                                      "mean episode [s]", "median step [ms]",
+                                      "p99 step [ms]"], 3), ""]
     lines += ["## Claims of the paper (section 4.6), re-tested", "",
               md_table(verdicts, ["claim", "statement", "our verdict", "evidence"]), ""]
     lines += ["## Configuration", ""]
@@ -507,6 +513,19 @@ def build_report(results: Path, out: Path) -> Path:
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+def timings(res: Results) -> list[dict[str, Any]]:
+    """Episode wall time and per-step compute by section, controller and plant."""
+    rows = []
+    for sec, df in res.tables.items():
+        ok = df[df["status"] != "failed"]
+        for (ctrl, plant), g in ok.groupby(["controller", "plant"], sort=False):
+            rows.append({"section": sec, "controller": ctrl, "plant": plant, "episodes": len(g),
+                         "mean episode [s]": g["episode_wall_s"].mean(),
+                         "median step [ms]": 1e3 * g["solve_s_median"].median(),
+                         "p99 step [ms]": 1e3 * g["solve_s_p99"].median()})
+    return rows
 
 
 def _run_note(res: Results, sec: str) -> str:
