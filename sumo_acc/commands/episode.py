@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 from pathlib import Path
 
 from sumo_acc.commands._common import dump_json, finite_float, format_table, positive_float
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
+from sumo_acc.config import load_params
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
+from sumo_acc.fileio import atomic_write_text
 from sumo_acc.loop import DEFAULT_V0
 from sumo_acc.params import ACCParams, validate_state
 from sumo_acc.plants import PLANTS, PlantSpec
@@ -43,7 +46,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         type=finite_float,
         nargs="+",
         default=[5.0, 5.0, 0.0],
-        metavar=("E", "EV"),
+        metavar="X",
         help="initial state e [m] e_v [m/s] a [m/s^2]",
     )
     p.add_argument("--plant", choices=sorted(PLANTS), default="com")
@@ -55,6 +58,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
     p.add_argument(
+        "--params",
+        type=Path,
+        default=None,
+        help="TOML file with an [acc] table overriding paper Table I parameters",
+    )
+    p.add_argument(
+        "--solver",
+        choices=("newton", "ipopt"),
+        default="newton",
+        help="MPC/IPO solver (newton: tailored, default; ipopt: CasADi nlpsol)",
+    )
+    p.add_argument(
         "--seed", type=int, default=0, help="seed (recorded; COM runs are deterministic)"
     )
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
@@ -64,20 +79,23 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the episode and print its summary."""
-    params = ACCParams()
+    params = load_params(args.params) if args.params else ACCParams()
     x0 = validate_state(args.x0, "--x0")
     if args.delay is not None and args.delay < 0:
         raise UserInputError(f"--delay must be >= 0 s, got {args.delay}")
+    if args.trajectory is not None and not args.trajectory.parent.is_dir():
+        raise UserInputError(f"--trajectory: folder {args.trajectory.parent} does not exist")
     t0 = time.perf_counter()
     ctrl = make_controller(
-        ControllerSpec(args.controller, horizon=args.horizon, agent=args.agent), params
+        ControllerSpec(args.controller, horizon=args.horizon, agent=args.agent, solver=args.solver),
+        params,
     )
     build_s = time.perf_counter() - t0
     res = com_episode(ctrl, x0, PlantSpec(args.plant, args.delay), v0=args.v0, params=params)
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
-        res.trajectory.to_csv(args.trajectory, index=False)
+        atomic_write_text(args.trajectory, res.trajectory.to_csv(index=False))
     if args.json:
         out = {
             **summary,
@@ -90,6 +108,8 @@ def run(args: argparse.Namespace) -> int:
                 "delay": args.delay,
                 "seed": args.seed,
                 "agent": str(args.agent) if args.agent else None,
+                "solver": args.solver,
+                "params": dataclasses.asdict(params),
             },
             "diagnostics": res.diagnostics,
             **provenance(),

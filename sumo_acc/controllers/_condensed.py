@@ -67,6 +67,10 @@ class CondensedProblem:
         # z = [e / e_nmax; u / u_min; (u - a) / (tau j_max)] = M U + C x0
         self.M = np.vstack([g[:, 0, :] / p.e_nmax, eye / p.u_min, (eye - g[:, 2, :]) * jerk_scale])
         self.C = np.vstack([phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale])
+        # Blocks of M: the input rows are diagonal, so the Hessian is built from the two dense ones.
+        self._m_e = np.ascontiguousarray(self.M[:n])
+        self._m_j = np.ascontiguousarray(self.M[2 * n :])
+        self._u_scale2 = 1.0 / p.u_min**2
         self.w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self.lb = np.full(n, p.u_min)
         self.ub = np.full(n, p.u_max)
@@ -85,6 +89,21 @@ class CondensedProblem:
         z = self.M @ u + self.C @ x0
         return self.M.T @ (self.w * z / np.sqrt(z * z + self.params.eps))
 
+    def _hessian(self, dmat: np.ndarray, free: np.ndarray) -> np.ndarray:
+        """M_F^T diag(dmat) M_F for the free inputs F, block by block, with a tiny ridge."""
+        n = self.n
+        all_free = bool(free.all())
+        m_e = self._m_e if all_free else self._m_e[:, free]
+        m_j = self._m_j if all_free else self._m_j[:, free]
+        h = (m_e.T * dmat[:n]) @ m_e
+        h += (m_j.T * dmat[2 * n :]) @ m_j
+        diag = np.diag_indices_from(h)
+        h[diag] += dmat[n : 2 * n][free] * self._u_scale2
+        # The ridge keeps the factorisation defined where every term is in its linear regime;
+        # the line search takes care of the step length.
+        h[diag] += 1e-12 + 1e-12 * float(np.max(h[diag]))
+        return h
+
     def solve(
         self,
         x0: np.ndarray,
@@ -92,6 +111,7 @@ class CondensedProblem:
         y0: np.ndarray | None = None,
         tol: float = 1e-9,
         max_iter: int = 100,
+        eps: float | None = None,
     ) -> tuple[np.ndarray, np.ndarray, SolveInfo]:
         """Minimise the cost over lb <= U <= ub from ``u0`` (default 0); returns (U, y, info).
 
@@ -103,7 +123,7 @@ class CondensedProblem:
         duals. Stops when the projected gradient's largest entry is below ``tol``, a first-order
         KKT residual.
         """
-        eps = self.params.eps
+        eps = self.params.eps if eps is None else eps
         lb, ub, w, M = self.lb, self.ub, self.w, self.M
         c = self.C @ np.asarray(x0, dtype=float)
         u = np.zeros(self.n) if u0 is None else np.clip(np.asarray(u0, dtype=float), lb, ub)
@@ -123,11 +143,7 @@ class CondensedProblem:
             dmat = (w - y * z / r) / r
             d = np.zeros(self.n)
             if free.any():
-                mf = M[:, free]
-                hff = (mf.T * dmat) @ mf
-                # A tiny ridge keeps the factorisation defined where every term is in its linear
-                # regime; the line search takes care of the step length.
-                hff[np.diag_indices_from(hff)] += 1e-12 + 1e-12 * np.max(np.diag(hff))
+                hff = self._hessian(dmat, free)
                 try:
                     d[free] = -np.linalg.solve(hff, grad[free])
                 except np.linalg.LinAlgError:

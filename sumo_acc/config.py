@@ -1,0 +1,50 @@
+"""Problem parameters from TOML files: every key must be a field of :class:`ACCParams`.
+
+Example (``acc.toml``)::
+
+    [acc]
+    t_g = 1.2      # time gap [s]
+    u_min = -4.0   # [m/s^2]
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+
+_FIELDS = {f.name for f in dataclasses.fields(ACCParams)}
+
+
+def params_from_mapping(data: dict[str, Any], where: str) -> ACCParams:
+    """Build :class:`ACCParams` from a mapping, naming ``where`` in every error."""
+    unknown = sorted(set(data) - _FIELDS)
+    if unknown:
+        raise UserInputError(
+            f"{where}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(_FIELDS))}"
+        )
+    for key, value in data.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise UserInputError(f"{where}: {key} must be a number, got {value!r}")
+    try:
+        return ACCParams(**{k: float(v) for k, v in data.items()})
+    except UserInputError as exc:
+        raise UserInputError(f"{where}: {exc}") from None
+
+
+def load_params(path: Path) -> ACCParams:
+    """Read ``[acc]`` from a TOML file (other top-level tables are errors)."""
+    try:
+        doc = tomllib.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise UserInputError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise UserInputError(f"{path}: not valid TOML ({exc})") from None
+    extra = sorted(set(doc) - {"acc"})
+    if extra:
+        raise UserInputError(f"{path}: unknown table(s) {', '.join(extra)}; allowed: acc")
+    return params_from_mapping(doc.get("acc", {}), f"{path} [acc]")
