@@ -9,6 +9,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState, Plant
 from sumo_acc.plants.com import COMPlant
+from sumo_acc.plants.prius import PriusPlant
 
 
 @dataclass(frozen=True)
@@ -23,8 +24,13 @@ def _make_com(spec: PlantSpec, params: ACCParams) -> Plant:
     return COMPlant(params, delay=0.0 if spec.delay is None else spec.delay)
 
 
+def _make_hfm(spec: PlantSpec, params: ACCParams) -> Plant:
+    return PriusPlant(params, delay=spec.delay)  # None = the HFM's 0.2 s (PAPER.md 4.4)
+
+
 PLANTS: dict[str, Callable[[PlantSpec, ACCParams], Plant]] = {
     "com": _make_com,
+    "hfm": _make_hfm,
 }
 
 
