@@ -1,0 +1,71 @@
+"""Validation figures of the Prius HFM (issue 5; PAPER.md section 4.4; PRIUS.md).
+
+Prints, each beside its target: the identified first-order lag tau on HWFET, FTP-75 and US06
+(with fit quality), the full-demand 0-97 km/h time, the achievable acceleration at 25 m/s, the
+energy balance over a cycle, and the u = 0 cruise drift at 25 m/s. All numbers are computed in
+this run.
+
+    python benchmarks/hfm_validation.py [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+
+from sumo_acc.plants.prius import PriusParams
+from sumo_acc.plants.prius.validation import (
+    CYCLES,
+    PAPER_TAU,
+    accel_at_speed,
+    cruise_drift,
+    cycle_energy_balance,
+    identify_lag,
+    zero_to_97,
+)
+from sumo_acc.provenance import provenance
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    t0 = time.perf_counter()
+    out: dict[str, object] = {"sysid": {}}
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print("system identification (tracking driver, delay known = 0.2 s), target 0.08-0.15 s")
+    print(f"{'cycle':8s} {'tau_s':>7s} {'paper':>6s} {'R2':>8s} {'rmse':>8s} {'samples':>8s}")
+    for cycle in CYCLES:
+        fit, _ = identify_lag(cycle)
+        out["sysid"][cycle] = {"tau": fit.tau, "r2": fit.r2, "rmse": fit.rmse, "n": fit.n}
+        print(f"{cycle:8s} {fit.tau:7.3f} {PAPER_TAU[cycle]:6.2f} {fit.r2:8.5f} "
+              f"{fit.rmse:8.4f} {fit.n:8d}")
+    t97 = zero_to_97()
+    acc = accel_at_speed(25.0)
+    drift = cruise_drift(25.0, 60.0)
+    out.update({"zero_to_97_s": t97, "accel_at_25": acc, "cruise_drift_mps": drift})
+    print(f"0-97 km/h full demand: {t97:.2f} s (target 9.5-11.5; maker ~10-10.5)")
+    print(f"achievable accel at 25 m/s: {acc['from_rest']:.3f} m/s^2 passing 25 m/s from rest, "
+          f"{acc['from_cruise']:.3f} peak from 25 m/s cruise (target < 2)")
+    for cycle, soc0 in (("hwfet", None), ("us06", 0.25)):
+        prius = None if soc0 is None else PriusParams(soc0=soc0)
+        eb = cycle_energy_balance(cycle, prius)
+        key = f"energy_balance_{cycle}" + ("" if soc0 is None else "_cs")
+        out[key] = eb
+        mode = "charge depleting" if soc0 is None else "charge sustaining"
+        print(f"energy balance {cycle} ({mode}): relative error {eb['relative_error']:.2e} "
+              f"(target < 1e-2); fuel {eb['fuel'] / 1e6:.2f} MJ, battery {eb['battery'] / 1e6:.2f} "
+              f"MJ, road load {eb['road_load'] / 1e6:.2f} MJ, brakes {eb['brake'] / 1e6:.3f} MJ, "
+              f"losses {sum(eb[k] for k in eb if k.endswith('_loss')) / 1e6:.2f} MJ")
+    print(f"u = 0 cruise at 25 m/s, 60 s: drift {drift:+.2e} m/s (target |drift| < 0.05)")
+    out["wall_s"] = time.perf_counter() - t0
+    out.update(provenance())
+    print(f"wall {out['wall_s']:.1f} s, git {out['git_revision']}")
+    if args.json:
+        print(json.dumps(out, indent=2, default=str))
+
+
+if __name__ == "__main__":
+    main()
