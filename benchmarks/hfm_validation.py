@@ -22,6 +22,7 @@ from sumo_acc.plants.prius.validation import (
     accel_at_speed,
     cruise_drift,
     cycle_energy_balance,
+    fit_lag_and_delay,
     identify_lag,
     zero_to_97,
 )
@@ -36,12 +37,15 @@ def main() -> None:
     out: dict[str, object] = {"sysid": {}}
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     print("system identification (tracking driver, delay known = 0.2 s), target 0.08-0.15 s")
-    print(f"{'cycle':8s} {'tau_s':>7s} {'paper':>6s} {'R2':>8s} {'rmse':>8s} {'samples':>8s}")
+    print(f"{'cycle':8s} {'tau_s':>7s} {'paper':>6s} {'R2':>8s} {'rmse':>8s} {'samples':>8s} "
+          f"{'free fit: delay, tau':>21s}")
     for cycle in CYCLES:
-        fit, _ = identify_lag(cycle)
-        out["sysid"][cycle] = {"tau": fit.tau, "r2": fit.r2, "rmse": fit.rmse, "n": fit.n}
+        fit, trace = identify_lag(cycle)
+        free = fit_lag_and_delay(trace)
+        out["sysid"][cycle] = {"tau": fit.tau, "r2": fit.r2, "rmse": fit.rmse, "n": fit.n,
+                               "free_delay": free.delay, "free_tau": free.tau}
         print(f"{cycle:8s} {fit.tau:7.3f} {PAPER_TAU[cycle]:6.2f} {fit.r2:8.5f} "
-              f"{fit.rmse:8.4f} {fit.n:8d}")
+              f"{fit.rmse:8.4f} {fit.n:8d} {free.delay:10.1f} s {free.tau:6.3f} s")
     t97 = zero_to_97()
     acc = accel_at_speed(25.0)
     drift = cruise_drift(25.0, 60.0)

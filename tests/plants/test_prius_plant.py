@@ -20,6 +20,7 @@ from sumo_acc.plants.prius.validation import (
     cruise_drift,
     cycle_energy_balance,
     drive_cycle,
+    fit_lag_and_delay,
     identify_lag,
     load_cycle,
     zero_to_97,
@@ -178,3 +179,8 @@ def test_cli_hfm_speeds_writes_table_and_trajectories(tmp_path, capsys):
     stored = json.loads((tmp_path / "hfm_speeds.json").read_text())
     assert stored["rows"][0]["cost"] == pytest.approx(row["cost"])
     assert "git_revision" in stored
+
+
+def test_free_delay_fit_finds_the_plant_delay():
+    _, trace = identify_lag("us06", delay=0.3)
+    assert fit_lag_and_delay(trace).delay == pytest.approx(0.3)

@@ -13,7 +13,7 @@ and return numbers, they never plot.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -141,6 +141,16 @@ def fit_lag(trace: Trace, v_min: float = 0.5) -> LagFit:
     sst = float(np.sum((target - target.mean()) ** 2))
     rmse = math.sqrt(best / target.size)
     return LagFit(tau, trace.delay, 1.0 - best / sst, rmse, int(target.size))
+
+
+def fit_lag_and_delay(trace: Trace, max_delay: float = 0.5, v_min: float = 0.5) -> LagFit:
+    """Like :func:`fit_lag`, the delay also fitted (control-step grid, up to ``max_delay``).
+
+    A check of the procedure: the best delay should be the plant's own.
+    """
+    n = round(max_delay / trace.dt)
+    fits = [fit_lag(replace(trace, delay=k * trace.dt), v_min) for k in range(n + 1)]
+    return max(fits, key=lambda f: f.r2)
 
 
 def identify_lag(
