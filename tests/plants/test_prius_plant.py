@@ -184,3 +184,19 @@ def test_cli_hfm_speeds_writes_table_and_trajectories(tmp_path, capsys):
 def test_free_delay_fit_finds_the_plant_delay():
     _, trace = identify_lag("us06", delay=0.3)
     assert fit_lag_and_delay(trace).delay == pytest.approx(0.3)
+
+
+@pytest.mark.parametrize("kind", ["com", "hfm"])
+def test_plants_share_the_protocol(kind):
+    plant = make_plant(PlantSpec(kind, 0.2))
+    ego = plant.reset(EgoState(1.0, 20.0, 0.0))
+    assert ego == EgoState(1.0, 20.0, 0.0) or ego.a == pytest.approx(0.0, abs=1e-9)
+    for _ in range(30):
+        ego = plant.step(1.0)
+    # both follow a 1 m/s^2 command with a ~0.1 s lag after the 0.2 s delay
+    assert ego.a == pytest.approx(1.0, abs=0.05)
+    assert ego.v > 20.0 and ego.s > 1.0 + 20.0 * 3.0
+    sig = plant.signals()
+    assert sig["u_applied"] == 1.0
+    assert all(isinstance(v, float) for v in sig.values())
+    assert isinstance(plant.summary(), dict)

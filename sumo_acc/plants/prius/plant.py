@@ -8,6 +8,14 @@ vehicle (:mod:`.vehicle`) integrates speed, distance and road-load work with RK4
 held over the step; and the power flows are booked with the step's mean speed, so the energy
 balance closes up to the RK4 error of the road-load work.
 
+Simplifications (documented so a reader knows what the model is not): the engine and MG1
+rotors are massless (their speed follows the EMS's target with a first-order response, so engine
+power builds up with engine speed but no kinetic energy is stored in them); machine and converter
+efficiencies are constant in both directions; the engine's efficiency is a Willans line; the
+battery is an open-circuit voltage linear in SOC behind a constant resistance; no thermal or
+cold-start effects; MG2 top speed and the car's 180 km/h governor are not modelled (irrelevant
+below the study's 36 m/s).
+
 The inner loop is plain Python floats on purpose (speed: see ``benchmarks/hfm_speed.py``).
 """
 
