@@ -19,6 +19,7 @@ from sumo_acc.controllers import Controller, ControllerSpec, make_controller
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import SINGLE_X0, ACCParams, validate_state
 from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.prius import check_delay
 
 V0S = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0)  # ego initial speeds of PAPER.md 4.4 [m/s]
 
@@ -55,6 +56,8 @@ def run_hfm_speeds(
     """
     params = params or ACCParams()
     x0 = validate_state(x0)
+    if delay is not None:
+        check_delay(delay)  # fail before any episode runs
     specs = default_controllers() if controllers is None else dict(controllers)
     rows: list[dict[str, Any]] = []
     trajs: dict[tuple[str, float], pd.DataFrame] = {}
