@@ -24,6 +24,7 @@ from sumo_acc.plants.prius.validation import (
     cycle_energy_balance,
     fit_lag_and_delay,
     identify_lag,
+    load_cycle,
     zero_to_97,
 )
 from sumo_acc.provenance import provenance
@@ -64,6 +65,15 @@ def main() -> None:
               f"MJ, road load {eb['road_load'] / 1e6:.2f} MJ, brakes {eb['brake'] / 1e6:.3f} MJ, "
               f"losses {sum(eb[k] for k in eb if k.endswith('_loss')) / 1e6:.2f} MJ")
     print(f"u = 0 cruise at 25 m/s, 60 s: drift {drift:+.2e} m/s (target |drift| < 0.05)")
+    print("charge-sustaining fuel use (no target; gasoline 0.745 kg/L), SOC from 0.25:")
+    for cycle in CYCLES:
+        eb = cycle_energy_balance(cycle, PriusParams(soc0=0.25))
+        _, v = load_cycle(cycle)
+        km = float(v[:-1].sum()) * 0.1 / 1e3
+        litres = eb["fuel_mass_kg"] / 0.745
+        out[f"cs_fuel_{cycle}_l_per_100km"] = 100.0 * litres / km
+        print(f"  {cycle:6s} {100.0 * litres / km:5.2f} L/100 km over {km:5.2f} km, "
+              f"SOC 0.25 -> {eb['soc_final']:.3f}, engine starts {eb['engine_starts']:.0f}")
     out["wall_s"] = time.perf_counter() - t0
     out.update(provenance())
     print(f"wall {out['wall_s']:.1f} s, git {out['git_revision']}")
