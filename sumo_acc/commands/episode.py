@@ -8,8 +8,8 @@ import time
 from pathlib import Path
 
 from sumo_acc.commands._common import dump_json, finite_float, format_table, positive_float
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
 from sumo_acc.config import load_params
+from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.fileio import atomic_write_text
