@@ -60,11 +60,15 @@ def speedup(folder: Path, n: int) -> None:
         walls[workers] = time.perf_counter() - t0
         assert rep.ran == n and rep.failed == 0
         per = rep.table["episode_wall_s"].mean()
+        busy = rep.table["wall_s"].sum() / (workers * walls[workers])
         print(f"  {workers} worker(s): {walls[workers]:7.2f} s for {n} episodes "
-              f"(mean episode {per:.2f} s)")
+              f"(mean episode {per:.2f} s; workers busy {100 * busy:.0f} % of the wall time; "
+              f"load average {os.getloadavg()[0]:.2f})")
     s = walls[1] / walls[2]
     verdict = "met" if s >= 1.7 else "NOT met"
     print(f"  speed-up 2 vs 1 workers: {s:.2f}x (target >= 1.7x: {verdict})")
+    print("  (a mean episode that gets slower with 2 workers means the second core was not free:"
+          " the speed-up is bounded by the CPU the machine can give, not by the runner)")
 
 
 def memory(folder: Path, n: int = 500) -> None:
