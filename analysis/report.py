@@ -484,14 +484,20 @@ def build_report(results: Path, out: Path) -> Path:
              "Reference values from `sumo_acc/paper.py`; every other number below is read from "
              "the stored results.", ""]
     if meta:
-        lines += ["## Run", "", md_table([{
+        by_batch = {m["batch"]: m for m in res.manifests.values()}
+        lines += ["## Run", "",
+                  "The last `sumo-acc reproduce` run; `wall, all runs` adds the earlier runs of "
+                  "the same batch (an interrupted or extended batch is resumed, not redone).", "",
+                  md_table([{
             "section": e["section"], "batch": e["batch"], "state": e["state"],
             "episodes": e["episodes"], "run now": e["ran"], "failed": e["failed"],
-            "wall [s]": e["wall_s"], "skipped parts": "; ".join(e["skipped_parts"]) or "-",
+            "wall now [s]": e["wall_s"],
+            "wall, all runs [s]": by_batch.get(e["batch"], {}).get("wall_s_all_runs"),
+            "skipped parts": "; ".join(e["skipped_parts"]) or "-",
         } for e in meta.get("experiments", [])], ["section", "batch", "state", "episodes",
-                                                    "run now", "failed", "wall [s]",
-                                                    "skipped parts"], 1),
-            f"Total wall time: {meta.get('total_wall_s', math.nan):.1f} s; "
+                                                    "run now", "failed", "wall now [s]",
+                                                    "wall, all runs [s]", "skipped parts"], 1),
+            f"Total wall time of the last run: {meta.get('total_wall_s', math.nan):.1f} s; "
             f"git revision `{meta.get('git_revision')}`; started {meta.get('started_utc')}.",
             "", "Versions: " + ", ".join(f"{k} {v}" for k, v in
                                          meta.get("versions", {}).items()), ""]

@@ -346,6 +346,8 @@ def run_batch(
         "versions": versions(),
         "state": "running",
     }
+    history = store.read_manifest().get("runs", [])
+    manifest["runs"] = history
     store.write_manifest(manifest)
     if scheduler is not None:
         stream: Iterable[tuple[Episode, Outcome]] = _dask(todo, scheduler)
@@ -398,6 +400,12 @@ def run_batch(
             "wall_s": wall,
             "ended_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         })
+        manifest["runs"] = [*history, {
+            k: manifest[k] for k in ("started_utc", "ended_utc", "state", "ran",
+                                     "failed_this_run", "wall_s", "workers", "scheduler",
+                                     "git_revision")
+        }]
+        manifest["wall_s_all_runs"] = sum(r["wall_s"] for r in manifest["runs"])
         store.write_manifest(manifest)
         if state != "complete":
             print(f"{spec.name}: stopped with {len(table)} of {len(episodes)} episodes stored; "

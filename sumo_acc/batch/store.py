@@ -5,7 +5,8 @@ Layout of ``OUT/<batch name>/``::
     episodes.parquet            the batch's table, one row per planned episode (consolidated)
     parts/<episode id>.parquet  one row per finished episode, written as soon as it finishes
     trajectories/<id>.parquet   the episode's per-step log (when the batch keeps them)
-    batch.json                  the batch file's text, provenance, timings and counts
+    batch.json                  the batch file's text, provenance, counts, and the timings of
+                                every run of it (a resumed batch keeps the earlier runs')
 
 Every file is written to a temporary name in the same folder and moved into place with
 :func:`os.replace`, so a file either exists whole or not at all: a batch killed at any moment
@@ -105,6 +106,14 @@ class ResultStore:
             df = df.sort_values("index", kind="stable").reset_index(drop=True)
         write_parquet(df, self.dir / EPISODES)
         return df
+
+    def read_manifest(self) -> dict[str, Any]:
+        """``batch.json`` of an earlier run, or an empty mapping."""
+        path = self.dir / MANIFEST
+        try:
+            return json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return {}
 
     def write_manifest(self, manifest: Mapping[str, Any]) -> None:
         """Write ``batch.json``."""

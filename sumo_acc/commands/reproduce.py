@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import datetime as _dt
+import json
 import subprocess
 import sys
 import time
@@ -140,9 +141,16 @@ def run(args: argparse.Namespace) -> int:
                            scheduler=args.scheduler, only=args.only,
                            progress=not args.no_progress)
     total = time.perf_counter() - t0
-    write_json({"started_utc": started, "quick": args.quick, "total_wall_s": total,
-                "workers": args.workers, "scheduler": args.scheduler, "experiments": rows,
-                **provenance()}, out / "reproduce.json")
+    path = out / "reproduce.json"
+    try:
+        history = json.loads(path.read_text(encoding="utf-8")).get("runs", [])
+    except (OSError, ValueError):
+        history = []
+    this = {"started_utc": started, "quick": args.quick, "total_wall_s": total,
+            "workers": args.workers, "scheduler": args.scheduler, "experiments": rows,
+            **provenance()}
+    write_json({**this, "runs": [*history, {k: v for k, v in this.items()
+                                           if k != "experiments"}]}, path)
     print()
     print(format_table(
         [{**r, "wall [s]": r["wall_s"], "skipped parts": len(r["skipped_parts"])} for r in rows],

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -72,6 +73,9 @@ def test_failing_episode_is_recorded_and_the_rest_finish(write, tmp_path: Path) 
     assert again.ran == 0 and len(again.table) == 4
     retry = run_batch(load_batch(path), tmp_path, workers=0, progress=False, retry_failed=True)
     assert retry.ran == 2 and len(retry.table) == 4
+    manifest = json.loads((Path(retry.out_dir) / "batch.json").read_text())
+    assert [r["ran"] for r in manifest["runs"]] == [4, 0, 2]  # every run's timing is kept
+    assert manifest["wall_s_all_runs"] == pytest.approx(sum(r["wall_s"] for r in manifest["runs"]))
 
 
 def test_resume_skips_done_episodes_without_duplicates(small_batch: Path, tmp_path: Path) -> None:
