@@ -165,6 +165,8 @@ class BatchSpec:
     controllers: tuple[ControllerEntry, ...]
     plants: tuple[PlantEntry, ...]
     quick: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    # controllers that could not be built (only when loaded with strict=False): label -> why
+    unbuildable: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     def episodes(self) -> list[Episode]:
         """The cross product scenarios x controllers x plants x seeds, in a fixed order."""
@@ -183,7 +185,9 @@ class BatchSpec:
             if why:
                 out.append(f"scenario {name!r} (kind {kind!r}): {why}")
         for c in self.controllers:
-            if c.spec.kind not in CONTROLLERS:
+            if c.label in self.unbuildable:
+                out.append(f"controller {c.label!r}: {self.unbuildable[c.label]}")
+            elif c.spec.kind not in CONTROLLERS:
                 out.append(f"controller {c.label!r}: kind {c.spec.kind!r} is not registered "
                            f"(have {', '.join(sorted(CONTROLLERS))})")
         for p in self.plants:
@@ -195,7 +199,8 @@ class BatchSpec:
     def available_only(self) -> BatchSpec | None:
         """This batch without its unregistered parts, or None when nothing is left to run."""
         scen = tuple(s for s in self.scenarios if SCENARIO_KINDS[s[1]].available() is None)
-        ctrl = tuple(c for c in self.controllers if c.spec.kind in CONTROLLERS)
+        ctrl = tuple(c for c in self.controllers
+                     if c.spec.kind in CONTROLLERS and c.label not in self.unbuildable)
         plants = tuple(p for p in self.plants if p.spec.kind in PLANTS)
         if not (scen and ctrl and plants):
             return None
@@ -340,8 +345,13 @@ def _parse_entries(
     return out
 
 
-def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
-    """Validate a parsed TOML document; see the module docstring for the format."""
+def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> BatchSpec:
+    """Validate a parsed TOML document; see the module docstring for the format.
+
+    Each registered controller is built once to let it check its own values. With
+    ``strict=False`` a controller that cannot be built (e.g. a DRL agent not shipped yet) is
+    listed in :meth:`BatchSpec.unavailable` instead of failing the whole file.
+    """
     src = str(source)
     _check_keys(doc, _TOP, src)
     if "batch" not in doc:
@@ -420,6 +430,7 @@ def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
         scenarios.append((table["name"], kind, tuple(sk.expand(table, where, base, params))))
 
     controllers = []
+    unbuildable: dict[str, str] = {}
     for spec, label, given, where in _parse_entries(
         _tables(doc, "controllers", src, required=True), "controllers", ControllerSpec, src, base
     ):
@@ -434,7 +445,9 @@ def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
             try:
                 cached_controller(spec, params)
             except UserInputError as exc:
-                raise UserInputError(f"{where}: {exc}") from None
+                if strict:
+                    raise UserInputError(f"{where}: {exc}") from None
+                unbuildable[label] = f"cannot be built: {exc}"
         controllers.append(ControllerEntry(spec, label, given))
     plant_tables = _tables(doc, "plants", src, required=False) or [{"kind": "com"}]
     plants = []
@@ -454,11 +467,15 @@ def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
         name=name, source=source, description=description, seeds=tuple(seeds),
         trajectories=traj, params=params, scenarios=tuple(scenarios),
         controllers=tuple(controllers), plants=tuple(plants), quick=dict(quick),
+        unbuildable=unbuildable,
     )
 
 
-def load_batch(path: str | Path) -> BatchSpec:
-    """Read and validate a batch file, or raise a one-line error naming the file and key."""
+def load_batch(path: str | Path, strict: bool = True) -> BatchSpec:
+    """Read and validate a batch file, or raise a one-line error naming the file and key.
+
+    ``strict=False``: see :func:`parse_batch`.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -468,4 +485,4 @@ def load_batch(path: str | Path) -> BatchSpec:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise UserInputError(f"{path}: not valid TOML: {exc}") from None
-    return parse_batch(doc, path.resolve())
+    return parse_batch(doc, path.resolve(), strict=strict)

@@ -101,7 +101,7 @@ def _run_one(
                            "batch": "", "episodes": 0, "ran": 0, "failed": 0,
                            "wall_s": 0.0, "state": "", "skipped_parts": []}
     try:
-        spec = load_batch(folder / exp.file)
+        spec = load_batch(folder / exp.file, strict=False)
     except UserInputError as exc:
         row["state"] = "skipped"
         row["skipped_parts"] = [str(exc)]

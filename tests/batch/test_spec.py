@@ -169,3 +169,13 @@ def test_paths_resolve_beside_the_file_then_project(write, tmp_path) -> None:
     case = spec.scenarios[0][2][0]
     assert Path(case.route) == route.resolve()
     assert project_root().is_dir()
+
+
+def test_unbuildable_controller_fails_strict_or_is_set_aside(write) -> None:
+    text = "[batch]\nname='x'\n" + SCEN + CTRL + "[[controllers]]\nkind='mpc'\nsolver='magic'\n"
+    with pytest.raises(UserInputError, match="unknown MPC solver 'magic'"):
+        load_batch(write(text))
+    spec = load_batch(write(text, "b.toml"), strict=False)
+    assert any("cannot be built: unknown MPC solver" in m for m in spec.unavailable())
+    kept = spec.available_only()
+    assert kept is not None and [c.label for c in kept.controllers] == ["mpc h=1"]
