@@ -315,8 +315,8 @@ def _field_types(cls: type) -> dict[str, str]:
 def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:g}"
-    if isinstance(v, str) and ("/" in v or v.endswith(".zip")):
-        return Path(v).stem
+    if isinstance(v, Path):
+        return v.stem
     return str(v)
 
 
