@@ -155,17 +155,28 @@ def sec41(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
         return "_IPO reference missing_\n", facts
     ref = float(ipo["cost"].iloc[0])
     rows = []
-    for r in df.itertuples():
-        p = paper.COM_SINGLE.get(PAPER_LABEL.get(r.controller, ""), {})
-        ours = pct(r.cost, ref)
-        rows.append({"method": r.controller, "cost": r.cost, "ours vs IPO [%]": ours,
-                     "paper vs IPO [%]": p.get("vs_ipo_pct"),
-                     "diff [pp]": ours - p["vs_ipo_pct"] if p else None,
-                     "our time [s]": r.wall_s, "paper time [s]": p.get("wall_s"),
-                     "status": r.status})
+    ours_by_label = {r.controller: r for r in df.itertuples()}
+    ours_label = {v: k for k, v in PAPER_LABEL.items()}
+    # every row of the paper's table, ours beside it ("not run" where we have none) ...
+    for plabel, p in paper.COM_SINGLE.items():
+        r = ours_by_label.get(ours_label.get(plabel, ""))
+        ours = pct(r.cost, ref) if r is not None else None
+        rows.append({"method": plabel, "cost": r.cost if r is not None else None,
+                     "ours vs IPO [%]": ours, "paper vs IPO [%]": p["vs_ipo_pct"],
+                     "diff [pp]": ours - p["vs_ipo_pct"] if ours is not None else None,
+                     "our time [s]": r.episode_wall_s if r is not None else None,
+                     "paper time [s]": p["wall_s"],
+                     "status": r.status if r is not None else "not run"})
+    # ... then our rows the paper does not have
+    for label, r in ours_by_label.items():
+        if PAPER_LABEL.get(label) not in paper.COM_SINGLE:
+            rows.append({"method": label, "cost": r.cost, "ours vs IPO [%]": pct(r.cost, ref),
+                         "our time [s]": r.episode_wall_s, "status": r.status})
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_1.csv", index=False)
     text = md_table(rows, list(rows[0]))
     facts["sec41"] = {r["method"]: r["ours vs IPO [%]"] for r in rows}
+    text = ("Time = wall time of the whole episode, solver construction excluded "
+            "(the paper's is its Python episode time).\n\n" + text)
     mpc = df[df["controller_kind"] == "mpc"].sort_values("horizon")
     links = []
     if len(mpc):
@@ -220,6 +231,13 @@ def sec42(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
                          "mean cost": r.mean, "ours vs IPO [%]": ours, "paper vs IPO [%]": p,
                          "diff [pp]": ours - p if p is not None else None})
             facts.setdefault("sec42", {})[(scen, r.controller)] = ours
+    have = {(r["scenario"], r["method"]) for r in rows}
+    for scen, methods in paper.COM_GRID.items():
+        for plabel, pval in methods.items():
+            label = {v: k for k, v in PAPER_LABEL.items()}.get(plabel, plabel)
+            if (scen, label) not in have:
+                rows.append({"scenario": scen, "method": label, "episodes": 0,
+                             "paper vs IPO [%]": pval})
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_2.csv", index=False)
     text = md_table(rows, list(rows[0])) if rows else "_IPO reference missing_\n"
     # cost increase vs IPO per e0, paired by initial state
@@ -376,6 +394,17 @@ def sec45(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
             links.append((f"{cycle} time series", _timeseries(
                 trajs, f"Section 4.5: HFM behind a {cycle} lead in SUMO", out,
                 f"sec4_5_{cycle}", speeds=True)))
+    have = {(r["cycle"], r["method"]) for r in rows}
+    for cycle, methods in paper.DRIVE_CYCLES.items():
+        for plabel, p in methods.items():
+            label = {"DRL": "drl", "MPC": "mpc h=5"}[plabel]
+            if (cycle, label) not in have:
+                rows.append({"cycle": cycle, "method": label, "cost": None,
+                             "e min/mean/max [m]": "not run",
+                             "paper e": " / ".join(f"{v:.1f}" for v in p["e"]),
+                             "jerk min/mean/max [m/s^3]": "not run",
+                             "paper jerk": " / ".join(f"{v:.1f}" for v in p["jerk"]),
+                             "paper MPC vs DRL [%]": p.get("vs_drl_pct")})
     facts["sec45"] = rows
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_5.csv", index=False)
     return md_table(rows, list(rows[0]), 1) + _links(links), facts
@@ -431,7 +460,7 @@ def claims(res: Results, facts: dict[str, Any]) -> list[dict[str, str]]:
             ev.append(f"HFM 25 m/s: MPC {row['MPC vs DRL [%]']:+.1f} % vs DRL")
             votes.append(row["MPC vs DRL [%]"] > 0)
     for row in facts.get("sec45", []):
-        if row["method"] == "mpc h=5" and row["vs DRL [%]"] is not None:
+        if row["method"] == "mpc h=5" and row.get("vs DRL [%]") is not None:
             ev.append(f"{row['cycle']}: MPC {row['vs DRL [%]']:+.1f} % vs DRL")
             votes.append(row["vs DRL [%]"] > 0)
     if votes:
