@@ -7,19 +7,24 @@ paper's figures from :mod:`sumo_acc.paper` are printed beside ours, never used t
 
 from __future__ import annotations
 
+import multiprocessing
+import os
 import time
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from sumo_acc import paper
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import GRIDS, SINGLE_X0, ACCParams
+from sumo_acc.plants import PlantSpec
 
 SINGLE_HORIZONS = (2.5, 2.7, 2.8, 3.0, 5.0)  # PAPER.md section 4.1 [s]
 
@@ -96,76 +101,101 @@ def _require_ipo(methods: Sequence[Method]) -> None:
         raise UserInputError("a comparison table needs the IPO reference among its methods")
 
 
+_WORKER_CONTROLLERS: dict[tuple[ControllerSpec, ACCParams], Any] = {}
+
+
+def _init_worker() -> None:
+    threadpool_limits(limits=1)
+
+
+def _grid_episode(task: tuple[ControllerSpec, ACCParams, PlantSpec, tuple[float, ...]]) -> dict:
+    """One grid episode in a worker process; controllers are built once per process."""
+    spec, params, plant, x0 = task
+    ctrl = _WORKER_CONTROLLERS.get((spec, params))
+    if ctrl is None:
+        ctrl = _WORKER_CONTROLLERS[(spec, params)] = make_controller(spec, params)
+    s = com_episode(ctrl, x0, plant, params=params).summary
+    keys = ("cost", "e_min", "e_max", "solver_failures", "wall_s", "status")
+    return {k: s[k] for k in keys}
+
+
+def run_tasks(tasks: Sequence[Any], workers: int | None = None) -> list[dict]:
+    """Run grid episodes on ``workers`` processes (default: one per core; 1 = in this process)."""
+    workers = workers or os.cpu_count() or 1
+    if workers < 1:
+        raise UserInputError(f"workers must be >= 1, got {workers}")
+    if workers == 1 or len(tasks) <= 1:
+        return [_grid_episode(t) for t in tasks]
+    ctx = multiprocessing.get_context("spawn")
+    chunk = max(1, len(tasks) // (4 * workers))
+    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker) as pool:
+        return list(pool.map(_grid_episode, tasks, chunksize=chunk))
+
+
 def com_grid(
     scenario: str,
     methods: Sequence[Method] | None = None,
     params: ACCParams | None = None,
     delay: float | None = None,
+    workers: int | None = None,
 ) -> dict[str, Any]:
     """Section 4.2 (and 4.3 with ``delay``): averages over a 75-state grid, per-state rows too.
 
     ``vs_ipo_pct`` compares average episode costs, as the paper does; ``mean_state_vs_ipo_pct``
     averages the per-state increases instead. IPO is always solved on the undelayed COM: it is
-    the benchmark of the nominal problem.
+    the benchmark of the nominal problem. Episodes run on ``workers`` processes.
     """
-    from sumo_acc.plants import PlantSpec
-
     if scenario not in GRIDS:
         raise UserInputError(f"unknown grid {scenario!r}; choose one of {', '.join(GRIDS)}")
     params = params or ACCParams()
     methods = list(methods or default_methods())
     _require_ipo(methods)
     states = GRIDS[scenario].states()
+    tasks = [
+        (m.spec, params, PlantSpec("com", None if m.label == "IPO" else delay), tuple(x0))
+        for m in methods
+        for x0 in states
+    ]
+    t0 = time.perf_counter()
+    results = run_tasks(tasks, workers)
+    wall = time.perf_counter() - t0
+    n = len(states)
     per_state: list[dict[str, Any]] = []
     summary = []
     costs: dict[str, np.ndarray] = {}
-    for m in methods:
-        t0 = time.perf_counter()
-        ctrl = make_controller(m.spec, params)
-        plant = PlantSpec("com", None if m.label == "IPO" else delay)
-        c = np.empty(len(states))
-        failures = 0
-        for i, x0 in enumerate(states):
-            res = com_episode(ctrl, x0, plant, params=params)
-            c[i] = res.summary["cost"]
-            failures += res.summary["solver_failures"]
-            per_state.append(
-                {
-                    "method": m.label,
-                    "e0": x0[0],
-                    "e_v0": x0[1],
-                    "a0": x0[2],
-                    "cost": c[i],
-                    "e_min": res.summary["e_min"],
-                    "e_max": res.summary["e_max"],
-                }
-            )
+    for j, m in enumerate(methods):
+        rows = results[j * n : (j + 1) * n]
+        c = np.array([r["cost"] for r in rows])
         costs[m.label] = c
         summary.append(
             {
                 "method": m.label,
                 "mean_cost": float(c.mean()),
-                "solver_failures": failures,
-                "wall_s": time.perf_counter() - t0,
+                "solver_failures": int(sum(r["solver_failures"] for r in rows)),
+                "episode_s_total": float(sum(r["wall_s"] for r in rows)),
             }
         )
+        for x0, r in zip(states, rows, strict=True):
+            per_state.append(
+                {"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **r}
+            )
     ref = costs["IPO"]
     for row in summary:
         c = costs[row["method"]]
         row["vs_ipo_pct"] = _pct(float(c.mean()), float(ref.mean()))
         row["mean_state_vs_ipo_pct"] = float(np.mean(100.0 * (c - ref) / ref))
         row["worst_state_vs_ipo_pct"] = float(np.max(100.0 * (c - ref) / ref))
-        paper_key = row["method"]
         row["paper_vs_ipo_pct"] = (
-            paper.COM_GRID.get(scenario, {}).get(paper_key) if delay is None else None
+            paper.COM_GRID.get(scenario, {}).get(row["method"]) if delay is None else None
         )
-    for r in per_state:
-        idx = int(np.flatnonzero((states == [r["e0"], r["e_v0"], r["a0"]]).all(axis=1))[0])
-        r["vs_ipo_pct"] = _pct(r["cost"], float(ref[idx]))
+    for k, r in enumerate(per_state):
+        r["vs_ipo_pct"] = _pct(r["cost"], float(ref[k % n]))
     return {
         "scenario": scenario,
         "delay": delay,
-        "n_states": len(states),
+        "n_states": n,
+        "workers": workers or os.cpu_count() or 1,
+        "wall_s": wall,
         "rows": summary,
         "per_state": per_state,
     }

@@ -27,7 +27,7 @@ _GRID_COLS = (
     "mean_state_vs_ipo_pct",
     "worst_state_vs_ipo_pct",
     "solver_failures",
-    "wall_s",
+    "episode_s_total",
 )
 
 
@@ -49,6 +49,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--agent", type=Path, default=None, help="DRL agent (default: the shipped one)")
     p.add_argument("--solver", choices=("newton", "ipopt"), default="newton", help="MPC/IPO solver")
+    p.add_argument(
+        "--workers", type=int, default=None, help="processes for com-grid (default: one per core)"
+    )
     p.add_argument("--json", action="store_true", help="print JSON (com-grid: per-state rows too)")
     p.set_defaults(run=run)
 
@@ -73,4 +76,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(title)
         print(format_table(out["rows"], cols))
+        if "wall_s" in out:
+            print(f"wall time {out['wall_s']:.1f} s on {out['workers']} worker process(es)")
     return 0
