@@ -121,7 +121,7 @@ def _grid_episode(task: tuple[ControllerSpec, ACCParams, PlantSpec, tuple[float,
 
 def run_tasks(tasks: Sequence[Any], workers: int | None = None) -> list[dict]:
     """Run grid episodes on ``workers`` processes (default: one per core; 1 = in this process)."""
-    workers = workers or os.cpu_count() or 1
+    workers = (os.cpu_count() or 1) if workers is None else workers
     if workers < 1:
         raise UserInputError(f"workers must be >= 1, got {workers}")
     if workers == 1 or len(tasks) <= 1:
@@ -194,7 +194,7 @@ def com_grid(
         "scenario": scenario,
         "delay": delay,
         "n_states": n,
-        "workers": workers or os.cpu_count() or 1,
+        "workers": (os.cpu_count() or 1) if workers is None else workers,
         "wall_s": wall,
         "rows": summary,
         "per_state": per_state,
