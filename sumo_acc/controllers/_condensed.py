@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+from scipy.linalg import lapack
 
 from sumo_acc.model import com_step
 from sumo_acc.params import ACCParams
@@ -68,8 +69,7 @@ class CondensedProblem:
         self.M = np.vstack([g[:, 0, :] / p.e_nmax, eye / p.u_min, (eye - g[:, 2, :]) * jerk_scale])
         self.C = np.vstack([phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale])
         # Blocks of M: the input rows are diagonal, so the Hessian is built from the two dense ones.
-        self._m_e = np.ascontiguousarray(self.M[:n])
-        self._m_j = np.ascontiguousarray(self.M[2 * n :])
+        self._m_dense = np.ascontiguousarray(np.vstack([self.M[:n], self.M[2 * n :]]))
         self._u_scale2 = 1.0 / p.u_min**2
         self.w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self.lb = np.full(n, p.u_min)
@@ -89,20 +89,34 @@ class CondensedProblem:
         z = self.M @ u + self.C @ x0
         return self.M.T @ (self.w * z / np.sqrt(z * z + self.params.eps))
 
-    def _hessian(self, dmat: np.ndarray, free: np.ndarray) -> np.ndarray:
-        """M_F^T diag(dmat) M_F for the free inputs F, block by block, with a tiny ridge."""
+    def _newton_direction(self, dmat: np.ndarray, free: np.ndarray, grad: np.ndarray) -> np.ndarray:
+        """Solve (M_F^T diag(dmat) M_F) d = -grad_F for the free inputs F by Cholesky.
+
+        The input rows of M are diagonal, so the Hessian is the Gram matrix of the two dense
+        blocks scaled by sqrt(dmat) (one symmetric rank-k product) plus a diagonal.
+        """
         n = self.n
         all_free = bool(free.all())
-        m_e = self._m_e if all_free else self._m_e[:, free]
-        m_j = self._m_j if all_free else self._m_j[:, free]
-        h = (m_e.T * dmat[:n]) @ m_e
-        h += (m_j.T * dmat[2 * n :]) @ m_j
-        diag = np.diag_indices_from(h)
-        h[diag] += dmat[n : 2 * n][free] * self._u_scale2
+        m = self._m_dense if all_free else self._m_dense[:, free]
+        b = m * self._sqrt_rows(dmat)[:, None]
+        h = b.T @ b
+        diag = h.reshape(-1)[:: h.shape[0] + 1]  # a view of the diagonal
+        diag += (
+            dmat[n : 2 * n] * self._u_scale2 if all_free else dmat[n : 2 * n][free] * self._u_scale2
+        )
         # The ridge keeps the factorisation defined where every term is in its linear regime;
         # the line search takes care of the step length.
-        h[diag] += 1e-12 + 1e-12 * float(np.max(h[diag]))
-        return h
+        diag += 1e-12 + 1e-12 * float(diag.max())
+        g = grad[free]
+        chol, info = lapack.dpotrf(h, lower=False, overwrite_a=True, clean=False)
+        if info != 0:
+            return -g
+        sol, info = lapack.dpotrs(chol, g, lower=False)
+        return -sol if info == 0 else -g
+
+    def _sqrt_rows(self, dmat: np.ndarray) -> np.ndarray:
+        n = self.n
+        return np.sqrt(np.concatenate([dmat[:n], dmat[2 * n :]]))
 
     def solve(
         self,
@@ -143,11 +157,7 @@ class CondensedProblem:
             dmat = (w - y * z / r) / r
             d = np.zeros(self.n)
             if free.any():
-                hff = self._hessian(dmat, free)
-                try:
-                    d[free] = -np.linalg.solve(hff, grad[free])
-                except np.linalg.LinAlgError:
-                    d[free] = -grad[free]
+                d[free] = self._newton_direction(dmat, free, grad)
             if active.any():
                 d[active] = -grad[active]
             alpha = 1.0

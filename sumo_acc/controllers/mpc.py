@@ -41,8 +41,12 @@ class MPC:
         self.solver = solver
         self.ipopt_max_iter = ipopt_max_iter
         self._ipopt: IpoptShooting | None = None
+        # KKT residual 1e-7: the closed-loop episode cost then differs from a fully converged
+        # IPOPT MPC by ~1e-8 relative (benchmarks/mpc_speed.py).
         self._primary = (
-            NewtonShooting(self.n, self.params) if solver == "newton" else self._get_ipopt()
+            NewtonShooting(self.n, self.params, tol=1e-7)
+            if solver == "newton"
+            else self._get_ipopt()
         )
         self.reset()
 
