@@ -7,6 +7,7 @@ paper's figures from :mod:`sumo_acc.paper` are printed beside ours, never used t
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import time
@@ -93,7 +94,38 @@ def com_single(
         ref_row = paper.COM_SINGLE.get(r["method"], {})
         r["paper_vs_ipo_pct"] = ref_row.get("vs_ipo_pct")
         r["paper_wall_s"] = ref_row.get("wall_s")
-    return {"x0": list(map(float, x0)), "rows": rows}
+    return {"x0": list(map(float, x0)), "rows": rows, "collapse": collapse_horizon(ref, x0, params)}
+
+
+def collapse_horizon(
+    ipo_cost: float,
+    x0: Sequence[float] = SINGLE_X0,
+    params: ACCParams | None = None,
+    lo: float = 2.5,
+    hi: float = 5.0,
+    factor: float = 2.0,
+) -> dict[str, float]:
+    """Bisect, on the dt grid, the shortest horizon whose MPC cost is below ``factor`` x IPO.
+
+    Section 4.1's acute jump: below the returned ``collapsed_s`` the MPC's episode cost is more
+    than ``factor`` times the optimum, from ``recovered_s`` on it is not (assuming, as the sweep
+    shows, one jump). ``lo`` must collapse and ``hi`` must not.
+    """
+    params = params or ACCParams()
+    n_lo, n_hi = params.steps(lo), params.steps(hi)
+
+    def ok(n: int) -> bool:
+        res = com_episode(
+            make_controller(ControllerSpec("mpc", n * params.dt), params), x0, params=params
+        )
+        return res.summary["cost"] < factor * ipo_cost
+
+    if ok(n_lo) or not ok(n_hi):
+        return {"collapsed_s": math.nan, "recovered_s": math.nan}
+    while n_hi - n_lo > 1:
+        mid = (n_lo + n_hi) // 2
+        n_lo, n_hi = (n_lo, mid) if ok(mid) else (mid, n_hi)
+    return {"collapsed_s": round(n_lo * params.dt, 10), "recovered_s": round(n_hi * params.dt, 10)}
 
 
 def _require_ipo(methods: Sequence[Method]) -> None:
@@ -176,9 +208,7 @@ def com_grid(
             }
         )
         for x0, r in zip(states, rows, strict=True):
-            per_state.append(
-                {"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **r}
-            )
+            per_state.append({"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **r})
     ref = costs["IPO"]
     for row in summary:
         c = costs[row["method"]]

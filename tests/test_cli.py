@@ -98,3 +98,6 @@ def test_table_com_single_json():
     assert rows["MPC h=2.5 s"]["vs_ipo_pct"] > 900 and rows["MPC h=2.7 s"]["vs_ipo_pct"] > 900
     assert 0 <= rows["MPC h=5 s"]["vs_ipo_pct"] < 0.3
     assert rows["MPC h=5 s"]["paper_vs_ipo_pct"] == -0.02
+    collapse = json.loads(proc.stdout)["collapse"]
+    assert 2.5 <= collapse["collapsed_s"] < collapse["recovered_s"] <= 5.0
+    assert collapse["recovered_s"] - collapse["collapsed_s"] == pytest.approx(0.1)

@@ -76,6 +76,12 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(title)
         print(format_table(out["rows"], cols))
+        if "collapse" in out:
+            c = out["collapse"]
+            print(
+                f"horizon collapse (MPC cost > 2x IPO) up to h = {c['collapsed_s']} s, "
+                f"recovered from h = {c['recovered_s']} s (paper: between 2.7 and 2.8 s)"
+            )
         if "wall_s" in out:
             print(f"wall time {out['wall_s']:.1f} s on {out['workers']} worker process(es)")
     return 0
