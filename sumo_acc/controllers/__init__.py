@@ -13,6 +13,7 @@ from pathlib import Path
 from sumo_acc.controllers.base import Controller, NonFiniteActionError
 from sumo_acc.controllers.ipo import IPO
 from sumo_acc.controllers.mpc import MPC
+from sumo_acc.controllers.sumo_builtin import SumoBuiltinACC
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
@@ -38,6 +39,7 @@ def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
 CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {
     "mpc": _make_mpc,
     "ipo": _make_ipo,
+    "sumo-acc": lambda spec, params: SumoBuiltinACC(params),
 }
 
 

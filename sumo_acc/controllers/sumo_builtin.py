@@ -1,0 +1,63 @@
+"""Baseline: SUMO's own ``ACC`` car-following model as a controller.
+
+SUMO's ``ACC`` model (Milanes & Shladover's ACC, ``carFollowModel="ACC"``) with the ego's vType
+``tau`` = t_g and ``minGap`` = d_0 decides the ego's next speed. Each step the controller asks it
+through a callable the SUMO scene provides (``vehicle.getFollowSpeed`` for the leader the sensor
+sees now) and turns the answer into a command, u = (v_next - v) / dt clipped to [u_min, u_max],
+which then goes through the same plant as every other controller (COM, delayed COM, HFM) and is
+scored with the same cost. So the comparison is between decision laws on one plant, not between
+plants. The controller never imports the traffic package: the scene binds the callable
+(``sumo_acc.traffic.bind_scene``); without a SUMO scene it fails with a one-line error.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+
+# () -> (ego speed now [m/s], the car-following model's ego speed one step later [m/s])
+FollowSpeed = Callable[[], tuple[float, float]]
+
+
+class SumoBuiltinACC:
+    """SUMO's ``ACC`` model deciding, the study's plant executing (see the module docstring)."""
+
+    name = "sumo-acc"
+
+    def __init__(self, params: ACCParams | None = None) -> None:
+        self.params = params or ACCParams()
+        self._follow: FollowSpeed | None = None
+        self.reset()
+
+    def bind_follow_speed(self, follow: FollowSpeed) -> None:
+        """Attach the scene's car-following model (called by ``sumo_acc.traffic.bind_scene``)."""
+        self._follow = follow
+
+    def reset(self) -> None:
+        """Clear the counters."""
+        self.steps = 0
+        self.clipped = 0
+
+    def act(self, state: np.ndarray) -> float:
+        """The command that makes the ego reach SUMO's ACC speed after one step [m/s^2]."""
+        if self._follow is None:
+            raise UserInputError(
+                "controller 'sumo-acc' is SUMO's own ACC model and needs a SUMO scenario: "
+                "use 'sumo-acc sumo --route routes/<file>.rou.xml --controller sumo-acc'"
+            )
+        p = self.params
+        v, v_next = self._follow()
+        u = (v_next - v) / p.dt
+        self.steps += 1
+        if not p.u_min <= u <= p.u_max:
+            self.clipped += 1
+        return float(np.clip(u, p.u_min, p.u_max))
+
+    def diagnostics(self) -> dict[str, Any]:
+        """Steps and how many commands were clipped to the input bounds."""
+        return {"steps": self.steps, "clipped": self.clipped, "solver_failures": 0}

@@ -1,0 +1,86 @@
+"""One SUMO episode: a route file, a controller and a plant through the one control loop."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sumo_acc.controllers.base import Controller
+from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
+from sumo_acc.params import ACCParams, validate_state
+from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.traffic.scenario import Scenario, load_scenario
+from sumo_acc.traffic.scene import SumoScene
+
+
+def scenario_params(scenario: Scenario, params: ACCParams | None = None) -> ACCParams:
+    """``params`` with the episode length set to the scenario's (a lead cycle sets its own)."""
+    return replace(params or ACCParams(), episode_s=scenario.duration)
+
+
+def initial_speed(scenario: Scenario, x0: Any, v0: float | None = None) -> float:
+    """The ego's initial speed: ``v0`` if given; with a lead cycle, the cycle's first speed - e_v0."""
+    if v0 is not None:
+        return float(v0)
+    if scenario.lead_cycle is not None:
+        return float(scenario.lead_cycle.speed[0] - validate_state(x0)[1])
+    return scenario.v0
+
+
+def bind_scene(controller: Controller, scene: SumoScene) -> None:
+    """Give a controller that asks SUMO's car-following model (``sumo-acc``) the scene's model.
+
+    Duck-typed on ``bind_follow_speed`` so controllers never import the traffic package.
+    """
+    bind = getattr(controller, "bind_follow_speed", None)
+    if bind is not None:
+        bind(scene.follow_speed)
+
+
+def sumo_summary(scene: SumoScene) -> dict[str, Any]:
+    """Scenario figures for the episode summary: cut-ins, leader changes, SUMO's step time."""
+    out: dict[str, Any] = {"scenario": scene.scenario.name}
+    if scene.scenario.lead_cycle is not None:
+        out["lead_cycle"] = scene.scenario.lead_cycle.name
+    if scene.leader_changes:
+        out["leader_changes"] = [
+            {"t": c.t, "from": c.old, "to": c.new, "e": c.state[0], "e_v": c.state[1], "a": c.state[2]}
+            for c in scene.leader_changes
+        ]
+    for vid in scene.cutins_done:
+        change = next((c for c in scene.leader_changes if c.new == vid), None)
+        if change is not None:
+            out["cutin_t"] = change.t
+            out["cutin_e"], out["cutin_e_v"], out["cutin_a"] = change.state
+    if scene.step_s:
+        out["sumo_step_us_median"] = float(np.median(scene.step_s) * 1e6)
+    return out
+
+
+def sumo_episode(
+    controller: Controller,
+    route: str | Path | Scenario,
+    plant: PlantSpec | None = None,
+    x0: Any = None,
+    v0: float | None = None,
+    params: ACCParams | None = None,
+    seed: int = 0,
+) -> EpisodeResult:
+    """Run ``controller`` on ``plant`` in the scenario of ``route`` for the scenario's length.
+
+    ``x0`` and ``v0`` default to the route file's (``x0`` param, ego ``departSpeed``). The
+    summary holds the keys of :func:`sumo_acc.loop.run_episode` plus :func:`sumo_summary`'s.
+    """
+    scenario = route if isinstance(route, Scenario) else load_scenario(route)
+    p = scenario_params(scenario, params)
+    x0 = validate_state(scenario.x0 if x0 is None else x0)
+    v = initial_speed(scenario, x0, v0)
+    scene = SumoScene(scenario, seed=seed)
+    with ControlLoop(scene, make_plant(plant or PlantSpec(), p), p) as loop:
+        bind_scene(controller, scene)
+        res = run_episode(controller, loop, x0, v, n_steps=scenario.n_steps(p.dt))
+        res.summary.update(sumo_summary(scene))
+    return res

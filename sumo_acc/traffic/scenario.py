@@ -1,0 +1,406 @@
+"""Scenarios from SUMO route files: the ego, its lead, cut-ins and other traffic.
+
+A scenario is an ordinary SUMO route file (``routes/*.rou.xml``): ``vType``, ``route``,
+``vehicle`` and ``flow`` elements that ``sumo``/``sumo-gui`` read as they are. The study's extras
+are SUMO ``<param>`` entries, which SUMO itself ignores:
+
+=========================== ========= ==================================================== =========
+vehicle / key               unit      meaning                                              default
+=========================== ========= ==================================================== =========
+``ego`` ``network``         path      network file, relative to the route file             ``../networks/highway.net.xml``
+``ego`` ``x0``              m m/s m/s2 initial ACC state "e e_v a"                          ``5 5 0``
+``ego`` ``sensorRange``     m         range of the ego's leader sensor                     250
+``ego`` ``cruiseSpeed``     m/s       speed of the virtual leader when none is in range    lane speed limit
+``ego`` ``duration``        s         episode length (a lead cycle sets its own)           20
+``lead`` ``cycle``          name      drive cycle the lead replays (``routes/cycles``)     constant speed
+any ``cutin.gapError``      m         cut into the ego's lane when its gap error to the    (no cut-in)
+                                      ego crosses this value
+any ``cutin.after``         s         earliest time of the cut-in                          0
+=========================== ========= ==================================================== =========
+
+The vehicle with id ``ego`` is the controlled vehicle and ``lead`` its initial leader; both depart
+at t = 0 on the same lane of one straight edge. The ego's ``departSpeed`` is the default initial
+speed v0; the lead's initial position and speed follow from x0 and v0 (its ``departPos`` and
+``departSpeed`` in the file only matter to ``sumo-gui``; tests keep them consistent).
+
+Mapping onto the paper (PAPER.md section 1): SUMO positions are front bumpers, so the paper's
+l_{i-1} - l_i - b_{i-1} is the lead's back minus the ego's front, b_{i-1} is the lead's vType
+``length``; the standstill distance d_0 is the ego's vType ``minGap`` (checked equal to
+``ACCParams.d0``), so SUMO's own ``getLeader`` gap (which excludes the ego's minGap) is
+gap - d_0 and the paper's e = getLeader gap - t_g v_i. The ego's vType ``tau`` is SUMO's ACC
+time gap (used by the ``sumo-acc`` baseline), checked equal to ``ACCParams.t_g``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from sumo_acc.cycles import DriveCycle, find_cycle
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams, is_multiple, validate_state
+from sumo_acc.traffic.xmltree import Node, parse
+
+EGO_ID = "ego"
+LEAD_ID = "lead"
+DEFAULT_NETWORK = "../networks/highway.net.xml"
+DEFAULT_X0 = (5.0, 5.0, 0.0)  # [m, m/s, m/s^2]
+DEFAULT_SENSOR_RANGE = 250.0  # [m]
+DEFAULT_DURATION = 20.0  # [s]
+# SUMO's vType defaults for passenger cars.
+_VTYPE_DEFAULTS = {"length": 5.0, "minGap": 2.5, "tau": 1.0, "carFollowModel": "Krauss"}
+
+
+@dataclass(frozen=True)
+class Network:
+    """The parts of a ``.net.xml`` a scenario needs: lane lengths per edge."""
+
+    path: Path
+    edges: dict[str, tuple[float, ...]]  # edge id -> lane lengths by index [m]
+    speeds: dict[str, tuple[float, ...]]  # edge id -> lane speed limits by index [m/s]
+
+
+@dataclass(frozen=True)
+class VehicleType:
+    """A ``vType`` as far as the study uses it."""
+
+    id: str
+    length: float  # [m]
+    min_gap: float  # [m]
+    tau: float  # SUMO's time headway (ACC time gap) [s]
+    car_following: str
+    line: int
+
+
+@dataclass(frozen=True)
+class VehicleDef:
+    """A ``vehicle`` element."""
+
+    id: str
+    vtype: VehicleType
+    edges: tuple[str, ...]
+    depart: str
+    lane: int
+    pos: float | None  # departPos, front bumper [m]
+    speed: float | None  # departSpeed [m/s]
+    params: dict[str, tuple[str, int]]
+    line: int
+
+
+@dataclass(frozen=True)
+class CutIn:
+    """A vehicle that changes into the ego's lane when its gap error to the ego crosses ``gap_error``."""
+
+    vehicle: str
+    gap_error: float  # e of the cutter relative to the ego at which it changes lanes [m]
+    after: float  # earliest time [s]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated route file with its network."""
+
+    route_file: Path
+    network: Network
+    edge: str  # the straight edge ego and lead drive on
+    lane: int  # their lane index
+    ego: VehicleDef
+    lead: VehicleDef
+    lead_cycle: DriveCycle | None
+    cutins: tuple[CutIn, ...]
+    x0: tuple[float, float, float]  # default initial ACC state [m, m/s, m/s^2]
+    v0: float  # default ego initial speed [m/s]
+    sensor_range: float  # [m]
+    cruise_speed: float  # speed of the virtual leader when none is in range [m/s]
+    duration: float  # episode length [s]
+    vehicles: tuple[str, ...]  # ids of all vehicle elements
+
+    @property
+    def name(self) -> str:
+        """File name without ``.rou.xml``."""
+        return self.route_file.name.removesuffix(".xml").removesuffix(".rou")
+
+    @property
+    def road_length(self) -> float:
+        """Length of the ego's lane [m]."""
+        return self.network.edges[self.edge][self.lane]
+
+    @property
+    def lane_id(self) -> str:
+        """SUMO id of the ego's lane."""
+        return f"{self.edge}_{self.lane}"
+
+    def n_steps(self, dt: float) -> int:
+        """Control steps in one episode."""
+        return round(self.duration / dt)
+
+    def where(self, node_line: int) -> str:
+        """``file:line`` for messages."""
+        return f"{self.route_file}:{node_line}"
+
+    def lead_start(self, x0: tuple[float, float, float], v0: float, p: ACCParams) -> float:
+        """Front position of the lead that gives gap error x0[0] at ego speed v0 [m]."""
+        assert self.ego.pos is not None
+        gap = x0[0] + p.d0 + p.t_g * v0
+        return self.ego.pos + gap + self.lead.vtype.length
+
+    def check(self, p: ACCParams, x0: tuple[float, float, float], v0: float) -> None:
+        """Check the scenario against the problem parameters and the initial state.
+
+        The ego's minGap must be d_0 and its tau t_g; the lead's start must fit on the road, and a
+        lead cycle (or a constant-speed lead) must stay on the road for the whole episode.
+        """
+        ego_t = self.ego.vtype
+        if not math.isclose(ego_t.min_gap, p.d0, abs_tol=1e-9):
+            raise UserInputError(
+                f"{self.where(ego_t.line)}: ego vType {ego_t.id!r} minGap {ego_t.min_gap} m must "
+                f"equal the standstill distance d0 = {p.d0} m"
+            )
+        if not math.isclose(ego_t.tau, p.t_g, abs_tol=1e-9):
+            raise UserInputError(
+                f"{self.where(ego_t.line)}: ego vType {ego_t.id!r} tau {ego_t.tau} s must equal "
+                f"the time gap t_g = {p.t_g} s"
+            )
+        if not is_multiple(self.duration, p.dt):
+            raise UserInputError(
+                f"{self.route_file}: episode duration {self.duration} s is not a multiple of dt {p.dt} s"
+            )
+        start = self.lead_start(x0, v0, p)
+        length = self.road_length
+        if start - self.lead.vtype.length < (self.ego.pos or 0.0) - 1e-9 or start > length:
+            raise UserInputError(
+                f"{self.where(self.lead.line)}: x0 = {list(x0)} with v0 = {v0} m/s puts the lead's "
+                f"front at {start:.2f} m, outside lane {self.lane_id} (ego front at "
+                f"{self.ego.pos} m, lane length {length:.2f} m)"
+            )
+        if self.lead_cycle is not None:
+            travel = self.lead_cycle.distance
+            what = f"drive cycle {self.lead_cycle.name!r} ({self.lead_cycle.duration:g} s)"
+        else:
+            travel = max(v0 + x0[1], 0.0) * self.duration
+            what = f"the constant-speed lead over {self.duration:g} s"
+        if start + travel > length:
+            raise UserInputError(
+                f"{self.route_file}: {what} drives {travel / 1000:.2f} km from {start:.1f} m, but lane "
+                f"{self.lane_id} of {self.network.path.name} is only {length / 1000:.2f} km long"
+            )
+
+
+def load_network(path: Path) -> Network:
+    """Read lane lengths and speed limits from a ``.net.xml``."""
+    root = parse(path, "network file")
+    if root.tag != "net":
+        raise UserInputError(f"{path}:{root.line}: expected a SUMO network (<net>), got <{root.tag}>")
+    edges: dict[str, tuple[float, ...]] = {}
+    speeds: dict[str, tuple[float, ...]] = {}
+    for edge in root.iter("edge"):
+        if edge.attrib.get("function") == "internal":
+            continue
+        lanes = sorted(edge.iter("lane"), key=lambda n: int(n.attrib.get("index", "0")))
+        edges[edge.attrib["id"]] = tuple(float(n.attrib["length"]) for n in lanes)
+        speeds[edge.attrib["id"]] = tuple(float(n.attrib.get("speed", "13.89")) for n in lanes)
+    return Network(path, edges, speeds)
+
+
+def _float(text: str, where: str, what: str, lo: float | None = None) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UserInputError(f"{where}: {what} must be a number, got {text!r}") from None
+    if not math.isfinite(value) or (lo is not None and value < lo):
+        bound = "a finite number" if lo is None else f"a finite number >= {lo}"
+        raise UserInputError(f"{where}: {what} must be {bound}, got {text!r}")
+    return value
+
+
+def _vtypes(root: Node, path: Path) -> dict[str, VehicleType]:
+    out = {"DEFAULT_VEHTYPE": VehicleType("DEFAULT_VEHTYPE", 5.0, 2.5, 1.0, "Krauss", root.line)}
+    for node in root.iter("vType"):
+        where = f"{path}:{node.line}"
+        a = {**_VTYPE_DEFAULTS, **node.attrib}
+        vid = node.attrib.get("id", "")
+        out[vid] = VehicleType(
+            vid,
+            _float(str(a["length"]), where, f"vType {vid!r} length", 0.0),
+            _float(str(a["minGap"]), where, f"vType {vid!r} minGap", 0.0),
+            _float(str(a["tau"]), where, f"vType {vid!r} tau", 0.0),
+            str(a["carFollowModel"]),
+            node.line,
+        )
+    return out
+
+
+def _vehicle(node: Node, path: Path, routes: dict[str, tuple[str, ...]],
+             vtypes: dict[str, VehicleType]) -> VehicleDef:
+    where = f"{path}:{node.line}"
+    vid = node.attrib.get("id", "")
+    tname = node.attrib.get("type", "DEFAULT_VEHTYPE")
+    if tname not in vtypes:
+        raise UserInputError(f"{where}: vehicle {vid!r} has unknown type {tname!r}")
+    if "route" in node.attrib:
+        rid = node.attrib["route"]
+        if rid not in routes:
+            raise UserInputError(f"{where}: vehicle {vid!r} uses unknown route {rid!r}")
+        edges = routes[rid]
+    else:
+        inner = node.iter("route")
+        if not inner:
+            raise UserInputError(f"{where}: vehicle {vid!r} has no route")
+        edges = tuple(inner[0].attrib.get("edges", "").split())
+    lane_text = node.attrib.get("departLane", "0")
+    try:
+        lane = int(lane_text)
+    except ValueError:
+        lane = -1
+    pos = node.attrib.get("departPos")
+    speed = node.attrib.get("departSpeed")
+    return VehicleDef(
+        vid, vtypes[tname], edges, node.attrib.get("depart", ""), lane,
+        _float(pos, where, f"vehicle {vid!r} departPos", 0.0) if pos is not None else None,
+        _float(speed, where, f"vehicle {vid!r} departSpeed", 0.0) if speed is not None else None,
+        node.params(), node.line,
+    )
+
+
+def load_scenario(route_file: str | Path) -> Scenario:
+    """Parse and validate a route file and its network (see the module docstring)."""
+    path = Path(route_file)
+    root = parse(path, "route file")
+    if root.tag != "routes":
+        raise UserInputError(f"{path}:{root.line}: expected a SUMO route file (<routes>), got <{root.tag}>")
+    vtypes = _vtypes(root, path)
+    routes = {n.attrib.get("id", ""): tuple(n.attrib.get("edges", "").split()) for n in root.iter("route")}
+    vehicles = {n.attrib.get("id", ""): n for n in root.iter("vehicle")}
+    for needed, role in ((EGO_ID, "the controlled vehicle"), (LEAD_ID, "the ego's initial leader")):
+        if needed not in vehicles:
+            found = ", ".join(repr(v) for v in vehicles) or "none"
+            raise UserInputError(
+                f"{path}: no vehicle with id {needed!r} ({role}); vehicles found: {found}"
+            )
+    ego = _vehicle(vehicles[EGO_ID], path, routes, vtypes)
+    lead = _vehicle(vehicles[LEAD_ID], path, routes, vtypes)
+    params = ego.params
+
+    def where(key: str, default_line: int) -> str:
+        return f"{path}:{params[key][1] if key in params else default_line}"
+
+    net_rel = params.get("network", (DEFAULT_NETWORK, ego.line))[0]
+    network = load_network((path.parent / net_rel).resolve() if not Path(net_rel).is_absolute() else Path(net_rel))
+
+    # The route must fit the network.
+    for node in [*root.iter("route"), *root.iter("vehicle"), *root.iter("flow"), *root.iter("trip")]:
+        edges = node.attrib.get("edges", "").split() + [
+            node.attrib[k] for k in ("from", "to") if k in node.attrib
+        ]
+        for inner in node.iter("route"):
+            edges += inner.attrib.get("edges", "").split()
+        for e in edges:
+            if e not in network.edges:
+                raise UserInputError(
+                    f"{path}:{node.line}: edge {e!r} is not in {network.path.name} "
+                    f"(edges: {', '.join(sorted(network.edges))})"
+                )
+    for veh in (ego, lead):
+        w = f"{path}:{veh.line}"
+        if len(veh.edges) != 1:
+            raise UserInputError(
+                f"{w}: vehicle {veh.id!r} must drive on one straight edge, its route has {len(veh.edges)}"
+            )
+        try:
+            depart = float(veh.depart)
+        except ValueError:
+            depart = math.nan
+        if depart != 0.0:
+            raise UserInputError(f"{w}: vehicle {veh.id!r} must depart at 0, got depart={veh.depart!r}")
+        n_lanes = len(network.edges[veh.edges[0]])
+        if not 0 <= veh.lane < n_lanes:
+            raise UserInputError(
+                f"{w}: vehicle {veh.id!r} departLane {veh.lane if veh.lane >= 0 else 'non-numeric'} "
+                f"does not exist: edge {veh.edges[0]!r} of {network.path.name} has lanes 0..{n_lanes - 1}"
+            )
+        length = network.edges[veh.edges[0]][veh.lane]
+        if veh.pos is None or not veh.vtype.length <= veh.pos <= length:
+            raise UserInputError(
+                f"{w}: vehicle {veh.id!r} needs a departPos between its length "
+                f"{veh.vtype.length} m and the lane length {length:.2f} m, got {veh.pos}"
+            )
+    if (lead.edges, lead.lane) != (ego.edges, ego.lane):
+        raise UserInputError(f"{path}:{lead.line}: the lead must start on the ego's edge and lane")
+    edge, lane = ego.edges[0], ego.lane
+
+    x0_text = params.get("x0", (" ".join(str(v) for v in DEFAULT_X0), ego.line))[0]
+    try:
+        x0 = tuple(float(v) for v in validate_state([float(t) for t in x0_text.split()]))
+    except (ValueError, UserInputError):
+        raise UserInputError(f"{where('x0', ego.line)}: x0 must be three numbers 'e e_v a', got {x0_text!r}") from None
+    v0 = ego.speed if ego.speed is not None else 0.0
+    sensor = _float(params.get("sensorRange", (str(DEFAULT_SENSOR_RANGE), 0))[0],
+                    where("sensorRange", ego.line), "sensorRange", 0.0)
+    if sensor <= 0:
+        raise UserInputError(f"{where('sensorRange', ego.line)}: sensorRange must be > 0 m")
+    cruise = _float(params.get("cruiseSpeed", (str(network.speeds[edge][lane]), 0))[0],
+                    where("cruiseSpeed", ego.line), "cruiseSpeed", 0.0)
+    cycle = None
+    if "cycle" in lead.params:
+        value, line = lead.params["cycle"]
+        cycle = find_cycle(value, path.parent, f"{path}:{line}")
+    if cycle is not None:
+        duration = cycle.duration
+    else:
+        duration = _float(params.get("duration", (str(DEFAULT_DURATION), 0))[0],
+                          where("duration", ego.line), "duration", 0.0)
+        if duration <= 0:
+            raise UserInputError(f"{where('duration', ego.line)}: duration must be > 0 s")
+
+    cutins = []
+    for vid, node in vehicles.items():
+        p = node.params()
+        keys = [k for k in p if k.startswith("cutin.")]
+        if not keys:
+            continue
+        unknown = sorted(set(keys) - {"cutin.gapError", "cutin.after"})
+        if unknown:
+            raise UserInputError(
+                f"{path}:{p[unknown[0]][1]}: unknown parameter {unknown[0]!r}; allowed: cutin.gapError, cutin.after"
+            )
+        if vid in (EGO_ID, LEAD_ID):
+            raise UserInputError(f"{path}:{node.line}: vehicle {vid!r} cannot cut in (use another id)")
+        if "cutin.gapError" not in p:
+            raise UserInputError(f"{path}:{node.line}: vehicle {vid!r} needs a cutin.gapError parameter [m]")
+        ge, gl = p["cutin.gapError"]
+        after, al = p.get("cutin.after", ("0", node.line))
+        cutins.append(CutIn(vid, _float(ge, f"{path}:{gl}", "cutin.gapError"),
+                            _float(after, f"{path}:{al}", "cutin.after", 0.0)))
+    return Scenario(
+        route_file=path, network=network, edge=edge, lane=lane, ego=ego, lead=lead,
+        lead_cycle=cycle, cutins=tuple(cutins), x0=x0, v0=float(v0), sensor_range=sensor,
+        cruise_speed=cruise, duration=duration, vehicles=tuple(vehicles),
+    )
+
+
+def sumo_options(p: ACCParams, seed: int = 0) -> dict[str, str]:
+    """SUMO options of every run (also written into the shipped ``.sumocfg`` files).
+
+    Teleports off, collisions only reported (the episode ends on them, SUMO resolves nothing),
+    a collision means touching bumpers (mingap factor 0), and the step is the control step.
+    """
+    return {
+        "step-length": f"{p.dt:g}",
+        "begin": "0",
+        "seed": str(int(seed)),
+        "time-to-teleport": "-1",
+        "collision.action": "warn",
+        "collision.mingap-factor": "0",
+        "collision.check-junctions": "true",
+        "no-step-log": "true",
+        "no-warnings": "true",
+    }
+
+
+def sumo_args(scenario: Scenario, p: ACCParams, seed: int = 0) -> list[str]:
+    """Command-line arguments (without the binary) to run ``scenario``."""
+    args = ["--net-file", str(scenario.network.path), "--route-files", str(scenario.route_file.resolve())]
+    for key, value in sumo_options(p, seed).items():
+        args += [f"--{key}", value]
+    return args

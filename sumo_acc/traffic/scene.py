@@ -1,0 +1,293 @@
+"""The SUMO scene: the :class:`~sumo_acc.scene.Scene` protocol over libsumo.
+
+Each control step (``ControlLoop.step``):
+
+1. :meth:`SumoScene.observe` asks SUMO for the ego's leader within the sensor range
+   (``vehicle.getLeader``). Whatever vehicle is the leader at that step *is* the leader: a cut-in
+   simply changes it. SUMO's gap excludes the ego's ``minGap``; with minGap = d_0 (checked by
+   :meth:`Scenario.check`) the bumper-to-bumper gap is SUMO's gap + d_0, so the paper's
+   e = gap - d_0 - t_g v_i is SUMO's gap - t_g v_i (PAPER.md section 1).
+2. :meth:`SumoScene.advance` writes the plant's ego motion back and steps SUMO. Ego and lead are
+   driven externally with every SUMO check off (speed mode 0, lane-change mode 0). SUMO moves a
+   vehicle by (new speed) x dt in a step (Euler), so the scene commands the *average* speed of the
+   step, (s_{k+1} - s_k) / dt, which lands SUMO's ego exactly on the plant's position, then sets
+   the reported speed and acceleration to the plant's (``vehicle.setPreviousSpeed``). SUMO's ego
+   then equals the plant's integration to rounding every step (tested to 1 cm and 1e-6 m/s).
+   The lead replays its cycle the same way: speeds at k dt are the linearly interpolated cycle,
+   positions are the exact integral of that piecewise-linear speed.
+3. Collisions are read from SUMO (``simulation.getCollisions``); teleports are off and
+   ``collision.action`` is ``warn``, so SUMO never resolves one: the step reports it and the
+   episode ends with the time and the vehicles involved.
+
+**No leader in sensor range.** The sensor then reports a virtual leader at the edge of its range
+(gap = ``sensorRange``) driving at the scenario's ``cruiseSpeed`` with zero acceleration and
+vehicle id ``""``: the ACC state stays finite and a controller closes in at most at its input
+limit until a real vehicle appears, the usual "virtual target" convention of ACC cruise mode.
+
+Limits: ego and lead drive on one straight edge (a lane position is the road coordinate); if the
+plant's ego reverses (negative speed), SUMO's ego keeps the plant's position but reports speed 0
+(SUMO has no negative speeds).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.plants.base import EgoState
+from sumo_acc.scene import LeadView, StepEvents
+from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario, sumo_args
+from sumo_acc.traffic.session import SumoSession
+
+_TOL = 1e-9
+_NO_EVENTS = StepEvents()
+
+
+@dataclass(frozen=True)
+class LeaderChange:
+    """The ego's leader changed (a cut-in, or a vehicle left the lane) at the start of step ``k``."""
+
+    k: int  # control step [-]
+    t: float  # episode time [s]
+    old: str
+    new: str
+    state: tuple[float, float, float]  # ACC state [e, e_v, a] right after the change
+
+
+class SumoScene:
+    """A scenario from a route file, run in libsumo (see the module docstring)."""
+
+    def __init__(self, scenario: Scenario, seed: int = 0, session: SumoSession | None = None) -> None:
+        self.scenario = scenario
+        self.seed = int(seed)
+        self.session = session or SumoSession()
+        self.params = ACCParams()
+        self._ls: Any = None
+        self._k = 0
+        self._ego = EgoState(0.0, 0.0, 0.0)
+        self._lead_speeds: np.ndarray | None = None
+        self._lead_v0 = 0.0
+        self._view = LeadView(0.0, 0.0, 0.0, "")
+        self._cut_pending: dict[str, tuple[float, float]] = {}
+        self._cut_prev: dict[str, float] = {}
+        self._ego_min_gap = scenario.ego.vtype.min_gap
+        self.leader_changes: list[LeaderChange] = []
+        self.cutins_done: dict[str, float] = {}  # cutter id -> episode time of the lane-change request
+        self.step_s: list[float] = []  # wall time of SUMO's part of each step (advance + observe) [s]
+
+    # -- Scene protocol ------------------------------------------------------------------------
+
+    def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> EgoState:
+        """Load the scenario and place ego and lead so the ACC state is ``x0`` at ego speed ``v0``."""
+        sc = self.scenario
+        self.params = p = params
+        e0, ev0, a0 = (float(v) for v in x0)
+        if not (math.isfinite(v0) and v0 >= 0):
+            raise UserInputError(f"{sc.route_file}: ego initial speed v0 must be >= 0 m/s, got {v0}")
+        v_lead = v0 + ev0
+        if sc.lead_cycle is not None:
+            self._lead_speeds = sc.lead_cycle.resample(p.dt)
+            if abs(v_lead - self._lead_speeds[0]) > 1e-9:
+                raise UserInputError(
+                    f"{sc.route_file}: the lead replays {sc.lead_cycle.name!r} from "
+                    f"{self._lead_speeds[0]} m/s, so v0 + e_v0 must equal it (got {v0} + {ev0})"
+                )
+            if len(self._lead_speeds) - 1 < sc.n_steps(p.dt):
+                raise UserInputError(f"{sc.route_file}: episode longer than the lead's cycle")
+        else:
+            self._lead_speeds = None
+            if v_lead < 0:
+                raise UserInputError(
+                    f"{sc.route_file}: lead speed v0 + e_v0 = {v_lead} m/s must be >= 0"
+                )
+        sc.check(p, (e0, ev0, a0), v0)
+        self._lead_v0 = v_lead
+        self._dt = p.dt
+        self._road_length = sc.road_length
+        self._range = sc.sensor_range
+        try:
+            self._ls = ls = self.session.load(sumo_args(sc, p, self.seed))
+            # Bound libsumo functions: the step runs every 0.1 s of simulated time, keep it lean.
+            self._set_speed = ls.vehicle.setSpeed
+            self._set_previous = ls.vehicle.setPreviousSpeed
+            self._get_leader = ls.vehicle.getLeader
+            self._sim_step = ls.simulationStep
+            self._n_colliding = ls.simulation.getCollidingVehiclesNumber
+            ls.simulationStep()  # inserts the vehicles departing at 0: this is episode time 0
+        except UserInputError:
+            raise
+        except Exception as exc:  # libsumo raises its own exception types with SUMO's message
+            msg = " ".join(str(exc).split())
+            raise UserInputError(f"{sc.route_file}: SUMO refused the scenario: {msg}") from None
+        present = set(ls.vehicle.getIDList())
+        for vid in (EGO_ID, LEAD_ID):
+            if vid not in present:
+                raise UserInputError(
+                    f"{sc.route_file}: SUMO did not insert vehicle {vid!r} at t = 0; give it "
+                    f'insertionChecks="none" or free its departPos'
+                )
+        lane = sc.lane_id
+        for vid in (EGO_ID, LEAD_ID):
+            ls.vehicle.setSpeedMode(vid, 0)
+            ls.vehicle.setLaneChangeMode(vid, 0)
+        assert sc.ego.pos is not None
+        ls.vehicle.moveTo(EGO_ID, lane, sc.ego.pos)
+        ls.vehicle.setPreviousSpeed(EGO_ID, v0, a0)
+        ls.vehicle.moveTo(LEAD_ID, lane, sc.lead_start((e0, ev0, a0), v0, p))
+        a_lead = 0.0
+        if self._lead_speeds is not None and len(self._lead_speeds) > 1:
+            a_lead = (self._lead_speeds[1] - self._lead_speeds[0]) / p.dt
+        ls.vehicle.setPreviousSpeed(LEAD_ID, v_lead, a_lead)
+        self._cut_pending = {c.vehicle: (c.gap_error, c.after) for c in sc.cutins}
+        self._cut_prev = {}
+        for vid in self._cut_pending:
+            if vid in present:
+                ls.vehicle.setLaneChangeMode(vid, 0)  # no lane change but the scripted one
+        self.cutins_done = {}
+        self.leader_changes = []
+        self.step_s = []
+        self._k = 0
+        self._ego = EgoState(float(sc.ego.pos), float(v0), a0)
+        self._view = self._read_leader()
+        return self._ego
+
+    def observe(self) -> LeadView:
+        """The ego's leader as its sensor sees it (read at the end of the last step)."""
+        return self._view
+
+    def advance(self, ego: EgoState) -> StepEvents:
+        """Write the ego's motion, drive the lead and cut-ins, step SUMO, detect collisions."""
+        t_start = time.perf_counter()
+        k = self._k
+        dt = self._dt
+        if ego.s >= self._road_length:
+            sc = self.scenario
+            raise UserInputError(
+                f"{sc.route_file}: the ego reached the end of lane {sc.lane_id} "
+                f"({sc.road_length:.1f} m) at t = {(k + 1) * dt:.1f} s; use a longer network"
+            )
+        step = ego.s - self._ego.s
+        set_speed = self._set_speed
+        if step >= 0.0:
+            set_speed(EGO_ID, step / dt)
+        else:  # reversing: place the ego, let SUMO not move it
+            self._ls.vehicle.moveTo(EGO_ID, self.scenario.lane_id, ego.s)
+            set_speed(EGO_ID, 0.0)
+        speeds = self._lead_speeds
+        if speeds is None:
+            set_speed(LEAD_ID, self._lead_v0)
+        else:
+            set_speed(LEAD_ID, 0.5 * (speeds[k] + speeds[k + 1]))
+        self._sim_step()
+        self._set_previous(EGO_ID, ego.v if ego.v > 0.0 else 0.0, ego.a)
+        if speeds is not None:
+            self._set_previous(LEAD_ID, speeds[k + 1], (speeds[k + 1] - speeds[k]) / dt)
+        self._k = k + 1
+        self._ego = ego
+        if self._cut_pending:
+            self._trigger_cutins()
+        events = self._collisions() if self._n_colliding() else _NO_EVENTS
+        old = self._view.vehicle
+        self._view = view = self._read_leader()
+        if view.vehicle != old:
+            p = self.params
+            e = view.gap - p.d0 - p.t_g * ego.v
+            self.leader_changes.append(
+                LeaderChange(self._k, self._k * dt, old, view.vehicle, (e, view.v - ego.v, ego.a))
+            )
+        self.step_s.append(time.perf_counter() - t_start)
+        return events
+
+    def close(self) -> None:
+        """End the SUMO simulation."""
+        self.session.close()
+
+    def __enter__(self) -> SumoScene:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- helpers ---------------------------------------------------------------------------------
+
+    def _read_leader(self) -> LeadView:
+        rng = self._range
+        vid, gap = self._get_leader(EGO_ID, rng) or ("", 0.0)
+        if vid:
+            gap += self._ego_min_gap
+            if gap <= rng:
+                vehicle = self._ls.vehicle
+                return LeadView(gap, vehicle.getSpeed(vid), vehicle.getAcceleration(vid), vid)
+        return LeadView(rng, self.scenario.cruise_speed, 0.0, "")
+
+    def _trigger_cutins(self) -> None:
+        """Request the lane change of each cutter whose gap error to the ego crossed its target."""
+        ls, p = self._ls, self.params
+        t = self._k * p.dt
+        present = None
+        for vid, (target, after) in list(self._cut_pending.items()):
+            if present is None:
+                present = set(ls.vehicle.getIDList())
+            if vid not in present or t + _TOL < after:
+                continue
+            if ls.vehicle.getLaneIndex(vid) == self.scenario.lane:
+                del self._cut_pending[vid]
+                continue
+            back = ls.vehicle.getLanePosition(vid) - ls.vehicle.getLength(vid)
+            e = back - self._ego.s - p.d0 - p.t_g * self._ego.v
+            diff = e - target
+            prev = self._cut_prev.get(vid)
+            self._cut_prev[vid] = diff
+            if diff == 0.0 or (prev is not None and (prev < 0) != (diff < 0)):
+                remaining = max(self.scenario.duration - t, p.dt)
+                ls.vehicle.changeLane(vid, self.scenario.lane, remaining)
+                self.cutins_done[vid] = t
+                del self._cut_pending[vid]
+
+    def _collisions(self) -> StepEvents:
+        ls = self._ls
+        cols = ls.simulation.getCollisions()
+        vehicles = tuple(dict.fromkeys(v for c in cols for v in (c.collider, c.victim)))
+        detail = "; ".join(
+            f"{c.collider} hit {c.victim} ({c.type}) on {c.lane} at {c.pos:.2f} m" for c in cols
+        )
+        t = self._k * self.params.dt
+        return StepEvents(True, vehicles, f"collision at t = {t:.1f} s: {detail}", {"t": t})
+
+    # -- for the SUMO ACC baseline and for tests -------------------------------------------------
+
+    def follow_speed(self) -> tuple[float, float]:
+        """SUMO's car-following model of the ego: (ego speed now, its speed after one step) [m/s].
+
+        This is ``vehicle.getFollowSpeed`` of the ego's vType (the ``ACC`` model with tau = t_g in
+        the shipped routes) for the leader the sensor sees now (the virtual leader when none).
+        """
+        ls, view = self._ls, self._view
+        v = self._ego.v
+        decel = ls.vehicle.getDecel(view.vehicle) if view.vehicle else ls.vehicle.getDecel(EGO_ID)
+        v_next = ls.vehicle.getFollowSpeed(
+            EGO_ID, max(v, 0.0), view.gap - self._ego_min_gap, view.v, decel, view.vehicle
+        )
+        return v, float(v_next)
+
+    def sumo_ego(self) -> tuple[float, float, float]:
+        """SUMO's own view of the ego: lane position [m], speed [m/s], acceleration [m/s^2]."""
+        ls = self._ls
+        return (ls.vehicle.getLanePosition(EGO_ID), ls.vehicle.getSpeed(EGO_ID),
+                ls.vehicle.getAcceleration(EGO_ID))
+
+    def sumo_vehicle(self, vid: str) -> tuple[float, float, int]:
+        """SUMO's lane position [m], speed [m/s] and lane index of vehicle ``vid``."""
+        ls = self._ls
+        return (ls.vehicle.getLanePosition(vid), ls.vehicle.getSpeed(vid), ls.vehicle.getLaneIndex(vid))
+
+    @property
+    def time(self) -> float:
+        """Episode time [s] (SUMO's clock minus the insertion step)."""
+        return self._k * self.params.dt
