@@ -6,6 +6,7 @@ import gymnasium as gym
 
 _ENVS = {
     "sumo_acc/CarFollowing-v0": "sumo_acc.envs.com_env:CarFollowingEnv",
+    "sumo_acc/SumoCarFollowing-v0": "sumo_acc.envs.sumo_env:SumoCarFollowingEnv",
 }
 
 

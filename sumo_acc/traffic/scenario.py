@@ -40,6 +40,7 @@ from pathlib import Path
 from sumo_acc.cycles import DriveCycle, find_cycle
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams, is_multiple, validate_state
+from sumo_acc.paths import project_root
 from sumo_acc.traffic.xmltree import Node, parse
 
 EGO_ID = "ego"
@@ -263,9 +264,19 @@ def _vehicle(node: Node, path: Path, routes: dict[str, tuple[str, ...]],
     )
 
 
+def resolve_route(route_file: str | Path) -> Path:
+    """``route_file`` as given if it exists, else relative to the project folder (``routes/...``)."""
+    path = Path(route_file)
+    if not path.exists() and not path.is_absolute():
+        candidate = project_root() / path
+        if candidate.exists():
+            return candidate
+    return path
+
+
 def load_scenario(route_file: str | Path) -> Scenario:
     """Parse and validate a route file and its network (see the module docstring)."""
-    path = Path(route_file)
+    path = resolve_route(route_file)
     root = parse(path, "route file")
     if root.tag != "routes":
         raise UserInputError(f"{path}:{root.line}: expected a SUMO route file (<routes>), got <{root.tag}>")

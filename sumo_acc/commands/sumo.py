@@ -1,0 +1,78 @@
+"""``sumo-acc sumo``: one episode in a SUMO scenario (a route file), summary as a table or JSON."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from sumo_acc.commands._common import dump_json, finite_float, format_table, positive_float
+from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
+from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams, validate_state
+from sumo_acc.plants import PLANTS, PlantSpec
+from sumo_acc.provenance import provenance
+from sumo_acc.traffic import initial_speed, load_scenario, scenario_params, sumo_episode
+
+SUMMARY_KEYS = (*EPISODE_KEYS, "collision")
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register the sub-command."""
+    p = sub.add_parser("sumo", help="run one episode in a SUMO scenario (route file)")
+    p.add_argument("--route", required=True, type=Path, help="route file, e.g. routes/cutin.rou.xml")
+    p.add_argument("--controller", required=True, choices=sorted(CONTROLLERS))
+    p.add_argument("--horizon", type=positive_float, default=5.0, help="MPC horizon [s]")
+    p.add_argument("--agent", type=Path, default=None, help="DRL agent (.zip)")
+    p.add_argument("--plant", choices=sorted(PLANTS), default="com")
+    p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
+    p.add_argument("--x0", type=finite_float, nargs=3, default=None, metavar=("E", "EV", "A"),
+                   help="initial state e [m] e_v [m/s] a [m/s^2] (default: the route file's x0)")
+    p.add_argument("--v0", type=finite_float, default=None,
+                   help="ego initial speed [m/s] (default: the ego's departSpeed, or for a lead "
+                        "cycle its first speed - e_v0)")
+    p.add_argument("--seed", type=int, default=0, help="SUMO's random seed (recorded)")
+    p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the episode and print its summary."""
+    if args.delay is not None and args.delay < 0:
+        raise UserInputError(f"--delay must be >= 0 s, got {args.delay}")
+    scenario = load_scenario(args.route)
+    params = scenario_params(scenario, ACCParams())
+    x0 = validate_state(scenario.x0 if args.x0 is None else args.x0, "--x0")
+    v0 = initial_speed(scenario, x0, args.v0)
+    t0 = time.perf_counter()
+    spec = ControllerSpec(args.controller, horizon=args.horizon, agent=args.agent)
+    ctrl = make_controller(spec, params)
+    build_s = time.perf_counter() - t0
+    res = sumo_episode(ctrl, scenario, PlantSpec(args.plant, args.delay), x0, v0, params, args.seed)
+    summary = dict(res.summary)
+    summary["build_s"] = build_s
+    if args.trajectory is not None:
+        res.trajectory.to_csv(args.trajectory, index=False)
+    if args.json:
+        out = {
+            **summary,
+            "config": {
+                "route": str(args.route), "controller": args.controller, "horizon": args.horizon,
+                "plant": args.plant, "x0": x0.tolist(), "v0": v0, "delay": args.delay,
+                "seed": args.seed, "agent": str(args.agent) if args.agent else None,
+            },
+            "diagnostics": res.diagnostics,
+            **provenance(),
+        }
+        print(dump_json(out))
+    else:
+        rows = [{"metric": k, "value": summary[k]} for k in SUMMARY_KEYS if k in summary]
+        rows += [{"metric": k, "value": v} for k, v in summary.items()
+                 if k not in SUMMARY_KEYS and k != "leader_changes"]
+        for c in summary.get("leader_changes", []):
+            rows.append({"metric": f"leader {c['from'] or '-'} -> {c['to'] or '-'}",
+                         "value": f"t={c['t']:.1f} s e={c['e']:.2f} m e_v={c['e_v']:.2f} m/s"})
+        print(format_table(rows, ["metric", "value"]))
+    return 0
