@@ -50,7 +50,7 @@ def format_table(rows: Sequence[Mapping[str, Any]], columns: Iterable[str]) -> s
 
 
 def positive_float(text: str) -> float:
-    """argparse type: a finite float > 0."""
+    """Argparse type: a finite float > 0."""
     try:
         value = float(text)
     except ValueError:
@@ -61,7 +61,7 @@ def positive_float(text: str) -> float:
 
 
 def finite_float(text: str) -> float:
-    """argparse type: a finite float."""
+    """Argparse type: a finite float."""
     try:
         value = float(text)
     except ValueError:

@@ -43,7 +43,7 @@ from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState
 from sumo_acc.scene import LeadView, StepEvents
 from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario, sumo_args
-from sumo_acc.traffic.session import SumoSession
+from sumo_acc.traffic.session import SessionBusyError, SumoSession
 
 _TOL = 1e-9
 _NO_EVENTS = StepEvents()
@@ -120,7 +120,7 @@ class SumoScene:
             self._sim_step = ls.simulationStep
             self._n_colliding = ls.simulation.getCollidingVehiclesNumber
             ls.simulationStep()  # inserts the vehicles departing at 0: this is episode time 0
-        except UserInputError:
+        except (UserInputError, SessionBusyError):
             raise
         except Exception as exc:  # libsumo raises its own exception types with SUMO's message
             msg = " ".join(str(exc).split())

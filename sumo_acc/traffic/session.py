@@ -19,6 +19,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
+class SessionBusyError(RuntimeError):
+    """A second libsumo simulation was asked for in a process that already runs one."""
+
+
 _active: list[SumoSession] = []  # the process's one running session (libsumo is a singleton)
 
 
@@ -69,7 +73,7 @@ class SumoSession:
         """(Re)start the simulation with SUMO command-line ``args``; return the libsumo module."""
         ls = libsumo()
         if _active and _active[0] is not self:
-            raise RuntimeError(
+            raise SessionBusyError(
                 "libsumo allows one simulation per process and another SumoSession is open; "
                 "close it first or run in a separate process"
             )

@@ -1,0 +1,195 @@
+"""The SUMO scene in the one control loop: write-back, lead replay, leaders, collisions.
+
+Real SUMO through libsumo; each test closes its simulation (one per process).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sumo_acc.controllers import MPC, SumoBuiltinACC
+from sumo_acc.errors import UserInputError
+from sumo_acc.experiment import com_episode
+from sumo_acc.loop import ControlLoop, run_episode
+from sumo_acc.params import ACCParams
+from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.traffic import SumoScene, SumoSession, load_scenario, sumo_episode
+from sumo_acc.traffic.runner import bind_scene, scenario_params
+
+from .conftest import ROUTES, Scripted, route_text, write_route
+
+P = ACCParams()
+
+
+def _loop(route: Path | str, plant: PlantSpec = PlantSpec(), seed: int = 0) -> ControlLoop:
+    sc = load_scenario(route)
+    p = scenario_params(sc, P)
+    return ControlLoop(SumoScene(sc, seed=seed), make_plant(plant, p), p)
+
+
+@pytest.mark.parametrize(
+    "plant", [PlantSpec("com"), PlantSpec("com", delay=0.2), PlantSpec("com", delay=0.15)],
+    ids=["com", "com-delay0.2", "com-delay0.15"],
+)
+def test_sumo_ego_matches_the_plant_every_step(plant: PlantSpec) -> None:
+    """SUMO's ego position and speed equal the plant's integration to 1 cm and 1e-6 m/s."""
+    t = np.arange(200) * P.dt
+    u = -0.5 + 2.0 * np.sin(2 * np.pi * t / 4.0)  # [m/s^2], within [-3, 2] once clipped
+    u = np.clip(u, P.u_min, P.u_max)
+    with _loop(ROUTES / "constant.rou.xml", plant) as loop:
+        loop.reset([5.0, 5.0, 0.0], 20.0)
+        scene = loop.scene
+        worst_s = worst_v = 0.0
+        for k in range(200):
+            loop.step(float(u[k]))
+            s, v, a = scene.sumo_ego()
+            assert loop.ego.v > 0
+            worst_s = max(worst_s, abs(s - loop.ego.s))
+            worst_v = max(worst_v, abs(v - loop.ego.v))
+            assert abs(s - loop.ego.s) < 0.01 and abs(v - loop.ego.v) < 1e-6, k
+            assert a == pytest.approx(loop.ego.a, abs=1e-9)
+        assert worst_s < 1e-9 and worst_v < 1e-9  # in fact equal to rounding
+
+
+@pytest.mark.parametrize("name", ["hwfet", "ftp75", "us06"])
+def test_lead_replays_its_cycle_exactly_and_the_cycle_completes(name: str) -> None:
+    sc = load_scenario(ROUTES / f"{name}.rou.xml")
+    p = scenario_params(sc, P)
+    speeds = sc.lead_cycle.resample(p.dt)
+    dist = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * p.dt)])
+    ctrl = SumoBuiltinACC(p)
+    with ControlLoop(SumoScene(sc), make_plant(PlantSpec(), p), p) as loop:
+        bind_scene(ctrl, loop.scene)
+        loop.reset(sc.x0, sc.v0)
+        s0 = loop.scene.sumo_vehicle("lead")[0]
+        n = sc.n_steps(p.dt)
+        assert n == len(speeds) - 1 == round(sc.lead_cycle.duration / p.dt)
+        err_v = err_s = 0.0
+        for k in range(n):
+            out = loop.step(ctrl.act(loop.state))
+            assert not out.events.collision, out.events.detail
+            s, v, _ = loop.scene.sumo_vehicle("lead")
+            err_v = max(err_v, abs(v - speeds[k + 1]))
+            err_s = max(err_s, abs(s - s0 - dist[k + 1]))
+        assert err_v < 1e-9 and err_s < 1e-6
+        assert loop.scene.time == pytest.approx(sc.lead_cycle.duration)
+
+
+def test_consistency_with_the_pure_com_episode_mpc() -> None:
+    """Constant-speed lead, COM plant, MPC h = 5 s: SUMO cost = pure-COM cost within 0.1 %."""
+    mpc = MPC(P, horizon=5.0)
+    x0 = [5.0, 5.0, 0.0]
+    sumo = sumo_episode(mpc, ROUTES / "constant.rou.xml", PlantSpec("com"), x0, 20.0)
+    com = com_episode(mpc, x0, PlantSpec("com"), v0=20.0)
+    assert sumo.summary["status"] == "ok" and sumo.summary["steps"] == com.summary["steps"] == 200
+    rel = abs(sumo.summary["cost"] - com.summary["cost"]) / com.summary["cost"]
+    assert rel < 1e-3
+    np.testing.assert_allclose(sumo.trajectory["e"], com.trajectory["e"], atol=1e-8)
+
+
+def test_consistency_with_delay_scripted_commands() -> None:
+    """Same check with a delayed plant and a fixed command sequence (no solver in the way)."""
+    u = list(-0.4 + 0.6 * np.sin(np.arange(200) * 0.07))  # [m/s^2], the ego falls back: no contact
+    x0 = [2.0, -1.0, 0.5]
+    plant = PlantSpec("com", delay=0.2)
+    sumo = sumo_episode(Scripted(u), ROUTES / "constant.rou.xml", plant, x0, 20.0)
+    com = com_episode(Scripted(u), x0, plant, v0=20.0)
+    assert sumo.summary["status"] == "ok" and sumo.summary["steps"] == 200
+    assert sumo.summary["cost"] == pytest.approx(com.summary["cost"], rel=1e-9)
+
+
+@pytest.mark.parametrize("controller", ["mpc", "sumo-acc"])
+def test_cut_in_leaves_the_cut_in_range_and_is_survived(controller: str) -> None:
+    ctrl = MPC(P, horizon=5.0) if controller == "mpc" else SumoBuiltinACC(P)
+    res = sumo_episode(ctrl, ROUTES / "cutin.rou.xml")
+    s = res.summary
+    assert s["status"] == "ok" and not s["collision"] and s["steps"] == 200
+    (change,) = s["leader_changes"]
+    assert (change["from"], change["to"]) == ("lead", "cutter")
+    assert -20.0 <= s["cutin_e"] <= -10.0
+    # The logged state right after the change is the one the controller saw.
+    k = round(s["cutin_t"] / P.dt)
+    assert res.trajectory["e"].iloc[k] == pytest.approx(s["cutin_e"])
+    assert res.trajectory["e"].iloc[k - 1] > -5.0  # before: following the lead
+
+
+def test_no_leader_in_range_gives_the_virtual_leader(tmp_path: Path) -> None:
+    text = route_text("constant").replace(
+        '<param key="sensorRange" value="250"/>',
+        '<param key="sensorRange" value="50"/>\n        <param key="cruiseSpeed" value="30"/>',
+    )
+    route = write_route(tmp_path, text)
+    with _loop(route) as loop:
+        state = loop.reset([100.0, 0.0, 0.0], 20.0)  # lead 122.5 m ahead, beyond 50 m
+        view = loop.scene.observe()
+        assert (view.vehicle, view.gap, view.v, view.a) == ("", 50.0, 30.0, 0.0)
+        np.testing.assert_allclose(state, [50.0 - P.d0 - P.t_g * 20.0, 10.0, 0.0])
+        seen = None
+        for k in range(200):
+            loop.step(2.0)
+            gap_true = loop.scene.sumo_vehicle("lead")[0] - 5.0 - loop.ego.s
+            view = loop.scene.observe()
+            assert (view.vehicle == "lead") == (gap_true <= 50.0), k
+            if view.vehicle:
+                seen = k + 1
+                assert view.gap == pytest.approx(gap_true, abs=1e-9)
+                break
+        assert seen is not None
+        (change,) = loop.scene.leader_changes
+        assert (change.old, change.new, change.k) == ("", "lead", seen)
+
+
+def test_collision_ends_the_episode_and_sumo_resolves_nothing() -> None:
+    with _loop(ROUTES / "constant.rou.xml") as loop:
+        # Lead at 5 m/s, 2.5 m ahead of an ego at 20 m/s that does not brake.
+        res = run_episode(Scripted([0.0]), loop, [-20.0, -15.0, 0.0], 20.0)
+        s = res.summary
+        assert s["status"] == "collision" and s["collision"]
+        assert s["collision_vehicles"] == ["ego", "lead"]
+        # Closed form: the gap 2.5 m closes at 15 m/s -> contact during the 2nd step.
+        assert s["collision_time"] == pytest.approx(0.2) and s["steps"] == 2
+        assert "collision at t = 0.2 s" in s["detail"]
+        ls = loop.scene._ls
+        assert {"ego", "lead"} <= set(ls.vehicle.getIDList())  # not removed, not teleported
+        assert ls.simulation.getStartingTeleportNumber() == 0
+
+
+def test_sumo_acc_holds_steady_state_and_needs_a_sumo_scene() -> None:
+    res = sumo_episode(SumoBuiltinACC(P), ROUTES / "constant.rou.xml", x0=[0.0, 0.0, 0.0], v0=20.0)
+    assert res.summary["status"] == "ok"
+    assert np.abs(res.trajectory["e"]).max() < 1e-6
+    assert np.abs(res.trajectory["u"]).max() < 1e-6
+    with pytest.raises(UserInputError, match="needs a SUMO scenario"):
+        com_episode(SumoBuiltinACC(P), [0.0, 0.0, 0.0])
+
+
+def test_sumo_acc_reacts_like_an_acc(tmp_path: Path) -> None:
+    """Starting too close to a slower lead, SUMO's ACC brakes, and opens the gap without contact."""
+    res = sumo_episode(SumoBuiltinACC(P), ROUTES / "constant.rou.xml", x0=[-10.0, -3.0, 0.0], v0=20.0)
+    traj = res.trajectory
+    assert res.summary["status"] == "ok"
+    assert traj["u"].iloc[0] < 0 and traj["e"].iloc[-1] > traj["e"].iloc[0]
+
+
+def test_runs_are_deterministic() -> None:
+    a = sumo_episode(SumoBuiltinACC(P), ROUTES / "cutin.rou.xml", seed=3)
+    b = sumo_episode(SumoBuiltinACC(P), ROUTES / "cutin.rou.xml", seed=3)
+    assert a.summary["cost"] == b.summary["cost"]
+
+
+def test_one_simulation_per_process() -> None:
+    with SumoSession() as first:
+        sc = load_scenario(ROUTES / "constant.rou.xml")
+        first_scene = SumoScene(sc, session=first)
+        first_scene.reset(np.array(sc.x0), sc.v0, P)
+        with pytest.raises(RuntimeError, match="one simulation per process"):
+            SumoScene(sc).reset(np.array(sc.x0), sc.v0, P)
+    assert not first.running
+
+
+def test_lead_speed_must_match_the_cycle_start() -> None:
+    with pytest.raises(UserInputError, match="v0 \\+ e_v0 must equal it"):
+        sumo_episode(SumoBuiltinACC(P), ROUTES / "us06.rou.xml", x0=[0.0, 0.0, 0.0], v0=5.0)
