@@ -89,7 +89,9 @@ def load_cycle(path: str | Path, name: str | None = None) -> DriveCycle:
         if not row or all(not c.strip() for c in row):
             continue
         if len(row) != 2:
-            raise UserInputError(f"{path}:{line}: expected 2 columns (time_s,speed_mps), got {len(row)}")
+            raise UserInputError(
+                f"{path}:{line}: expected 2 columns (time_s,speed_mps), got {len(row)}"
+            )
         t = _number(row[0], path, line, "time_s")
         v = _number(row[1], path, line, "speed_mps")
         if not times and t != 0.0:

@@ -21,17 +21,29 @@ SUMMARY_KEYS = (*EPISODE_KEYS, "collision")
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the sub-command."""
     p = sub.add_parser("sumo", help="run one episode in a SUMO scenario (route file)")
-    p.add_argument("--route", required=True, type=Path, help="route file, e.g. routes/cutin.rou.xml")
+    p.add_argument(
+        "--route", required=True, type=Path, help="route file, e.g. routes/cutin.rou.xml"
+    )
     p.add_argument("--controller", required=True, choices=sorted(CONTROLLERS))
     p.add_argument("--horizon", type=positive_float, default=5.0, help="MPC horizon [s]")
     p.add_argument("--agent", type=Path, default=None, help="DRL agent (.zip)")
     p.add_argument("--plant", choices=sorted(PLANTS), default="com")
     p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
-    p.add_argument("--x0", type=finite_float, nargs=3, default=None, metavar=("E", "EV", "A"),
-                   help="initial state e [m] e_v [m/s] a [m/s^2] (default: the route file's x0)")
-    p.add_argument("--v0", type=finite_float, default=None,
-                   help="ego initial speed [m/s] (default: the ego's departSpeed, or for a lead "
-                        "cycle its first speed - e_v0)")
+    p.add_argument(
+        "--x0",
+        type=finite_float,
+        nargs=3,
+        default=None,
+        metavar=("E", "EV", "A"),
+        help="initial state e [m] e_v [m/s] a [m/s^2] (default: the route file's x0)",
+    )
+    p.add_argument(
+        "--v0",
+        type=finite_float,
+        default=None,
+        help="ego initial speed [m/s] (default: the ego's departSpeed, or for a lead "
+        "cycle its first speed - e_v0)",
+    )
     p.add_argument("--seed", type=int, default=0, help="SUMO's random seed (recorded)")
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -59,9 +71,15 @@ def run(args: argparse.Namespace) -> int:
         out = {
             **summary,
             "config": {
-                "route": str(args.route), "controller": args.controller, "horizon": args.horizon,
-                "plant": args.plant, "x0": x0.tolist(), "v0": v0, "delay": args.delay,
-                "seed": args.seed, "agent": str(args.agent) if args.agent else None,
+                "route": str(args.route),
+                "controller": args.controller,
+                "horizon": args.horizon,
+                "plant": args.plant,
+                "x0": x0.tolist(),
+                "v0": v0,
+                "delay": args.delay,
+                "seed": args.seed,
+                "agent": str(args.agent) if args.agent else None,
             },
             "diagnostics": res.diagnostics,
             **provenance(),
@@ -69,10 +87,17 @@ def run(args: argparse.Namespace) -> int:
         print(dump_json(out))
     else:
         rows = [{"metric": k, "value": summary[k]} for k in SUMMARY_KEYS if k in summary]
-        rows += [{"metric": k, "value": v} for k, v in summary.items()
-                 if k not in SUMMARY_KEYS and k != "leader_changes"]
+        rows += [
+            {"metric": k, "value": v}
+            for k, v in summary.items()
+            if k not in SUMMARY_KEYS and k != "leader_changes"
+        ]
         for c in summary.get("leader_changes", []):
-            rows.append({"metric": f"leader {c['from'] or '-'} -> {c['to'] or '-'}",
-                         "value": f"t={c['t']:.1f} s e={c['e']:.2f} m e_v={c['e_v']:.2f} m/s"})
+            rows.append(
+                {
+                    "metric": f"leader {c['from'] or '-'} -> {c['to'] or '-'}",
+                    "value": f"t={c['t']:.1f} s e={c['e']:.2f} m e_v={c['e_v']:.2f} m/s",
+                }
+            )
         print(format_table(rows, ["metric", "value"]))
     return 0

@@ -120,7 +120,11 @@ class SumoCarFollowingEnv(gym.Env):
         self._k = 0
         assert self._loop is not None
         state = self._loop.reset(x0, v0)
-        return state.astype(np.float32), {"x0": x0, "v0": v0, "leader": self._scene.observe().vehicle}
+        return state.astype(np.float32), {
+            "x0": x0,
+            "v0": v0,
+            "leader": self._scene.observe().vehicle,
+        }
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Apply the normalised action for one 0.1 s step."""
@@ -134,7 +138,11 @@ class SumoCarFollowingEnv(gym.Env):
         terminated = bool(out.events.collision)
         truncated = (not terminated) and self._k >= self.scenario.n_steps(self.params.dt)
         info: dict[str, Any] = {
-            "c_e": row["c_e"], "c_u": row["c_u"], "c_j": row["c_j"], "cost": row["cost"], "u": u,
+            "c_e": row["c_e"],
+            "c_u": row["c_u"],
+            "c_j": row["c_j"],
+            "cost": row["cost"],
+            "u": u,
             "leader": self._scene.observe().vehicle,
         }
         if terminated:

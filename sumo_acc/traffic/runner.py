@@ -22,7 +22,7 @@ def scenario_params(scenario: Scenario, params: ACCParams | None = None) -> ACCP
 
 
 def initial_speed(scenario: Scenario, x0: Any, v0: float | None = None) -> float:
-    """The ego's initial speed: ``v0`` if given; with a lead cycle, the cycle's first speed - e_v0."""
+    """The ego's initial speed: ``v0`` if given; with a lead cycle, its first speed - e_v0."""
     if v0 is not None:
         return float(v0)
     if scenario.lead_cycle is not None:
@@ -47,7 +47,14 @@ def sumo_summary(scene: SumoScene) -> dict[str, Any]:
         out["lead_cycle"] = scene.scenario.lead_cycle.name
     if scene.leader_changes:
         out["leader_changes"] = [
-            {"t": c.t, "from": c.old, "to": c.new, "e": c.state[0], "e_v": c.state[1], "a": c.state[2]}
+            {
+                "t": c.t,
+                "from": c.old,
+                "to": c.new,
+                "e": c.state[0],
+                "e_v": c.state[1],
+                "a": c.state[2],
+            }
             for c in scene.leader_changes
         ]
     for vid in scene.cutins_done:

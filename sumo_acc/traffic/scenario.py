@@ -4,19 +4,22 @@ A scenario is an ordinary SUMO route file (``routes/*.rou.xml``): ``vType``, ``r
 ``vehicle`` and ``flow`` elements that ``sumo``/``sumo-gui`` read as they are. The study's extras
 are SUMO ``<param>`` entries, which SUMO itself ignores:
 
-=========================== ========= ==================================================== =========
-vehicle / key               unit      meaning                                              default
-=========================== ========= ==================================================== =========
-``ego`` ``network``         path      network file, relative to the route file             ``../networks/highway.net.xml``
-``ego`` ``x0``              m m/s m/s2 initial ACC state "e e_v a"                          ``5 5 0``
-``ego`` ``sensorRange``     m         range of the ego's leader sensor                     250
-``ego`` ``cruiseSpeed``     m/s       speed of the virtual leader when none is in range    lane speed limit
-``ego`` ``duration``        s         episode length (a lead cycle sets its own)           20
-``lead`` ``cycle``          name      drive cycle the lead replays (``routes/cycles``)     constant speed
-any ``cutin.gapError``      m         cut into the ego's lane when its gap error to the    (no cut-in)
-                                      ego crosses this value
-any ``cutin.after``         s         earliest time of the cut-in                          0
-=========================== ========= ==================================================== =========
+On the ``ego`` vehicle:
+
+- ``network`` (path): network file, relative to the route file; default
+  ``../networks/highway.net.xml``.
+- ``x0`` ("e e_v a" [m, m/s, m/s^2]): initial ACC state; default ``5 5 0``.
+- ``sensorRange`` [m]: range of the ego's leader sensor; default 250.
+- ``cruiseSpeed`` [m/s]: speed of the virtual leader when none is in range; default the lane's
+  speed limit.
+- ``duration`` [s]: episode length; default 20 (a lead cycle sets its own).
+
+On the ``lead`` vehicle: ``cycle`` (name): the drive cycle it replays (``routes/cycles/<name>.csv``
+or ``cycles/<name>.csv`` beside the route file); without it the lead keeps its initial speed.
+
+On any other vehicle: ``cutin.gapError`` [m]: cut into the ego's lane when this vehicle's gap
+error to the ego (as if it led the ego) crosses this value; ``cutin.after`` [s]: not before this
+time (default 0). Other vehicles and flows are SUMO's to drive.
 
 The vehicle with id ``ego`` is the controlled vehicle and ``lead`` its initial leader; both depart
 at t = 0 on the same lane of one straight edge. The ego's ``departSpeed`` is the default initial
@@ -91,7 +94,7 @@ class VehicleDef:
 
 @dataclass(frozen=True)
 class CutIn:
-    """A vehicle that changes into the ego's lane when its gap error to the ego crosses ``gap_error``."""
+    """A vehicle that changes into the ego's lane when its gap error crosses ``gap_error``."""
 
     vehicle: str
     gap_error: float  # e of the cutter relative to the ego at which it changes lanes [m]
@@ -165,7 +168,8 @@ class Scenario:
             )
         if not is_multiple(self.duration, p.dt):
             raise UserInputError(
-                f"{self.route_file}: episode duration {self.duration} s is not a multiple of dt {p.dt} s"
+                f"{self.route_file}: episode duration {self.duration} s is not a multiple of "
+                f"dt {p.dt} s"
             )
         start = self.lead_start(x0, v0, p)
         length = self.road_length
@@ -183,7 +187,8 @@ class Scenario:
             what = f"the constant-speed lead over {self.duration:g} s"
         if start + travel > length:
             raise UserInputError(
-                f"{self.route_file}: {what} drives {travel / 1000:.2f} km from {start:.1f} m, but lane "
+                f"{self.route_file}: {what} drives {travel / 1000:.2f} km from {start:.1f} m, "
+                f"but lane "
                 f"{self.lane_id} of {self.network.path.name} is only {length / 1000:.2f} km long"
             )
 
@@ -192,7 +197,9 @@ def load_network(path: Path) -> Network:
     """Read lane lengths and speed limits from a ``.net.xml``."""
     root = parse(path, "network file")
     if root.tag != "net":
-        raise UserInputError(f"{path}:{root.line}: expected a SUMO network (<net>), got <{root.tag}>")
+        raise UserInputError(
+            f"{path}:{root.line}: expected a SUMO network (<net>), got <{root.tag}>"
+        )
     edges: dict[str, tuple[float, ...]] = {}
     speeds: dict[str, tuple[float, ...]] = {}
     for edge in root.iter("edge"):
@@ -232,8 +239,9 @@ def _vtypes(root: Node, path: Path) -> dict[str, VehicleType]:
     return out
 
 
-def _vehicle(node: Node, path: Path, routes: dict[str, tuple[str, ...]],
-             vtypes: dict[str, VehicleType]) -> VehicleDef:
+def _vehicle(
+    node: Node, path: Path, routes: dict[str, tuple[str, ...]], vtypes: dict[str, VehicleType]
+) -> VehicleDef:
     where = f"{path}:{node.line}"
     vid = node.attrib.get("id", "")
     tname = node.attrib.get("type", "DEFAULT_VEHTYPE")
@@ -257,15 +265,20 @@ def _vehicle(node: Node, path: Path, routes: dict[str, tuple[str, ...]],
     pos = node.attrib.get("departPos")
     speed = node.attrib.get("departSpeed")
     return VehicleDef(
-        vid, vtypes[tname], edges, node.attrib.get("depart", ""), lane,
+        vid,
+        vtypes[tname],
+        edges,
+        node.attrib.get("depart", ""),
+        lane,
         _float(pos, where, f"vehicle {vid!r} departPos", 0.0) if pos is not None else None,
         _float(speed, where, f"vehicle {vid!r} departSpeed", 0.0) if speed is not None else None,
-        node.params(), node.line,
+        node.params(),
+        node.line,
     )
 
 
 def resolve_route(route_file: str | Path) -> Path:
-    """``route_file`` as given if it exists, else relative to the project folder (``routes/...``)."""
+    """``route_file`` as given if it exists, else relative to the project folder."""
     path = Path(route_file)
     if not path.exists() and not path.is_absolute():
         candidate = project_root() / path
@@ -279,9 +292,13 @@ def load_scenario(route_file: str | Path) -> Scenario:
     path = resolve_route(route_file)
     root = parse(path, "route file")
     if root.tag != "routes":
-        raise UserInputError(f"{path}:{root.line}: expected a SUMO route file (<routes>), got <{root.tag}>")
+        raise UserInputError(
+            f"{path}:{root.line}: expected a SUMO route file (<routes>), got <{root.tag}>"
+        )
     vtypes = _vtypes(root, path)
-    routes = {n.attrib.get("id", ""): tuple(n.attrib.get("edges", "").split()) for n in root.iter("route")}
+    routes = {
+        n.attrib.get("id", ""): tuple(n.attrib.get("edges", "").split()) for n in root.iter("route")
+    }
     vehicles = {n.attrib.get("id", ""): n for n in root.iter("vehicle")}
     for needed, role in ((EGO_ID, "the controlled vehicle"), (LEAD_ID, "the ego's initial leader")):
         if needed not in vehicles:
@@ -297,10 +314,17 @@ def load_scenario(route_file: str | Path) -> Scenario:
         return f"{path}:{params[key][1] if key in params else default_line}"
 
     net_rel = params.get("network", (DEFAULT_NETWORK, ego.line))[0]
-    network = load_network((path.parent / net_rel).resolve() if not Path(net_rel).is_absolute() else Path(net_rel))
+    network = load_network(
+        (path.parent / net_rel).resolve() if not Path(net_rel).is_absolute() else Path(net_rel)
+    )
 
     # The route must fit the network.
-    for node in [*root.iter("route"), *root.iter("vehicle"), *root.iter("flow"), *root.iter("trip")]:
+    for node in [
+        *root.iter("route"),
+        *root.iter("vehicle"),
+        *root.iter("flow"),
+        *root.iter("trip"),
+    ]:
         edges = node.attrib.get("edges", "").split() + [
             node.attrib[k] for k in ("from", "to") if k in node.attrib
         ]
@@ -316,19 +340,23 @@ def load_scenario(route_file: str | Path) -> Scenario:
         w = f"{path}:{veh.line}"
         if len(veh.edges) != 1:
             raise UserInputError(
-                f"{w}: vehicle {veh.id!r} must drive on one straight edge, its route has {len(veh.edges)}"
+                f"{w}: vehicle {veh.id!r} must drive on one straight edge, its route has "
+                f"{len(veh.edges)}"
             )
         try:
             depart = float(veh.depart)
         except ValueError:
             depart = math.nan
         if depart != 0.0:
-            raise UserInputError(f"{w}: vehicle {veh.id!r} must depart at 0, got depart={veh.depart!r}")
+            raise UserInputError(
+                f"{w}: vehicle {veh.id!r} must depart at 0, got depart={veh.depart!r}"
+            )
         n_lanes = len(network.edges[veh.edges[0]])
         if not 0 <= veh.lane < n_lanes:
             raise UserInputError(
-                f"{w}: vehicle {veh.id!r} departLane {veh.lane if veh.lane >= 0 else 'non-numeric'} "
-                f"does not exist: edge {veh.edges[0]!r} of {network.path.name} has lanes 0..{n_lanes - 1}"
+                f"{w}: vehicle {veh.id!r} departLane "
+                f"{veh.lane if veh.lane >= 0 else 'non-numeric'} does not exist: edge "
+                f"{veh.edges[0]!r} of {network.path.name} has lanes 0..{n_lanes - 1}"
             )
         length = network.edges[veh.edges[0]][veh.lane]
         if veh.pos is None or not veh.vtype.length <= veh.pos <= length:
@@ -344,14 +372,24 @@ def load_scenario(route_file: str | Path) -> Scenario:
     try:
         x0 = tuple(float(v) for v in validate_state([float(t) for t in x0_text.split()]))
     except (ValueError, UserInputError):
-        raise UserInputError(f"{where('x0', ego.line)}: x0 must be three numbers 'e e_v a', got {x0_text!r}") from None
+        raise UserInputError(
+            f"{where('x0', ego.line)}: x0 must be three numbers 'e e_v a', got {x0_text!r}"
+        ) from None
     v0 = ego.speed if ego.speed is not None else 0.0
-    sensor = _float(params.get("sensorRange", (str(DEFAULT_SENSOR_RANGE), 0))[0],
-                    where("sensorRange", ego.line), "sensorRange", 0.0)
+    sensor = _float(
+        params.get("sensorRange", (str(DEFAULT_SENSOR_RANGE), 0))[0],
+        where("sensorRange", ego.line),
+        "sensorRange",
+        0.0,
+    )
     if sensor <= 0:
         raise UserInputError(f"{where('sensorRange', ego.line)}: sensorRange must be > 0 m")
-    cruise = _float(params.get("cruiseSpeed", (str(network.speeds[edge][lane]), 0))[0],
-                    where("cruiseSpeed", ego.line), "cruiseSpeed", 0.0)
+    cruise = _float(
+        params.get("cruiseSpeed", (str(network.speeds[edge][lane]), 0))[0],
+        where("cruiseSpeed", ego.line),
+        "cruiseSpeed",
+        0.0,
+    )
     cycle = None
     if "cycle" in lead.params:
         value, line = lead.params["cycle"]
@@ -359,8 +397,12 @@ def load_scenario(route_file: str | Path) -> Scenario:
     if cycle is not None:
         duration = cycle.duration
     else:
-        duration = _float(params.get("duration", (str(DEFAULT_DURATION), 0))[0],
-                          where("duration", ego.line), "duration", 0.0)
+        duration = _float(
+            params.get("duration", (str(DEFAULT_DURATION), 0))[0],
+            where("duration", ego.line),
+            "duration",
+            0.0,
+        )
         if duration <= 0:
             raise UserInputError(f"{where('duration', ego.line)}: duration must be > 0 s")
 
@@ -373,20 +415,41 @@ def load_scenario(route_file: str | Path) -> Scenario:
         unknown = sorted(set(keys) - {"cutin.gapError", "cutin.after"})
         if unknown:
             raise UserInputError(
-                f"{path}:{p[unknown[0]][1]}: unknown parameter {unknown[0]!r}; allowed: cutin.gapError, cutin.after"
+                f"{path}:{p[unknown[0]][1]}: unknown parameter {unknown[0]!r}; allowed: "
+                "cutin.gapError, cutin.after"
             )
         if vid in (EGO_ID, LEAD_ID):
-            raise UserInputError(f"{path}:{node.line}: vehicle {vid!r} cannot cut in (use another id)")
+            raise UserInputError(
+                f"{path}:{node.line}: vehicle {vid!r} cannot cut in (use another id)"
+            )
         if "cutin.gapError" not in p:
-            raise UserInputError(f"{path}:{node.line}: vehicle {vid!r} needs a cutin.gapError parameter [m]")
+            raise UserInputError(
+                f"{path}:{node.line}: vehicle {vid!r} needs a cutin.gapError parameter [m]"
+            )
         ge, gl = p["cutin.gapError"]
         after, al = p.get("cutin.after", ("0", node.line))
-        cutins.append(CutIn(vid, _float(ge, f"{path}:{gl}", "cutin.gapError"),
-                            _float(after, f"{path}:{al}", "cutin.after", 0.0)))
+        cutins.append(
+            CutIn(
+                vid,
+                _float(ge, f"{path}:{gl}", "cutin.gapError"),
+                _float(after, f"{path}:{al}", "cutin.after", 0.0),
+            )
+        )
     return Scenario(
-        route_file=path, network=network, edge=edge, lane=lane, ego=ego, lead=lead,
-        lead_cycle=cycle, cutins=tuple(cutins), x0=x0, v0=float(v0), sensor_range=sensor,
-        cruise_speed=cruise, duration=duration, vehicles=tuple(vehicles),
+        route_file=path,
+        network=network,
+        edge=edge,
+        lane=lane,
+        ego=ego,
+        lead=lead,
+        lead_cycle=cycle,
+        cutins=tuple(cutins),
+        x0=x0,
+        v0=float(v0),
+        sensor_range=sensor,
+        cruise_speed=cruise,
+        duration=duration,
+        vehicles=tuple(vehicles),
     )
 
 
@@ -411,7 +474,12 @@ def sumo_options(p: ACCParams, seed: int = 0) -> dict[str, str]:
 
 def sumo_args(scenario: Scenario, p: ACCParams, seed: int = 0) -> list[str]:
     """Command-line arguments (without the binary) to run ``scenario``."""
-    args = ["--net-file", str(scenario.network.path), "--route-files", str(scenario.route_file.resolve())]
+    args = [
+        "--net-file",
+        str(scenario.network.path),
+        "--route-files",
+        str(scenario.route_file.resolve()),
+    ]
     for key, value in sumo_options(p, seed).items():
         args += [f"--{key}", value]
     return args

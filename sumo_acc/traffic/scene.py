@@ -51,7 +51,7 @@ _NO_EVENTS = StepEvents()
 
 @dataclass(frozen=True)
 class LeaderChange:
-    """The ego's leader changed (a cut-in, or a vehicle left the lane) at the start of step ``k``."""
+    """The ego's leader changed (a cut-in, a vehicle leaving the lane) at the start of step k."""
 
     k: int  # control step [-]
     t: float  # episode time [s]
@@ -63,7 +63,9 @@ class LeaderChange:
 class SumoScene:
     """A scenario from a route file, run in libsumo (see the module docstring)."""
 
-    def __init__(self, scenario: Scenario, seed: int = 0, session: SumoSession | None = None) -> None:
+    def __init__(
+        self, scenario: Scenario, seed: int = 0, session: SumoSession | None = None
+    ) -> None:
         self.scenario = scenario
         self.seed = int(seed)
         self.session = session or SumoSession()
@@ -78,18 +80,24 @@ class SumoScene:
         self._cut_prev: dict[str, float] = {}
         self._ego_min_gap = scenario.ego.vtype.min_gap
         self.leader_changes: list[LeaderChange] = []
-        self.cutins_done: dict[str, float] = {}  # cutter id -> episode time of the lane-change request
-        self.step_s: list[float] = []  # wall time of SUMO's part of each step (advance + observe) [s]
+        self.cutins_done: dict[
+            str, float
+        ] = {}  # cutter id -> episode time of the lane-change request
+        self.step_s: list[
+            float
+        ] = []  # wall time of SUMO's part of each step (advance + observe) [s]
 
     # -- Scene protocol ------------------------------------------------------------------------
 
     def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> EgoState:
-        """Load the scenario and place ego and lead so the ACC state is ``x0`` at ego speed ``v0``."""
+        """Load the scenario; place ego and lead so the ACC state is ``x0`` at ego speed ``v0``."""
         sc = self.scenario
         self.params = p = params
         e0, ev0, a0 = (float(v) for v in x0)
         if not (math.isfinite(v0) and v0 >= 0):
-            raise UserInputError(f"{sc.route_file}: ego initial speed v0 must be >= 0 m/s, got {v0}")
+            raise UserInputError(
+                f"{sc.route_file}: ego initial speed v0 must be >= 0 m/s, got {v0}"
+            )
         v_lead = v0 + ev0
         if sc.lead_cycle is not None:
             self._lead_speeds = sc.lead_cycle.resample(p.dt)
@@ -146,6 +154,7 @@ class SumoScene:
         ls.vehicle.setPreviousSpeed(LEAD_ID, v_lead, a_lead)
         self._cut_pending = {c.vehicle: (c.gap_error, c.after) for c in sc.cutins}
         self._cut_prev = {}
+        self._cut_length: dict[str, float] = {}
         for vid in self._cut_pending:
             if vid in present:
                 ls.vehicle.setLaneChangeMode(vid, 0)  # no lane change but the scripted one
@@ -230,16 +239,19 @@ class SumoScene:
         """Request the lane change of each cutter whose gap error to the ego crossed its target."""
         ls, p = self._ls, self.params
         t = self._k * p.dt
-        present = None
         for vid, (target, after) in list(self._cut_pending.items()):
-            if present is None:
-                present = set(ls.vehicle.getIDList())
-            if vid not in present or t + _TOL < after:
+            if t + _TOL < after:
                 continue
-            if ls.vehicle.getLaneIndex(vid) == self.scenario.lane:
+            try:
+                lane = ls.vehicle.getLaneIndex(vid)
+            except ls.TraCIException:  # not departed yet (or already arrived)
+                continue
+            if lane == self.scenario.lane:
                 del self._cut_pending[vid]
                 continue
-            back = ls.vehicle.getLanePosition(vid) - ls.vehicle.getLength(vid)
+            back = ls.vehicle.getLanePosition(vid) - self._cut_length.setdefault(
+                vid, ls.vehicle.getLength(vid)
+            )
             e = back - self._ego.s - p.d0 - p.t_g * self._ego.v
             diff = e - target
             prev = self._cut_prev.get(vid)
@@ -279,13 +291,20 @@ class SumoScene:
     def sumo_ego(self) -> tuple[float, float, float]:
         """SUMO's own view of the ego: lane position [m], speed [m/s], acceleration [m/s^2]."""
         ls = self._ls
-        return (ls.vehicle.getLanePosition(EGO_ID), ls.vehicle.getSpeed(EGO_ID),
-                ls.vehicle.getAcceleration(EGO_ID))
+        return (
+            ls.vehicle.getLanePosition(EGO_ID),
+            ls.vehicle.getSpeed(EGO_ID),
+            ls.vehicle.getAcceleration(EGO_ID),
+        )
 
     def sumo_vehicle(self, vid: str) -> tuple[float, float, int]:
         """SUMO's lane position [m], speed [m/s] and lane index of vehicle ``vid``."""
         ls = self._ls
-        return (ls.vehicle.getLanePosition(vid), ls.vehicle.getSpeed(vid), ls.vehicle.getLaneIndex(vid))
+        return (
+            ls.vehicle.getLanePosition(vid),
+            ls.vehicle.getSpeed(vid),
+            ls.vehicle.getLaneIndex(vid),
+        )
 
     @property
     def time(self) -> float:

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
+
 class SessionBusyError(RuntimeError):
     """A second libsumo simulation was asked for in a process that already runs one."""
 
@@ -46,7 +47,10 @@ def sumo_env() -> dict[str, str]:
 
 @functools.cache
 def libsumo() -> ModuleType:
-    """Import libsumo once; its import-time pyarrow version notice (irrelevant here: no parquet output) is dropped."""
+    """Import libsumo once, dropping its import-time pyarrow notice (printed to stdout).
+
+    The notice concerns parquet output, which this project does not use from SUMO.
+    """
     with contextlib.redirect_stdout(io.StringIO()):
         import libsumo as module
     return module

@@ -24,7 +24,9 @@ class Node:
 
     def params(self) -> dict[str, tuple[str, int]]:
         """SUMO ``<param key= value=>`` children as {key: (value, line)}."""
-        return {c.attrib.get("key", ""): (c.attrib.get("value", ""), c.line) for c in self.iter("param")}
+        return {
+            c.attrib.get("key", ""): (c.attrib.get("value", ""), c.line) for c in self.iter("param")
+        }
 
 
 def parse(path: Path, what: str) -> Node:
@@ -53,6 +55,7 @@ def parse(path: Path, what: str) -> Node:
         parser.Parse(data, True)
     except expat.ExpatError as exc:
         raise UserInputError(
-            f"{path}:{exc.lineno}: malformed XML ({expat.ErrorString(exc.code)}, column {exc.offset + 1})"
+            f"{path}:{exc.lineno}: malformed XML ({expat.ErrorString(exc.code)}, "
+            f"column {exc.offset + 1})"
         ) from None
     return roots[0]

@@ -42,7 +42,9 @@ def route_text(name: str) -> str:
     return (ROUTES / f"{name}.rou.xml").read_text()
 
 
-def write_route(tmp_path: Path, text: str, name: str = "test.rou.xml", network: Path | None = None) -> Path:
+def write_route(
+    tmp_path: Path, text: str, name: str = "test.rou.xml", network: Path | None = None
+) -> Path:
     """Write a route file into ``tmp_path`` pointing at the shipped network (or ``network``)."""
     net = network or NETWORKS / "highway.net.xml"
     text = text.replace('value="../networks/highway.net.xml"', f'value="{net}"')
@@ -59,8 +61,20 @@ def short_network(tmp_path: Path) -> Path:
     shutil.copy(NETWORKS / "highway.edg.xml", tmp_path / "short.edg.xml")
     out = tmp_path / "short.net.xml"
     subprocess.run(
-        [str(sumo_binary("netconvert")), "-n", "short.nod.xml", "-e", "short.edg.xml", "-o", out.name,
-         "--no-turnarounds", "--no-warnings"],
-        cwd=tmp_path, env=sumo_env(), check=True, capture_output=True,
+        [
+            str(sumo_binary("netconvert")),
+            "-n",
+            "short.nod.xml",
+            "-e",
+            "short.edg.xml",
+            "-o",
+            out.name,
+            "--no-turnarounds",
+            "--no-warnings",
+        ],
+        cwd=tmp_path,
+        env=sumo_env(),
+        check=True,
+        capture_output=True,
     )
     return out

@@ -47,7 +47,9 @@ def test_resampling_is_linear_interpolation_at_the_control_step(tmp_path: Path) 
         ("time_s,speed_mps\n0,0,1\n", 2, "2 columns"),
     ],
 )
-def test_bad_cycle_files_name_file_and_line(tmp_path: Path, text: str, line: int, words: str) -> None:
+def test_bad_cycle_files_name_file_and_line(
+    tmp_path: Path, text: str, line: int, words: str
+) -> None:
     path = tmp_path / "bad.csv"
     path.write_text(text)
     with pytest.raises(UserInputError, match=words) as err:

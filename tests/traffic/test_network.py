@@ -25,8 +25,16 @@ def _canonical(path: Path) -> list[tuple[str, tuple[tuple[str, str], ...]]]:
 def test_net_xml_matches_a_fresh_netconvert_build(tmp_path: Path) -> None:
     out = tmp_path / "rebuilt.net.xml"
     subprocess.run(
-        [str(sumo_binary("netconvert")), "-c", str(NETWORKS / "highway.netccfg"), "--output-file", str(out)],
-        env=sumo_env(), check=True, capture_output=True,
+        [
+            str(sumo_binary("netconvert")),
+            "-c",
+            str(NETWORKS / "highway.netccfg"),
+            "--output-file",
+            str(out),
+        ],
+        env=sumo_env(),
+        check=True,
+        capture_output=True,
     )
     assert _canonical(out) == _canonical(NETWORKS / "highway.net.xml")
 
@@ -43,8 +51,12 @@ def test_sumocfg_runs_the_same_files_and_options(name: str) -> None:
     cfg = NETWORKS / f"{name}.sumocfg"
     root = ET.parse(cfg).getroot()
     values = {el.tag: el.attrib["value"] for group in root for el in group}
-    assert (cfg.parent / values.pop("net-file")).resolve() == (NETWORKS / "highway.net.xml").resolve()
-    assert (cfg.parent / values.pop("route-files")).resolve() == (ROUTES / f"{name}.rou.xml").resolve()
+    assert (cfg.parent / values.pop("net-file")).resolve() == (
+        NETWORKS / "highway.net.xml"
+    ).resolve()
+    assert (cfg.parent / values.pop("route-files")).resolve() == (
+        ROUTES / f"{name}.rou.xml"
+    ).resolve()
     assert values == sumo_options(ACCParams())
 
 
@@ -66,6 +78,9 @@ def test_sumo_cli_runs_a_shipped_config() -> None:
     """``sumo -c networks/<scenario>.sumocfg`` (what sumo-gui opens) loads and runs."""
     res = subprocess.run(
         [str(sumo_binary("sumo")), "-c", str(NETWORKS / "cutin.sumocfg"), "--end", "2"],
-        env=sumo_env(), capture_output=True, text=True, timeout=60,
+        env=sumo_env(),
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert res.returncode == 0, res.stderr

@@ -34,7 +34,9 @@ def _one_line(err: pytest.ExceptionInfo, start: str) -> str:
 
 
 def test_malformed_xml_names_file_and_line(tmp_path: Path) -> None:
-    text = route_text("constant").replace('<route id="highway" edges="road"/>', '<route id="highway" edges="road">')
+    text = route_text("constant").replace(
+        '<route id="highway" edges="road"/>', '<route id="highway" edges="road">'
+    )
     path = write_route(tmp_path, text)
     line = text.splitlines().index("</routes>") + 1
     with pytest.raises(UserInputError, match="malformed XML") as err:
@@ -72,11 +74,17 @@ def test_bad_cycle_csv_beside_the_route(tmp_path: Path) -> None:
     ("old", "new", "words"),
     [
         ('edges="road"', 'edges="road nowhere"', "edge 'nowhere' is not in highway.net.xml"),
-        ('departLane="0" departPos="50"', 'departLane="2" departPos="50"', "departLane 2 does not exist"),
+        (
+            'departLane="0" departPos="50"',
+            'departLane="2" departPos="50"',
+            "departLane 2 does not exist",
+        ),
         ('departPos="50"', 'departPos="25000"', "departPos between"),
     ],
 )
-def test_route_that_does_not_fit_the_network(tmp_path: Path, old: str, new: str, words: str) -> None:
+def test_route_that_does_not_fit_the_network(
+    tmp_path: Path, old: str, new: str, words: str
+) -> None:
     path = write_route(tmp_path, route_text("constant").replace(old, new, 1))
     with pytest.raises(UserInputError, match=words) as err:
         load_scenario(path)
@@ -95,7 +103,9 @@ def test_ego_min_gap_must_be_the_standstill_distance(tmp_path: Path) -> None:
     text = route_text("constant").replace('tau="1.0" minGap="2.5"', 'tau="1.0" minGap="1.0"')
     path = write_route(tmp_path, text)
     sc = load_scenario(path)
-    with pytest.raises(UserInputError, match="minGap 1.0 m must equal the standstill distance d0 = 2.5"):
+    with pytest.raises(
+        UserInputError, match="minGap 1.0 m must equal the standstill distance d0 = 2.5"
+    ):
         sc.check(ACCParams(), sc.x0, sc.v0)
 
 

@@ -24,14 +24,18 @@ from .conftest import ROUTES, Scripted, route_text, write_route
 P = ACCParams()
 
 
-def _loop(route: Path | str, plant: PlantSpec = PlantSpec(), seed: int = 0) -> ControlLoop:
+COM = PlantSpec("com")
+
+
+def _loop(route: Path | str, plant: PlantSpec = COM, seed: int = 0) -> ControlLoop:
     sc = load_scenario(route)
     p = scenario_params(sc, P)
     return ControlLoop(SumoScene(sc, seed=seed), make_plant(plant, p), p)
 
 
 @pytest.mark.parametrize(
-    "plant", [PlantSpec("com"), PlantSpec("com", delay=0.2), PlantSpec("com", delay=0.15)],
+    "plant",
+    [PlantSpec("com"), PlantSpec("com", delay=0.2), PlantSpec("com", delay=0.15)],
     ids=["com", "com-delay0.2", "com-delay0.15"],
 )
 def test_sumo_ego_matches_the_plant_every_step(plant: PlantSpec) -> None:
@@ -168,7 +172,9 @@ def test_sumo_acc_holds_steady_state_and_needs_a_sumo_scene() -> None:
 
 def test_sumo_acc_reacts_like_an_acc(tmp_path: Path) -> None:
     """Starting too close to a slower lead, SUMO's ACC brakes, and opens the gap without contact."""
-    res = sumo_episode(SumoBuiltinACC(P), ROUTES / "constant.rou.xml", x0=[-10.0, -3.0, 0.0], v0=20.0)
+    res = sumo_episode(
+        SumoBuiltinACC(P), ROUTES / "constant.rou.xml", x0=[-10.0, -3.0, 0.0], v0=20.0
+    )
     traj = res.trajectory
     assert res.summary["status"] == "ok"
     assert traj["u"].iloc[0] < 0 and traj["e"].iloc[-1] > traj["e"].iloc[0]

@@ -13,8 +13,12 @@ from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
 from .conftest import ROUTES, route_text, write_route
 
 
-def test_json_summary_has_the_episode_keys_plus_collision_and_steps(capsys: pytest.CaptureFixture) -> None:
-    rc = main(["sumo", "--route", str(ROUTES / "cutin.rou.xml"), "--controller", "sumo-acc", "--json"])
+def test_json_summary_has_the_episode_keys_plus_collision_and_steps(
+    capsys: pytest.CaptureFixture,
+) -> None:
+    rc = main(
+        ["sumo", "--route", str(ROUTES / "cutin.rou.xml"), "--controller", "sumo-acc", "--json"]
+    )
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     for key in [*EPISODE_KEYS, "collision", "steps"]:
@@ -28,8 +32,23 @@ def test_json_summary_has_the_episode_keys_plus_collision_and_steps(capsys: pyte
 
 
 def test_table_output_with_delay_and_initial_state(capsys: pytest.CaptureFixture) -> None:
-    rc = main(["sumo", "--route", str(ROUTES / "constant.rou.xml"), "--controller", "sumo-acc",
-               "--delay", "0.2", "--x0", "0", "0", "0", "--v0", "15"])
+    rc = main(
+        [
+            "sumo",
+            "--route",
+            str(ROUTES / "constant.rou.xml"),
+            "--controller",
+            "sumo-acc",
+            "--delay",
+            "0.2",
+            "--x0",
+            "0",
+            "0",
+            "0",
+            "--v0",
+            "15",
+        ]
+    )
     assert rc == 0
     text = capsys.readouterr().out
     assert "collision" in text and "cost" in text and "steps" in text
@@ -42,15 +61,24 @@ def _bad(tmp_path: Path, capsys: pytest.CaptureFixture, route: Path, *extra: str
     return err
 
 
-def test_bad_inputs_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture,
-                                         short_network: Path) -> None:
+def test_bad_inputs_exit_2_with_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture, short_network: Path
+) -> None:
     text = route_text("constant")
     cases = {
         "malformed XML": write_route(tmp_path, text.replace("</routes>", "</route>"), "a.rou.xml"),
-        "no vehicle with id 'ego'": write_route(tmp_path, text.replace('id="ego"', 'id="x"'), "b.rou.xml"),
-        "unknown drive cycle": write_route(tmp_path, route_text("us06").replace('value="us06"', 'value="x"'), "c.rou.xml"),
-        "is not in": write_route(tmp_path, text.replace('edges="road"', 'edges="road2"'), "d.rou.xml"),
-        "only 1.00 km long": write_route(tmp_path, route_text("ftp75"), "e.rou.xml", network=short_network),
+        "no vehicle with id 'ego'": write_route(
+            tmp_path, text.replace('id="ego"', 'id="x"'), "b.rou.xml"
+        ),
+        "unknown drive cycle": write_route(
+            tmp_path, route_text("us06").replace('value="us06"', 'value="x"'), "c.rou.xml"
+        ),
+        "is not in": write_route(
+            tmp_path, text.replace('edges="road"', 'edges="road2"'), "d.rou.xml"
+        ),
+        "only 1.00 km long": write_route(
+            tmp_path, route_text("ftp75"), "e.rou.xml", network=short_network
+        ),
         "does not exist": tmp_path / "missing.rou.xml",
     }
     for words, route in cases.items():
@@ -58,7 +86,9 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureF
         assert words in err and str(route.name) in err, err
     (tmp_path / "cycles").mkdir()
     (tmp_path / "cycles" / "neg.csv").write_text("time_s,speed_mps\n0,0\n1,-1\n")
-    route = write_route(tmp_path, route_text("us06").replace('value="us06"', 'value="neg"'), "f.rou.xml")
+    route = write_route(
+        tmp_path, route_text("us06").replace('value="us06"', 'value="neg"'), "f.rou.xml"
+    )
     err = _bad(tmp_path, capsys, route)
     assert "neg.csv:3: speed must be >= 0" in err
     err = _bad(tmp_path, capsys, ROUTES / "constant.rou.xml", "--delay", "-1")

@@ -33,7 +33,9 @@ def test_episode_truncates_at_the_scenario_length_and_follows_a_cut_in() -> None
         leaders, steps = set(), 0
         while True:
             u = float(np.clip(0.3 * obs[0] + 1.0 * obs[1], -3.0, 2.0))  # a linear ACC law
-            obs, reward, terminated, truncated, info = env.step(np.array([env.params.u_to_action(u)]))
+            obs, reward, terminated, truncated, info = env.step(
+                np.array([env.params.u_to_action(u)])
+            )
             assert -1.0 <= reward <= 0.0 and obs.dtype == np.float32
             leaders.add(info["leader"])
             steps += 1
@@ -64,6 +66,7 @@ def test_collision_terminates() -> None:
 def _make(rank: int):
     def thunk() -> gym.Env:
         return SumoCarFollowingEnv(route=ROUTES / "constant.rou.xml", sumo_seed=rank)
+
     return thunk
 
 
@@ -80,8 +83,16 @@ def test_runs_in_subproc_vec_env_with_several_workers() -> None:
             dones += int(done.sum())
             assert np.all(rewards <= 0.0)
         assert dones == 3 and all("leader" in i for i in infos)
-        model = DDPG("MlpPolicy", venv, learning_starts=60, batch_size=32, train_freq=1,
-                     policy_kwargs={"net_arch": [16, 16]}, seed=0, device="cpu")
+        model = DDPG(
+            "MlpPolicy",
+            venv,
+            learning_starts=60,
+            batch_size=32,
+            train_freq=1,
+            policy_kwargs={"net_arch": [16, 16]},
+            seed=0,
+            device="cpu",
+        )
         model.learn(total_timesteps=150)
         assert model.num_timesteps >= 150
     finally:
