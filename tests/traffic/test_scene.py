@@ -199,3 +199,24 @@ def test_one_simulation_per_process() -> None:
 def test_lead_speed_must_match_the_cycle_start() -> None:
     with pytest.raises(UserInputError, match="v0 \\+ e_v0 must equal it"):
         sumo_episode(SumoBuiltinACC(P), ROUTES / "us06.rou.xml", x0=[0.0, 0.0, 0.0], v0=5.0)
+
+
+def test_traffic_added_with_a_flow_runs_beside_the_ego_loop(tmp_path: Path) -> None:
+    """A user adds traffic with an ordinary SUMO <flow> (README); SUMO drives it, the loop's
+    write-back stays exact and the episode completes."""
+    flow = (
+        '    <flow id="left" type="leadCar" route="highway" begin="0" end="20" period="2" '
+        'departLane="1" departPos="60" departSpeed="24"/>\n</routes>'
+    )
+    route = write_route(tmp_path, route_text("constant").replace("</routes>", flow))
+    res = sumo_episode(SumoBuiltinACC(P), route)
+    assert res.summary["status"] == "ok" and res.summary["steps"] == 200
+    with _loop(route) as loop:
+        loop.reset([5.0, 5.0, 0.0], 20.0)
+        ids = set()
+        for _ in range(50):
+            loop.step(0.0)
+            ids |= set(loop.scene._ls.vehicle.getIDList())
+            s, v, _ = loop.scene.sumo_ego()
+            assert abs(s - loop.ego.s) < 0.01 and abs(v - loop.ego.v) < 1e-6
+        assert len([i for i in ids if i.startswith("left.")]) >= 5

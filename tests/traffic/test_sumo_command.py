@@ -22,10 +22,7 @@ def test_json_summary_has_the_episode_keys_plus_collision_and_steps(
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     for key in [*EPISODE_KEYS, "collision", "steps"]:
-        if key.startswith("solve_s") or key in ("solver_failures",):
-            assert key in out or key not in ("solver_failures",)
-        else:
-            assert key in out, key
+        assert key in out, key
     assert out["collision"] is False and out["steps"] == 200 and out["status"] == "ok"
     assert -20 <= out["cutin_e"] <= -10
     assert out["config"]["route"].endswith("cutin.rou.xml") and "git_revision" in out
