@@ -219,4 +219,5 @@ def test_traffic_added_with_a_flow_runs_beside_the_ego_loop(tmp_path: Path) -> N
             ids |= set(loop.scene._ls.vehicle.getIDList())
             s, v, _ = loop.scene.sumo_ego()
             assert abs(s - loop.ego.s) < 0.01 and abs(v - loop.ego.v) < 1e-6
-        assert len([i for i in ids if i.startswith("left.")]) >= 5
+        # Departures at 0, 2 and 4 s within the first 5 s (period 2 s).
+        assert sorted(i for i in ids if i.startswith("left.")) == ["left.0", "left.1", "left.2"]
