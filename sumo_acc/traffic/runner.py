@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from sumo_acc.controllers.base import Controller
+from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import ACCParams, validate_state
 from sumo_acc.plants import PlantSpec, make_plant
@@ -26,7 +27,14 @@ def initial_speed(scenario: Scenario, x0: Any, v0: float | None = None) -> float
     if v0 is not None:
         return float(v0)
     if scenario.lead_cycle is not None:
-        return float(scenario.lead_cycle.speed[0] - validate_state(x0)[1])
+        first, ev0 = float(scenario.lead_cycle.speed[0]), float(validate_state(x0)[1])
+        if first - ev0 < 0:
+            raise UserInputError(
+                f"{scenario.route_file}: the lead replays {scenario.lead_cycle.name!r} from "
+                f"{first:g} m/s, so e_v0 = {ev0:g} m/s needs a negative ego speed; "
+                f"use e_v0 <= {first:g}"
+            )
+        return first - ev0
     return scenario.v0
 
 

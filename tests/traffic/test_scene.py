@@ -17,7 +17,7 @@ from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.plants import PlantSpec, make_plant
 from sumo_acc.traffic import SumoScene, SumoSession, load_scenario, sumo_episode
-from sumo_acc.traffic.runner import bind_scene, scenario_params
+from sumo_acc.traffic.runner import bind_scene, initial_speed, scenario_params
 
 from .conftest import ROUTES, Scripted, route_text, write_route
 
@@ -221,3 +221,10 @@ def test_traffic_added_with_a_flow_runs_beside_the_ego_loop(tmp_path: Path) -> N
             assert abs(s - loop.ego.s) < 0.01 and abs(v - loop.ego.v) < 1e-6
         # Departures at 0, 2 and 4 s within the first 5 s (period 2 s).
         assert sorted(i for i in ids if i.startswith("left.")) == ["left.0", "left.1", "left.2"]
+
+
+def test_cycle_start_speed_sets_the_default_ego_speed() -> None:
+    sc = load_scenario(ROUTES / "us06.rou.xml")
+    assert initial_speed(sc, [0.0, -2.0, 0.0]) == 2.0
+    with pytest.raises(UserInputError, match="e_v0 = 1 m/s needs a negative ego speed"):
+        initial_speed(sc, [0.0, 1.0, 0.0])
