@@ -173,7 +173,14 @@ class Scenario:
             )
         start = self.lead_start(x0, v0, p)
         length = self.road_length
-        if start - self.lead.vtype.length < (self.ego.pos or 0.0) - 1e-9 or start > length:
+        gap = x0[0] + p.d0 + p.t_g * v0
+        if gap < 0:
+            raise UserInputError(
+                f"{self.route_file}: x0 = {list(x0)} with v0 = {v0} m/s means a gap of "
+                f"{gap:.2f} m < 0 (the lead would overlap the ego); need e0 >= "
+                f"{-(p.d0 + p.t_g * v0):.2f} m at this speed"
+            )
+        if start > length:
             raise UserInputError(
                 f"{self.where(self.lead.line)}: x0 = {list(x0)} with v0 = {v0} m/s puts the lead's "
                 f"front at {start:.2f} m, outside lane {self.lane_id} (ego front at "

@@ -113,3 +113,9 @@ def test_bad_x0_param(tmp_path: Path) -> None:
     path = write_route(tmp_path, route_text("constant").replace('value="5 5 0"', 'value="5 five"'))
     with pytest.raises(UserInputError, match="x0 must be three numbers"):
         load_scenario(path)
+
+
+def test_initial_state_with_overlapping_vehicles_is_refused() -> None:
+    sc = load_scenario(ROUTES / "hwfet.rou.xml")
+    with pytest.raises(UserInputError, match="gap of -17.50 m < 0 .* need e0 >= -2.50 m"):
+        sc.check(ACCParams(), (-20.0, 0.0, 0.0), 0.0)
