@@ -78,14 +78,13 @@ class SumoScene:
         self._view = LeadView(0.0, 0.0, 0.0, "")
         self._cut_pending: dict[str, tuple[float, float]] = {}
         self._cut_prev: dict[str, float] = {}
+        self._cut_length: dict[str, float] = {}
         self._ego_min_gap = scenario.ego.vtype.min_gap
         self.leader_changes: list[LeaderChange] = []
-        self.cutins_done: dict[
-            str, float
-        ] = {}  # cutter id -> episode time of the lane-change request
-        self.step_s: list[
-            float
-        ] = []  # wall time of SUMO's part of each step (advance + observe) [s]
+        # cutter id -> episode time of its lane-change request [s]
+        self.cutins_done: dict[str, float] = {}
+        # wall time of SUMO's part of each step (advance, which also reads the leader) [s]
+        self.step_s: list[float] = []
 
     # -- Scene protocol ------------------------------------------------------------------------
 
@@ -148,16 +147,13 @@ class SumoScene:
         ls.vehicle.moveTo(EGO_ID, lane, sc.ego.pos)
         ls.vehicle.setPreviousSpeed(EGO_ID, v0, a0)
         ls.vehicle.moveTo(LEAD_ID, lane, sc.lead_start((e0, ev0, a0), v0, p))
-        a_lead = 0.0
-        if self._lead_speeds is not None and len(self._lead_speeds) > 1:
-            a_lead = (self._lead_speeds[1] - self._lead_speeds[0]) / p.dt
-        ls.vehicle.setPreviousSpeed(LEAD_ID, v_lead, a_lead)
+        # Accelerations read from SUMO are those of the last step; before t = 0 the lead held still.
+        ls.vehicle.setPreviousSpeed(LEAD_ID, v_lead, 0.0)
         self._cut_pending = {c.vehicle: (c.gap_error, c.after) for c in sc.cutins}
         self._cut_prev = {}
-        self._cut_length: dict[str, float] = {}
+        self._cut_length = {}
         for vid in self._cut_pending:
-            if vid in present:
-                ls.vehicle.setLaneChangeMode(vid, 0)  # no lane change but the scripted one
+            self._sighted(vid)
         self.cutins_done = {}
         self.leader_changes = []
         self.step_s = []
@@ -235,24 +231,36 @@ class SumoScene:
                 return LeadView(gap, vehicle.getSpeed(vid), vehicle.getAcceleration(vid), vid)
         return LeadView(rng, self.scenario.cruise_speed, 0.0, "")
 
+    def _sighted(self, vid: str) -> bool:
+        """True once cutter ``vid`` is on the road; its own lane changes are then off."""
+        if vid in self._cut_length:
+            return True
+        ls = self._ls
+        try:
+            length = ls.vehicle.getLength(vid)
+        except ls.TraCIException:  # not departed yet
+            return False
+        ls.vehicle.setLaneChangeMode(vid, 0)  # no lane change but the scripted one
+        self._cut_length[vid] = length
+        return True
+
     def _trigger_cutins(self) -> None:
         """Request the lane change of each cutter whose gap error to the ego crossed its target."""
         ls, p = self._ls, self.params
         t = self._k * p.dt
         for vid, (target, after) in list(self._cut_pending.items()):
-            if t + _TOL < after:
+            if not self._sighted(vid) or t + _TOL < after:
                 continue
             try:
                 lane = ls.vehicle.getLaneIndex(vid)
-            except ls.TraCIException:  # not departed yet (or already arrived)
+                front = ls.vehicle.getLanePosition(vid)
+            except ls.TraCIException:  # left the network
+                del self._cut_pending[vid]
                 continue
             if lane == self.scenario.lane:
                 del self._cut_pending[vid]
                 continue
-            back = ls.vehicle.getLanePosition(vid) - self._cut_length.setdefault(
-                vid, ls.vehicle.getLength(vid)
-            )
-            e = back - self._ego.s - p.d0 - p.t_g * self._ego.v
+            e = front - self._cut_length[vid] - self._ego.s - p.d0 - p.t_g * self._ego.v
             diff = e - target
             prev = self._cut_prev.get(vid)
             self._cut_prev[vid] = diff

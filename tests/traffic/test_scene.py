@@ -228,3 +228,14 @@ def test_cycle_start_speed_sets_the_default_ego_speed() -> None:
     assert initial_speed(sc, [0.0, -2.0, 0.0]) == 2.0
     with pytest.raises(UserInputError, match="e_v0 = 1 m/s needs a negative ego speed"):
         initial_speed(sc, [0.0, 1.0, 0.0])
+
+
+def test_a_cutter_departing_later_cuts_in_too(tmp_path: Path) -> None:
+    """Same geometry 3 s later: the cutter departs at t = 3 s, 10 m behind the ego's front."""
+    text = route_text("cutin").replace(
+        'depart="0" departLane="1" departPos="45"', 'depart="3" departLane="1" departPos="105"'
+    )
+    res = sumo_episode(SumoBuiltinACC(P), write_route(tmp_path, text))
+    s = res.summary
+    assert s["status"] == "ok" and -20.0 <= s["cutin_e"] <= -10.0
+    assert s["cutin_t"] == pytest.approx(8.9 + 3.0, abs=0.15)
