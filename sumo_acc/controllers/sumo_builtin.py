@@ -5,9 +5,12 @@ SUMO's ``ACC`` model (Milanes & Shladover's ACC, ``carFollowModel="ACC"``) with 
 through a callable the SUMO scene provides (``vehicle.getFollowSpeed`` for the leader the sensor
 sees now) and turns the answer into a command, u = (v_next - v) / dt clipped to [u_min, u_max],
 which then goes through the same plant as every other controller (COM, delayed COM, HFM) and is
-scored with the same cost. So the comparison is between decision laws on one plant, not between
-plants. The controller never imports the traffic package: the scene binds the callable
-(``sumo_acc.traffic.bind_scene``); without a SUMO scene it fails with a one-line error.
+scored with the same cost. With the ego's vType ``accel`` = u_max the upper clip is SUMO's own
+acceleration limit; SUMO alone would brake harder than -u_min when its model asks for it (up to
+``emergencyDecel``), here it is bounded like every other controller. So the comparison is
+between decision laws on one plant, not between plants. The controller never imports the
+traffic package: the scene binds the callable (``sumo_acc.traffic.bind_scene``); without a SUMO
+scene it fails with a one-line error.
 """
 
 from __future__ import annotations

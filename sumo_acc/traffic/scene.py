@@ -285,16 +285,22 @@ class SumoScene:
     def follow_speed(self) -> tuple[float, float]:
         """SUMO's car-following model of the ego: (ego speed now, its speed after one step) [m/s].
 
-        This is ``vehicle.getFollowSpeed`` of the ego's vType (the ``ACC`` model with tau = t_g in
-        the shipped routes) for the leader the sensor sees now (the virtual leader when none).
+        SUMO's own choice when it drives a vehicle: the model's ``vehicle.getFollowSpeed`` for the
+        leader the sensor sees now (the virtual leader when none; the ``ACC`` model with
+        tau = t_g in the shipped routes), capped by the ego's maximum and allowed speed. SUMO's
+        gap argument excludes the ego's minGap (= d_0), as ``getLeader`` does. The acceleration
+        bound is left to the controller: SUMO would brake beyond ``decel`` (up to
+        ``emergencyDecel``), the study's controllers all stay within [u_min, u_max].
         """
         ls, view = self._ls, self._view
         v = self._ego.v
-        decel = ls.vehicle.getDecel(view.vehicle) if view.vehicle else ls.vehicle.getDecel(EGO_ID)
-        v_next = ls.vehicle.getFollowSpeed(
+        vehicle = ls.vehicle
+        decel = vehicle.getDecel(view.vehicle) if view.vehicle else vehicle.getDecel(EGO_ID)
+        v_next = vehicle.getFollowSpeed(
             EGO_ID, max(v, 0.0), view.gap - self._ego_min_gap, view.v, decel, view.vehicle
         )
-        return v, float(v_next)
+        cap = min(vehicle.getMaxSpeed(EGO_ID), vehicle.getAllowedSpeed(EGO_ID))
+        return v, float(min(v_next, cap))
 
     def sumo_ego(self) -> tuple[float, float, float]:
         """SUMO's own view of the ego: lane position [m], speed [m/s], acceleration [m/s^2]."""
