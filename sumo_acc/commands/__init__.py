@@ -7,6 +7,6 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from sumo_acc.commands import episode, sumo, table
+from sumo_acc.commands import episode, hfm, sumo, table
 
-COMMANDS: tuple[ModuleType, ...] = (episode, table, sumo)
+COMMANDS: tuple[ModuleType, ...] = (episode, table, hfm, sumo)
