@@ -15,7 +15,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import PLANTS, PlantSpec, make_plant
 from sumo_acc.traffic import SumoScene, SumoSession, load_scenario, sumo_episode
 from sumo_acc.traffic.runner import bind_scene, initial_speed, scenario_params
 
@@ -33,10 +33,13 @@ def _loop(route: Path | str, plant: PlantSpec = COM, seed: int = 0) -> ControlLo
     return ControlLoop(SumoScene(sc, seed=seed), make_plant(plant, p), p)
 
 
+WRITE_BACK_PLANTS = [PlantSpec("com", delay=0.2), PlantSpec("com", delay=0.15)] + [
+    PlantSpec(kind) for kind in sorted(PLANTS)
+]
+
+
 @pytest.mark.parametrize(
-    "plant",
-    [PlantSpec("com"), PlantSpec("com", delay=0.2), PlantSpec("com", delay=0.15)],
-    ids=["com", "com-delay0.2", "com-delay0.15"],
+    "plant", WRITE_BACK_PLANTS, ids=[f"{p.kind}-delay{p.delay}" for p in WRITE_BACK_PLANTS]
 )
 def test_sumo_ego_matches_the_plant_every_step(plant: PlantSpec) -> None:
     """SUMO's ego position and speed equal the plant's integration to 1 cm and 1e-6 m/s."""
@@ -94,11 +97,14 @@ def test_consistency_with_the_pure_com_episode_mpc() -> None:
     np.testing.assert_allclose(sumo.trajectory["e"], com.trajectory["e"], atol=1e-8)
 
 
-def test_consistency_with_delay_scripted_commands() -> None:
-    """Same check with a delayed plant and a fixed command sequence (no solver in the way)."""
+@pytest.mark.parametrize(
+    "plant", [PlantSpec("com", delay=0.2), *(PlantSpec(k) for k in sorted(PLANTS) if k != "com")],
+    ids=lambda p: f"{p.kind}-delay{p.delay}",
+)
+def test_consistency_with_other_plants_scripted_commands(plant: PlantSpec) -> None:
+    """Same check with a delayed COM or the HFM and a fixed command sequence (no solver)."""
     u = list(-0.4 + 0.6 * np.sin(np.arange(200) * 0.07))  # [m/s^2], the ego falls back: no contact
     x0 = [2.0, -1.0, 0.5]
-    plant = PlantSpec("com", delay=0.2)
     sumo = sumo_episode(Scripted(u), ROUTES / "constant.rou.xml", plant, x0, 20.0)
     com = com_episode(Scripted(u), x0, plant, v0=20.0)
     assert sumo.summary["status"] == "ok" and sumo.summary["steps"] == 200
