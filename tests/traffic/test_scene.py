@@ -98,7 +98,8 @@ def test_consistency_with_the_pure_com_episode_mpc() -> None:
 
 
 @pytest.mark.parametrize(
-    "plant", [PlantSpec("com", delay=0.2), *(PlantSpec(k) for k in sorted(PLANTS) if k != "com")],
+    "plant",
+    [PlantSpec("com", delay=0.2), *(PlantSpec(k) for k in sorted(PLANTS) if k != "com")],
     ids=lambda p: f"{p.kind}-delay{p.delay}",
 )
 def test_consistency_with_other_plants_scripted_commands(plant: PlantSpec) -> None:
