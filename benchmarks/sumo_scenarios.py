@@ -17,16 +17,17 @@ from sumo_acc.commands._common import format_table
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
+from sumo_acc.plants import PLANTS, PlantSpec
 from sumo_acc.traffic import load_scenario, scenario_params, sumo_episode
 
 
-def cut_in(controllers: list[str]) -> list[dict]:
+def cut_in(controllers: list[str], plant: PlantSpec) -> list[dict]:
     rows = []
     route = data_dir("routes") / "cutin.rou.xml"
     for name in controllers:
         sc = load_scenario(route)
         p = scenario_params(sc, ACCParams())
-        res = sumo_episode(make_controller(ControllerSpec(name), p), sc, params=p)
+        res = sumo_episode(make_controller(ControllerSpec(name), p), sc, plant, params=p)
         s = res.summary
         rows.append(
             {
@@ -47,14 +48,14 @@ def cut_in(controllers: list[str]) -> list[dict]:
     return rows
 
 
-def cycles(names: list[str], controllers: list[str]) -> list[dict]:
+def cycles(names: list[str], controllers: list[str], plant: PlantSpec) -> list[dict]:
     rows = []
     for cyc in names:
         sc = load_scenario(data_dir("routes") / f"{cyc}.rou.xml")
         p = scenario_params(sc, ACCParams())
         speeds = sc.lead_cycle.resample(p.dt)
         for name in controllers:
-            res = sumo_episode(make_controller(ControllerSpec(name), p), sc, params=p)
+            res = sumo_episode(make_controller(ControllerSpec(name), p), sc, plant, params=p)
             s, traj = res.summary, res.trajectory
             n = len(traj)
             rows.append(
@@ -85,13 +86,17 @@ def main() -> None:
         nargs="*",
         default=[c for c in ("mpc", "ipo", "drl", "sumo-acc") if c in CONTROLLERS],
     )
+    ap.add_argument("--plant", choices=sorted(PLANTS), default="com")
+    ap.add_argument("--delay", type=float, default=None, help="plant actuation delay [s]")
     args = ap.parse_args()
+    plant = PlantSpec(args.plant, args.delay)
     print(f"load average at start: {os.getloadavg()}")
     t0 = time.perf_counter()
+    print(f"plant: {plant.kind}, delay: {plant.delay}")
     print("\nCut-in (routes/cutin.rou.xml): state just after the lane change, episode cost")
     print(
         format_table(
-            cut_in(args.controllers),
+            cut_in(args.controllers, plant),
             [
                 "controller",
                 "cutin_t",
@@ -109,10 +114,10 @@ def main() -> None:
         )
     )
     if args.cycles:
-        print("\nDrive cycles (lead replays the cycle, COM plant)")
+        print("\nDrive cycles (lead replays the cycle)")
         print(
             format_table(
-                cycles(args.cycles, args.cycle_controllers),
+                cycles(args.cycles, args.cycle_controllers, plant),
                 [
                     "cycle",
                     "controller",
