@@ -7,6 +7,6 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from sumo_acc.commands import batch, episode, hfm, reproduce, table
+from sumo_acc.commands import batch, episode, hfm, reproduce, sumo, table
 
-COMMANDS: tuple[ModuleType, ...] = (episode, table, hfm, batch, reproduce)
+COMMANDS: tuple[ModuleType, ...] = (episode, table, hfm, sumo, batch, reproduce)
