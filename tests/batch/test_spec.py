@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from sumo_acc.batch import load_batch, run_batch
+from sumo_acc.batch.scenarios import resolve_path
 from sumo_acc.cli import main
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import GRIDS
@@ -161,14 +162,17 @@ def test_unregistered_kinds_are_listed_not_run(write, tmp_path) -> None:
         run_batch(spec, tmp_path / "out", workers=0, progress=False)
 
 
-def test_paths_resolve_beside_the_file_then_project(write, tmp_path) -> None:
-    route = tmp_path / "mine.rou.xml"
-    route.write_text("<routes/>", encoding="utf-8")
-    spec = load_batch(write("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\n"
-                            "route='mine.rou.xml'\n" + CTRL))
-    case = spec.scenarios[0][2][0]
-    assert Path(case.route) == route.resolve()
-    assert project_root().is_dir()
+def test_paths_resolve_beside_the_file_then_project(tmp_path) -> None:
+    mine = tmp_path / "routes" / "constant.rou.xml"
+    mine.parent.mkdir()
+    mine.write_text("<routes/>", encoding="utf-8")
+    # beside the batch file first ...
+    assert resolve_path("routes/constant.rou.xml", "f", "route", tmp_path) == mine.resolve()
+    # ... then in the project folder
+    shipped = resolve_path("routes/constant.rou.xml", "f", "route", tmp_path / "elsewhere")
+    assert shipped == (project_root() / "routes" / "constant.rou.xml").resolve()
+    with pytest.raises(UserInputError, match="route file 'routes/none.rou.xml' not found"):
+        resolve_path("routes/none.rou.xml", "f", "route", tmp_path)
 
 
 def test_unbuildable_controller_fails_strict_or_is_set_aside(write) -> None:
@@ -179,3 +183,11 @@ def test_unbuildable_controller_fails_strict_or_is_set_aside(write) -> None:
     assert any("cannot be built: unknown MPC solver" in m for m in spec.unavailable())
     kept = spec.available_only()
     assert kept is not None and [c.label for c in kept.controllers] == ["mpc h=1"]
+
+
+def test_bad_route_file_rejected_at_load(write, tmp_path) -> None:
+    bad = tmp_path / "broken.rou.xml"
+    bad.write_text("<routes><vehicle id='ego'", encoding="utf-8")
+    with pytest.raises(UserInputError, match=r"\[\[scenarios\]\] #1: route broken.rou.xml"):
+        load_batch(write("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\n"
+                         f"route='{bad}'\n" + CTRL))

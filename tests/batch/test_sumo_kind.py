@@ -1,9 +1,4 @@
-"""The "sumo" scenario kind: route files through the SUMO helper's episode, or a clear refusal.
-
-Before ``sumo_acc.traffic`` is installed the kind reports itself unavailable and a batch naming
-it refuses to start; once it is, a short constant-speed-lead batch equals the SUMO helper's own
-episode run directly (real SUMO through libsumo).
-"""
+"""The "sumo" scenario kind: a batch row equals the SUMO helper's own episode (real libsumo)."""
 
 from __future__ import annotations
 
@@ -15,10 +10,10 @@ import pytest
 
 from sumo_acc.batch import SCENARIO_KINDS, load_batch, run_batch
 from sumo_acc.controllers import ControllerSpec, make_controller
-from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
 from sumo_acc.plants import PlantSpec
+from sumo_acc.traffic import load_scenario, sumo_episode
 
 CONSTANT = data_dir("routes") / "constant.rou.xml"
 
@@ -37,17 +32,7 @@ horizon = 1.0
 
 
 def test_sumo_kind(write, tmp_path: Path) -> None:
-    why = SCENARIO_KINDS["sumo"].available()
-    if why is not None or not CONSTANT.is_file():
-        assert why is not None and "not installed yet" in why
-        if CONSTANT.is_file():
-            spec = load_batch(write(BATCH))
-            assert spec.unavailable() and spec.available_only() is None
-            with pytest.raises(UserInputError, match="not installed yet"):
-                run_batch(spec, tmp_path, workers=0, progress=False)
-        return
-    from sumo_acc.traffic import load_scenario, sumo_episode
-
+    assert SCENARIO_KINDS["sumo"].available() is None
     spec = load_batch(write(BATCH))
     rep = run_batch(spec, tmp_path, workers=0, progress=False)
     row = rep.table.iloc[0]
