@@ -8,22 +8,18 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acc.batch import SCENARIO_KINDS, load_batch
+from sumo_acc.batch import load_batch
 from sumo_acc.cli import main
 from sumo_acc.commands.reproduce import EXPERIMENTS, run_experiments
 from sumo_acc.controllers import CONTROLLERS
-from sumo_acc.errors import UserInputError
 from sumo_acc.paths import data_dir, project_root
 
 
 @pytest.mark.parametrize("exp", EXPERIMENTS, ids=[e.section for e in EXPERIMENTS])
 def test_shipped_batch_files_are_valid(exp) -> None:
-    path = data_dir("experiments") / exp.file
-    try:
-        spec = load_batch(path)
-    except UserInputError as exc:  # only a SUMO route file that has not landed yet may be missing
-        assert "route file" in str(exc) and SCENARIO_KINDS["sumo"].available() is not None
-        return
+    spec = load_batch(data_dir("experiments") / exp.file, strict=False)
+    for why in spec.unavailable():  # only parts that have not landed yet may be missing
+        assert "not registered" in why or "agent" in why, why
     assert spec.episodes()
     assert spec.reduced().episodes()
     assert len(spec.reduced().episodes()) <= len(spec.episodes())
