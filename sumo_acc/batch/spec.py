@@ -28,6 +28,7 @@ the file, the table and the key. The file format::
 
     [quick]                          # optional: how `sumo-acc reproduce --quick` reduces it
     max_states = 3                   # at most this many initial states per scenario and speed
+    max_speeds = 2                   # at most this many ego speeds per scenario (first, last)
     episode_s = 5.0                  # a shorter episode
     duration_s = 60.0                # SUMO scenarios (drive cycles) cut to this length [s]
 
@@ -65,7 +66,7 @@ from sumo_acc.plants import PLANTS, PlantSpec, make_plant
 
 _TOP = {"batch", "params", "scenarios", "controllers", "plants", "quick"}
 _BATCH_KEYS = {"name", "description", "seeds", "trajectories"}
-_QUICK_KEYS = {"max_states", "episode_s", "duration_s"}
+_QUICK_KEYS = {"max_states", "max_speeds", "episode_s", "duration_s"}
 _SHORT = {"horizon": "h", "n_steps": "n", "delay": "delay"}
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
 
@@ -218,6 +219,11 @@ class BatchSpec:
             for name, kind, cases in spec.scenarios:
                 scen.append((name, kind, _subsample(cases, m)))
             spec = dataclasses.replace(spec, scenarios=tuple(scen))
+        if "max_speeds" in self.quick:
+            m = self.quick["max_speeds"]
+            spec = dataclasses.replace(spec, scenarios=tuple(
+                (name, kind, _fewer_speeds(cases, m)) for name, kind, cases in spec.scenarios
+            ))
         if "duration_s" in self.quick:
             cap = float(self.quick["duration_s"])
             spec = dataclasses.replace(spec, scenarios=tuple(
@@ -229,6 +235,19 @@ class BatchSpec:
         return spec
 
 
+def _spread(n: int, m: int) -> list[int]:
+    """At most ``m`` indices of ``range(n)``, evenly spaced, first and last included."""
+    if n <= m:
+        return list(range(n))
+    return sorted({round(i * (n - 1) / max(m - 1, 1)) for i in range(m)})
+
+
+def _fewer_speeds(cases: tuple[ScenarioCase, ...], m: int) -> tuple[ScenarioCase, ...]:
+    speeds = sorted({c.v0 for c in cases})
+    keep = {speeds[i] for i in _spread(len(speeds), m)}
+    return tuple(c for c in cases if c.v0 in keep)
+
+
 def _subsample(cases: tuple[ScenarioCase, ...], m: int) -> tuple[ScenarioCase, ...]:
     """At most ``m`` cases per (route, v0) group, evenly spaced over its states."""
     groups: dict[tuple[str, float], list[ScenarioCase]] = {}
@@ -236,11 +255,7 @@ def _subsample(cases: tuple[ScenarioCase, ...], m: int) -> tuple[ScenarioCase, .
         groups.setdefault((c.route, c.v0), []).append(c)
     out: list[ScenarioCase] = []
     for group in groups.values():
-        if len(group) <= m:
-            out += group
-        else:
-            idx = sorted({round(i * (len(group) - 1) / max(m - 1, 1)) for i in range(m)})
-            out += [group[i] for i in idx]
+        out += [group[i] for i in _spread(len(group), m)]
     return tuple(out)
 
 
@@ -388,11 +403,11 @@ def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> Ba
 
     quick = doc.get("quick", {})
     _check_keys(quick, _QUICK_KEYS, f"{src}: [quick]")
-    if "max_states" in quick and not (
-        isinstance(quick["max_states"], int) and not isinstance(quick["max_states"], bool)
-        and quick["max_states"] >= 1
-    ):
-        raise UserInputError(f"{src}: [quick] max_states must be an integer >= 1")
+    for key in ("max_states", "max_speeds"):
+        if key in quick and not (
+            isinstance(quick[key], int) and not isinstance(quick[key], bool) and quick[key] >= 1
+        ):
+            raise UserInputError(f"{src}: [quick] {key} must be an integer >= 1")
     if "duration_s" in quick:
         d = quick["duration_s"]
         if isinstance(d, bool) or not isinstance(d, (int, float)) or not (

@@ -58,6 +58,23 @@ def test_quick_reduction(write, small_text: str) -> None:
     assert len(spec.episodes()) == 1 * 2 * 2
 
 
+def test_quick_speeds(write) -> None:
+    spec = load_batch(write("""
+        [batch]
+        name = "speeds"
+        [[scenarios]]
+        name = "s"
+        kind = "com"
+        x0 = [5.0, 5.0, 0.0]
+        v0 = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0]
+        [[controllers]]
+        kind = "ipo"
+        [quick]
+        max_speeds = 2
+        """)).reduced()
+    assert [e.case.v0 for e in spec.episodes()] == [0.0, 25.0]
+
+
 def test_seeds_multiply(write, small_text: str) -> None:
     spec = load_batch(write(small_text.replace("seeds = [0]", "seeds = [0, 1, 2]")))
     assert len(spec.episodes()) == 8 * 3
@@ -114,6 +131,7 @@ BAD += [
     ("[batch]\nname='x'\n" + SCEN + CTRL + "[[plants]]\nkind='com'\nlag=0.1\n",
      "[[plants]] #1: unknown key 'lag'"),
     ("[batch]\nname='x'\n" + SCEN + CTRL + "[quick]\nmax_states=0\n", "max_states"),
+    ("[batch]\nname='x'\n" + SCEN + CTRL + "[quick]\nmax_speeds=1.5\n", "max_speeds"),
     ("[batch]\nname='x'\n" + SCEN + CTRL + "[quick]\nepisode_s=0.33\n", "[quick] episode_s"),
     ("[batch\nname='x'\n", "not valid TOML"),
 ]
