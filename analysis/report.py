@@ -246,13 +246,15 @@ def sec42(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     links = []
     if len(ipo):
         fig, ax = plt.subplots(figsize=(7, 4))
-        for ctrl in sorted(set(df["controller"]) - {"ipo"}):
+        for i, ctrl in enumerate(sorted(set(df["controller"]) - {"ipo"})):
             m = df[df["controller"] == ctrl].merge(ipo, on=key)
-            per = m.groupby("e0").apply(
-                lambda g: pct(g["cost"].mean(), g["ipo"].mean()), include_groups=False
-            )
-            ax.plot(per.index, per.values, "o-", label=ctrl)
-            facts.setdefault("sec42_e0", {})[ctrl] = per.to_dict()
+            for j, (scen, g) in enumerate(m.groupby("scenario", sort=False)):
+                per = g.groupby("e0").apply(
+                    lambda q: pct(q["cost"].mean(), q["ipo"].mean()), include_groups=False
+                )
+                ax.plot(per.index, per.values, "os"[j % 2] + "-", color=f"C{i}",
+                        label=f"{ctrl}, {scen} grid")
+                facts.setdefault("sec42_e0", {})[(ctrl, scen)] = per.to_dict()
         ax.axvspan(-5, 5, color="C2", alpha=0.08, label="DRL training range of e0")
         ax.set_xlabel("initial gap error e0 [m]")
         ax.set_ylabel("mean cost increase vs IPO [%]")
