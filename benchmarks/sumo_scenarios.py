@@ -27,7 +27,9 @@ def cut_in(controllers: list[str], plant: PlantSpec) -> list[dict]:
     for name in controllers:
         sc = load_scenario(route)
         p = scenario_params(sc, ACCParams())
-        res = sumo_episode(make_controller(ControllerSpec(name), p), sc, plant, params=p)
+        # Open-loop IPO cannot know about the cut-in; it re-plans when the state jumps.
+        spec = ControllerSpec(name, replan_tol=0.5 if name == "ipo" else None)
+        res = sumo_episode(make_controller(spec, p), sc, plant, params=p)
         s = res.summary
         rows.append(
             {

@@ -44,6 +44,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="ego initial speed [m/s] (default: the ego's departSpeed, or for a lead "
         "cycle its first speed - e_v0)",
     )
+    p.add_argument(
+        "--replan-tol",
+        type=positive_float,
+        default=None,
+        help="IPO only: re-solve the rest of the episode when the observed state leaves the "
+        "plan by more than this [m, m/s, m/s^2] (e.g. 0.5 for a cut-in); default: never",
+    )
     p.add_argument("--seed", type=int, default=0, help="SUMO's random seed (recorded)")
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -59,7 +66,9 @@ def run(args: argparse.Namespace) -> int:
     x0 = validate_state(scenario.x0 if args.x0 is None else args.x0, "--x0")
     v0 = initial_speed(scenario, x0, args.v0)
     t0 = time.perf_counter()
-    spec = ControllerSpec(args.controller, horizon=args.horizon, agent=args.agent)
+    spec = ControllerSpec(
+        args.controller, horizon=args.horizon, agent=args.agent, replan_tol=args.replan_tol
+    )
     ctrl = make_controller(spec, params)
     build_s = time.perf_counter() - t0
     res = sumo_episode(ctrl, scenario, PlantSpec(args.plant, args.delay), x0, v0, params, args.seed)
@@ -78,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
                 "x0": x0.tolist(),
                 "v0": v0,
                 "delay": args.delay,
+                "replan_tol": args.replan_tol,
                 "seed": args.seed,
                 "agent": str(args.agent) if args.agent else None,
             },

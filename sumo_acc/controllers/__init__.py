@@ -27,6 +27,7 @@ class ControllerSpec:
     agent: Path | None = None  # trained DRL agent (zip); None = the shipped one
     n_steps: int | None = None  # IPO plan length [steps]; None = the episode length
     solver: str = "newton"  # MPC/IPO solver: "newton" (tailored) or "ipopt"
+    replan_tol: float | None = None  # IPO: re-solve when the state leaves the plan by this much
 
 
 def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
@@ -34,7 +35,7 @@ def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
 
 
 def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
-    return IPO(params, n_steps=spec.n_steps, solver=spec.solver)
+    return IPO(params, n_steps=spec.n_steps, solver=spec.solver, replan_tol=spec.replan_tol)
 
 
 CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {

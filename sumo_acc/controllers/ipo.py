@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import functools
+import math
 from typing import Any
 
 import numpy as np
 
+from sumo_acc.controllers._condensed import CondensedProblem
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
@@ -16,7 +19,13 @@ class IPO:
 
     On the COM the problem is convex, so this is the true optimum of the episode. The plan covers
     ``n_steps`` control steps (the episode length by default); past its end the controller
-    raises rather than invent inputs. ``solver="newton"`` (default) solves it by the tailored
+    raises rather than invent inputs.
+
+    ``replan_tol`` (default None: never) makes the benchmark usable where the world changes
+    under it, e.g. a cut-in: whenever the observed state departs from the plan's prediction by
+    more than ``replan_tol`` in any component [m, m/s, m/s^2], the remaining episode is solved
+    again from the observed state. On the nominal COM the prediction is exact, so it never
+    fires there. ``solver="newton"`` (default) solves it by the tailored
     projected Newton to a KKT residual of 1e-9, ``"ipopt"`` by IPOPT with tol 1e-10 (building
     IPOPT's 200-step problem takes several seconds, once per controller).
     """
@@ -24,7 +33,11 @@ class IPO:
     name = "ipo"
 
     def __init__(
-        self, params: ACCParams | None = None, n_steps: int | None = None, solver: str = "newton"
+        self,
+        params: ACCParams | None = None,
+        n_steps: int | None = None,
+        solver: str = "newton",
+        replan_tol: float | None = None,
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
@@ -35,6 +48,9 @@ class IPO:
         if self.n <= 0:
             raise UserInputError(f"IPO n_steps must be positive, got {self.n}")
         self.solver = solver
+        if replan_tol is not None and not (math.isfinite(replan_tol) and replan_tol > 0):
+            raise UserInputError(f"IPO replan_tol must be a positive number, got {replan_tol!r}")
+        self.replan_tol = replan_tol
         if solver == "newton":
             self._solver: NewtonShooting | IpoptShooting = NewtonShooting(
                 self.n, self.params, tol=1e-9, max_iter=5000
@@ -47,18 +63,52 @@ class IPO:
         """Forget the plan: the next :meth:`act` solves again from its state."""
         self.result: Solution | None = None
         self._k = 0
+        self._plan = np.zeros(0)  # inputs for steps k0 .. n-1
+        self._pred = np.zeros((0, 3))  # predicted states for the same steps
+        self._k0 = 0
+        self.replans = 0
 
     def plan(self, x0: np.ndarray) -> Solution:
         """Solve the whole-episode problem from ``x0`` (without changing the replay position)."""
         return self._solver.solve(np.asarray(x0, dtype=float))
 
+    def _solve_rest(self, state: np.ndarray) -> None:
+        rest = self.n - self._k
+        if rest == self.n:
+            sol = self.plan(state)
+            self.result = sol
+            problem = self._condensed(self.n)
+        else:
+            problem = self._condensed(rest)
+            u, _, info = problem.solve(state, tol=1e-9, max_iter=5000)
+            sol = Solution(
+                u, np.zeros(0), info.cost, info.success, info.status, info.iterations, 0.0
+            )
+            self.replans += 1
+        self._plan = sol.u
+        self._pred = problem.predict(sol.u, state)
+        self._k0 = self._k
+
+    @staticmethod
+    @functools.lru_cache(maxsize=16)
+    def _condensed_cached(n: int, params: ACCParams) -> CondensedProblem:
+        return CondensedProblem(n, params)
+
+    def _condensed(self, n: int) -> CondensedProblem:
+        return self._condensed_cached(n, self.params)
+
     def act(self, state: np.ndarray) -> float:
         """Return the next input of the open-loop plan (solving it at the first call)."""
-        if self.result is None:
-            self.result = self.plan(state)
+        state = np.asarray(state, dtype=float)
         if self._k >= self.n:
             raise RuntimeError(f"IPO plan covers {self.n} steps; step {self._k} was asked for")
-        u = float(self.result.u[self._k])
+        if self.result is None:
+            self._solve_rest(state)
+        elif self.replan_tol is not None:
+            predicted = self._pred[self._k - self._k0]
+            if np.max(np.abs(state - predicted)) > self.replan_tol:
+                self._solve_rest(state)
+        u = float(self._plan[self._k - self._k0])
         self._k += 1
         return u
 
@@ -75,4 +125,5 @@ class IPO:
             "last_iterations": r.iterations,
             "last_solve_s": r.wall_s,
             "predicted_cost": r.cost,
+            "replans": self.replans,
         }

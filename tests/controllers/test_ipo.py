@@ -74,3 +74,34 @@ def test_ipopt_agrees_on_a_short_episode(params):
     b = IPO(params, n_steps=40, solver="ipopt").plan(x0)
     assert a.success and b.success
     assert a.cost == pytest.approx(b.cost, rel=1e-7)
+
+
+def test_replanning_never_fires_on_the_nominal_com(params):
+    from sumo_acc.experiment import com_episode
+
+    plain = com_episode(IPO(params), SINGLE_X0, params=params)
+    ipo = IPO(params, replan_tol=1e-6)
+    res = com_episode(ipo, SINGLE_X0, params=params)
+    assert ipo.replans == 0
+    assert res.summary["cost"] == pytest.approx(plain.summary["cost"], rel=1e-12)
+
+
+def test_replanning_reacts_to_a_surprise(params):
+    from sumo_acc.experiment import com_episode
+
+    # The lead brakes at 2 m/s^2 for 1 s from t = 5 s: open-loop IPO cannot know.
+    prof = np.zeros(params.n_steps)
+    prof[50:60] = -2.0
+    open_loop = com_episode(IPO(params), SINGLE_X0, params=params, lead_accel=prof)
+    ipo = IPO(params, replan_tol=0.05)
+    replanned = com_episode(ipo, SINGLE_X0, params=params, lead_accel=prof)
+    assert ipo.replans >= 1
+    assert replanned.summary["cost"] < open_loop.summary["cost"]
+    assert replanned.summary["e_min"] > open_loop.summary["e_min"]
+
+
+def test_bad_replan_tolerance(params):
+    from sumo_acc.errors import UserInputError
+
+    with pytest.raises(UserInputError, match="replan_tol"):
+        IPO(params, replan_tol=0.0)
