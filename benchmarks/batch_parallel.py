@@ -1,7 +1,9 @@
 """Batch runner: parallel speed-up and memory over a long batch (issue 6 targets).
 
 1. Speed-up: the same 40-episode batch (MPC h = 5 s, 20 s COM episodes, 40 states of the
-   normal grid) on 1 worker (the baseline) and on 2 workers; target >= 1.7x.
+   normal grid) on 1 worker (the baseline) and on 2 workers; target >= 1.7x. Beside it, the
+   same episodes in two bare processes without the runner: the speed-up the machine itself
+   gives (on a shared machine, less than 2x), so the runner's own efficiency is visible.
 2. Memory: a 500-episode batch (MPC h = 0.5 / 1 s, 5 s episodes, 250 seeded states); peak RSS of
    the batch process and of its workers after 50 and after 500 episodes; target: flat.
 
@@ -13,6 +15,7 @@ the second core is free.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import resource
 import tempfile
@@ -35,6 +38,37 @@ def _write(folder: Path, name: str, text: str) -> Path:
 
 def _states_toml(states: np.ndarray) -> str:
     return "[" + ", ".join(f"[{e:.4f}, {ev:.4f}, {a:.4f}]" for e, ev, a in states) + "]"
+
+
+def _raw_work(states: np.ndarray) -> float:
+    """Episodes in a bare process, no batch runner: the machine's own baseline."""
+    from sumo_acc.controllers import ControllerSpec, make_controller
+    from sumo_acc.experiment import com_episode
+    from sumo_acc.threads import single_threaded_blas
+
+    with single_threaded_blas():
+        ctrl = make_controller(ControllerSpec("mpc", horizon=5.0))
+        t0 = time.perf_counter()
+        for x0 in states:
+            com_episode(ctrl, x0)
+        return time.perf_counter() - t0
+
+
+def machine_speedup(n: int) -> float:
+    """Two bare processes with n/2 episodes each against one with n: what the cores give."""
+    states = GRIDS["normal"].states()[:n]
+    ctx = multiprocessing.get_context("forkserver")
+    walls = {}
+    for k in (1, 2):
+        with ctx.Pool(k) as pool:
+            pool.map(_raw_work, [states[:1]] * k)  # start-up and imports outside the timing
+            t0 = time.perf_counter()
+            pool.map(_raw_work, np.array_split(states, k))
+            walls[k] = time.perf_counter() - t0
+    s = walls[1] / walls[2]
+    print(f"  bare processes (no runner): 1 x {n} episodes {walls[1]:.2f} s, 2 x {n // 2} "
+          f"{walls[2]:.2f} s: the machine gives {s:.2f}x")
+    return s
 
 
 def speedup(folder: Path, n: int) -> None:
@@ -67,8 +101,8 @@ def speedup(folder: Path, n: int) -> None:
     s = walls[1] / walls[2]
     verdict = "met" if s >= 1.7 else "NOT met"
     print(f"  speed-up 2 vs 1 workers: {s:.2f}x (target >= 1.7x: {verdict})")
-    print("  (a mean episode that gets slower with 2 workers means the second core was not free:"
-          " the speed-up is bounded by the CPU the machine can give, not by the runner)")
+    raw = machine_speedup(n)
+    print(f"  runner efficiency vs the machine's own 2-process speed-up: {100 * s / raw:.0f} %")
 
 
 def memory(folder: Path, n: int = 500) -> None:
