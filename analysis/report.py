@@ -282,7 +282,7 @@ def sec43(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
         late = _steady_state(res, g)
         rows.append({"method": ctrl, "delay [s]": delay, "episodes": len(g),
                      "mean cost": g["cost"].mean(),
-                     "steady |e| last 5 s [m]": late[0], "steady std(u) last 5 s [m/s^2]": late[1]})
+                     "mean abs(e), last 5 s [m]": late[0], "std(u), last 5 s [m/s^2]": late[1]})
     for r in rows:
         ref = [q for q in rows if q["method"] == r["method"] and q["delay [s]"] == 0.0]
         r["vs delay 0 [%]"] = pct(r["mean cost"], ref[0]["mean cost"]) if ref else None
@@ -299,7 +299,7 @@ def sec43(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     ax.legend()
     link = _save(fig, out, "sec4_3_cost_vs_delay")
     text = md_table(rows, ["method", "delay [s]", "episodes", "mean cost", "vs delay 0 [%]",
-                           "steady |e| last 5 s [m]", "steady std(u) last 5 s [m/s^2]"], 3)
+                           "mean abs(e), last 5 s [m]", "std(u), last 5 s [m/s^2]"], 3)
     return (f"Paper (qualitative): {SEC43_CLAIM}.\n\n" + text
             + _links([("Cost vs delay", link)])), facts
 
@@ -325,11 +325,20 @@ def sec44(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     if df.empty:
         return f"_not run_ (paper, qualitative: {SEC44_CLAIM})\n", facts
     piv = df.pivot_table(index="v0", columns="controller", values="cost", aggfunc="mean")
+    jumps: dict[tuple[float, str], str] = {}
+    for r in df.itertuples():  # the largest step change of the command, and when
+        t = res.trajectory("4.4", r.episode_id)
+        if t is not None and len(t) > 1:
+            du = t["u"].diff().abs()
+            k = int(du.idxmax())
+            jumps[(r.v0, r.controller)] = f"{du.iloc[k]:.2f} at {t['t'].iloc[k]:.1f} s"
     rows = []
     for v0, r in piv.iterrows():
         row = {"v0 [m/s]": v0, **{f"{c} cost": r[c] for c in piv.columns}}
         if "mpc h=5" in piv.columns and "drl" in piv.columns:
             row["MPC vs DRL [%]"] = pct(r["mpc h=5"], r["drl"])
+        for c in piv.columns:
+            row[f"{c} largest u step [m/s^2]"] = jumps.get((v0, c), "-")
         rows.append(row)
     facts["sec44"] = rows
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_4.csv", index=False)
@@ -458,11 +467,13 @@ def claims(res: Results, facts: dict[str, Any]) -> list[dict[str, str]]:
             ev.append(f"delay 0.4 s vs none: DRL {d:+.1f} %, MPC {m:+.1f} %")
             votes.append(d < m)
     for row in facts.get("sec44", []):
-        if row["v0 [m/s]"] == 25.0 and "MPC vs DRL [%]" in row:
+        if (row["v0 [m/s]"] == 25.0 and "MPC vs DRL [%]" in row
+                and math.isfinite(row["MPC vs DRL [%]"])):
             ev.append(f"HFM 25 m/s: MPC {row['MPC vs DRL [%]']:+.1f} % vs DRL")
             votes.append(row["MPC vs DRL [%]"] > 0)
     for row in facts.get("sec45", []):
-        if row["method"] == "mpc h=5" and row.get("vs DRL [%]") is not None:
+        v = row.get("vs DRL [%]")
+        if row["method"] == "mpc h=5" and v is not None and math.isfinite(v):
             ev.append(f"{row['cycle']}: MPC {row['vs DRL [%]']:+.1f} % vs DRL")
             votes.append(row["vs DRL [%]"] > 0)
     if votes:
