@@ -14,10 +14,16 @@ from sumo_acc.commands.reproduce import EXPERIMENTS, run_experiments
 from sumo_acc.controllers import CONTROLLERS
 from sumo_acc.paths import data_dir, project_root
 
+SHIPPED = sorted(p.name for p in data_dir("experiments").glob("*.toml"))
 
-@pytest.mark.parametrize("exp", EXPERIMENTS, ids=[e.section for e in EXPERIMENTS])
-def test_shipped_batch_files_are_valid(exp) -> None:
-    spec = load_batch(data_dir("experiments") / exp.file, strict=False)
+
+def test_every_section_has_a_shipped_file() -> None:
+    assert {e.file for e in EXPERIMENTS} <= set(SHIPPED)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_batch_files_are_valid(name) -> None:
+    spec = load_batch(data_dir("experiments") / name, strict=False)
     for why in spec.unavailable():  # only parts that have not landed yet may be missing
         assert "not registered" in why or "agent" in why, why
     assert spec.episodes()
