@@ -44,7 +44,8 @@ def test_serial_run_matches_single_episodes(small_batch: Path, tmp_path: Path) -
     assert set(df["seed"]) == {0}
 
 
-def test_failing_episode_is_recorded_and_the_rest_finish(write, tmp_path: Path) -> None:
+@pytest.mark.parametrize("workers", [0, 2], ids=["in-process", "pool"])
+def test_failing_episode_is_recorded_and_the_rest_finish(write, tmp_path: Path, workers) -> None:
     # IPO with a 5-step plan in a 10-step episode raises at step 5: a real run-time failure.
     path = write("""
         [batch]
@@ -59,7 +60,7 @@ def test_failing_episode_is_recorded_and_the_rest_finish(write, tmp_path: Path) 
         kind = "ipo"
         n_steps = [5, 10]
         """)
-    rep = run_batch(load_batch(path), tmp_path, workers=0, progress=False)
+    rep = run_batch(load_batch(path), tmp_path, workers=workers, progress=False)
     df = rep.table
     assert len(df) == 4 and rep.failed == 2
     failed = df[df["status"] == "failed"]
