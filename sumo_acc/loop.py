@@ -160,10 +160,9 @@ def run_episode(
     solve = np.empty(n)
     status, detail = "ok", ""
     collision: StepEvents | None = None
-    k = 0
     for k in range(n):
         t0 = time.perf_counter()
-        u = controller.act(state)
+        u = float(controller.act(state))
         solve[k] = time.perf_counter() - t0
         if not math.isfinite(u):
             status, detail = (
@@ -171,15 +170,12 @@ def run_episode(
                 f"controller {controller.name} returned {u} at t={k * loop.params.dt:.1f} s",
             )
             break
-        out = loop.step(float(u))
+        out = loop.step(u)
         rows.append(out.row)
         state = out.state
         if out.events.collision:
             status, collision = "collision", out.events
-            k += 1
             break
-    else:
-        k = n
     wall = time.perf_counter() - t_start
     traj = pd.DataFrame(rows)
     summary = summarize(traj, solve[: len(rows)], wall, n)
