@@ -1,0 +1,98 @@
+"""Training configuration: the paper's DDPG settings (PAPER.md section 3) as validated defaults."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.rl.policies import DEFAULT_OBS_SCALE
+
+ALGOS = ("ddpg", "td3", "sac")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training run. Defaults are the paper's DDPG (section 3) plus observation scaling.
+
+    Speed-only settings (they do not change the update rule or the 1:1 ratio of gradient steps
+    to environment transitions): ``n_envs`` (lockstep copies of the env in one process, one
+    batched policy call per step), ``train_freq`` (env steps between update bursts), ``threads``
+    (torch intra-op threads; 1 is fastest for these tiny nets). ``gradient_steps=-1`` means one
+    gradient step per collected transition.
+    """
+
+    algo: str = "ddpg"
+    total_steps: int = 1_000_000  # environment transitions [-]
+    seed: int = 0
+    critic_lr: float = 1e-3  # SB3 learning_rate (critic; SAC: all nets) [-]
+    actor_lr: float = 1e-4  # [-]
+    tau: float = 0.001  # target update rate [-]
+    gamma: float = 0.99  # discount [-]
+    buffer_size: int = 500_000  # replay memory [transitions]
+    batch_size: int = 64  # mini-batch [transitions]
+    noise_std: float = 0.02  # Gaussian exploration noise on u [m/s^2] (ddpg/td3)
+    hidden: tuple[int, ...] = (64, 64)  # ReLU units per hidden layer, actor and critic
+    batch_norm: bool | None = None  # None = on for ddpg/td3; SAC has no BN option
+    obs_scale: tuple[float, float, float] = DEFAULT_OBS_SCALE  # [m, m/s, m/s^2]
+    learning_starts: int = 1_000  # random-action transitions before the first update [-]
+    train_freq: int = 1  # env steps (of all n_envs) between updates [-]
+    gradient_steps: int = -1  # -1: as many as transitions collected [-]
+    n_envs: int = 1  # lockstep training envs [-]
+    eval_every: int = 10_000  # transitions between validations [-]
+    n_val: int = 20  # validation initial states [-]
+    threads: int = 1  # torch threads [-]
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGOS:
+            raise UserInputError(f"algo must be one of {', '.join(ALGOS)}, got {self.algo!r}")
+        ints = ("total_steps", "buffer_size", "batch_size", "train_freq", "n_envs", "eval_every",
+                "n_val", "threads")
+        for name in ints:
+            value = getattr(self, name)
+            if not (isinstance(value, int) and value >= 1):
+                raise UserInputError(f"TrainConfig.{name} must be an integer >= 1, got {value!r}")
+        if not (isinstance(self.learning_starts, int) and self.learning_starts >= 0):
+            raise UserInputError(f"TrainConfig.learning_starts must be >= 0, got {self.learning_starts!r}")
+        if not (isinstance(self.gradient_steps, int) and (self.gradient_steps >= 1 or self.gradient_steps == -1)):
+            raise UserInputError(f"TrainConfig.gradient_steps must be >= 1 or -1, got {self.gradient_steps!r}")
+        if not (isinstance(self.seed, int) and self.seed >= 0):
+            raise UserInputError(f"TrainConfig.seed must be a non-negative integer, got {self.seed!r}")
+        for name in ("critic_lr", "actor_lr", "tau", "gamma"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0 < value <= 1):
+                raise UserInputError(f"TrainConfig.{name} must be in (0, 1], got {value!r}")
+        if not (math.isfinite(self.noise_std) and self.noise_std >= 0):
+            raise UserInputError(f"TrainConfig.noise_std must be >= 0 m/s^2, got {self.noise_std!r}")
+        if not self.hidden or any(not (isinstance(h, int) and h >= 1) for h in self.hidden):
+            raise UserInputError(f"TrainConfig.hidden must be positive layer widths, got {self.hidden!r}")
+        if len(self.obs_scale) != 3 or any(not (math.isfinite(s) and s > 0) for s in self.obs_scale):
+            raise UserInputError(f"TrainConfig.obs_scale must be 3 positive numbers, got {self.obs_scale!r}")
+        if self.algo == "sac" and self.batch_norm:
+            raise UserInputError("batch norm is available for ddpg and td3 only; use --no-batch-norm with sac")
+
+    @property
+    def use_batch_norm(self) -> bool:
+        """Whether the policy has batch norm (resolves the ``None`` default)."""
+        return (self.algo != "sac") if self.batch_norm is None else bool(self.batch_norm)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping, with the resolved batch-norm flag."""
+        out = asdict(self)
+        out["hidden"] = list(self.hidden)
+        out["obs_scale"] = list(self.obs_scale)
+        out["batch_norm"] = self.use_batch_norm
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        """Inverse of :meth:`to_dict` (unknown keys are an error)."""
+        data = dict(data)
+        for key in ("hidden", "obs_scale"):
+            if key in data:
+                data[key] = tuple(data[key])
+        try:
+            return cls(**data)
+        except TypeError as exc:
+            raise UserInputError(f"bad training configuration: {exc}") from None

@@ -1,0 +1,67 @@
+"""Deterministic evaluation of a policy on fixed initial states (PAPER.md sections 2-4).
+
+The validation set used for model selection is drawn once, with a fixed seed, from the training
+distribution (``TRAINING_RANGE``); it never contains the test grids of section 4.2. Episodes run
+in lockstep on one :class:`~sumo_acc.envs.com_env.CarFollowingEnv` per initial state so the policy
+is queried once per step for the whole batch. The cost is the unclipped episode cost of section 2
+(the sum of stage costs), i.e. the figure the tables compare with IPO.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from sumo_acc.envs.com_env import CarFollowingEnv
+from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange
+
+VALIDATION_SEED = 20_240_613  # fixed: the validation set is part of the method, not a knob
+VALIDATION_SIZE = 20
+
+BatchPolicy = Callable[[np.ndarray], np.ndarray]  # (n, 3) observations -> (n, 1) actions in [-1, 1]
+
+
+def validation_states(
+    n: int = VALIDATION_SIZE, seed: int = VALIDATION_SEED, box: StateRange = TRAINING_RANGE
+) -> np.ndarray:
+    """The fixed validation initial states [e, e_v, a], shape (n, 3), uniform in ``box``."""
+    if n < 1:
+        raise ValueError(f"need at least one validation state, got n={n}")
+    return box.sample(np.random.default_rng(seed), n)
+
+
+def episode_costs(
+    policy: BatchPolicy, states: np.ndarray, params: ACCParams | None = None
+) -> np.ndarray:
+    """Unclipped episode cost of ``policy`` from each initial state, shape (n,)."""
+    params = params or ACCParams()
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    envs = [CarFollowingEnv(params) for _ in states]
+    try:
+        obs = np.stack([env.reset(options={"x0": x0})[0] for env, x0 in zip(envs, states, strict=True)])
+        costs = np.zeros(len(envs))
+        for _ in range(params.n_steps):
+            actions = np.asarray(policy(obs), dtype=np.float64).reshape(len(envs), -1)
+            if not np.all(np.isfinite(actions)):
+                raise FloatingPointError("policy returned a non-finite action during evaluation")
+            for i, env in enumerate(envs):
+                obs_i, _, terminated, _, info = env.step(actions[i])
+                obs[i] = obs_i
+                costs[i] += info["cost"]
+                if terminated:
+                    raise RuntimeError("the COM evaluation env terminated unexpectedly")
+        return costs
+    finally:
+        for env in envs:
+            env.close()
+
+
+def sb3_batch_policy(model: object) -> BatchPolicy:
+    """Deterministic batch policy of an SB3 model (eval mode, clipped to the action space)."""
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        action, _ = model.predict(obs, deterministic=True)  # type: ignore[attr-defined]
+        return action
+
+    return act

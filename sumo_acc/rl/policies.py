@@ -1,0 +1,142 @@
+"""Policy pieces for SB3's DDPG/TD3/SAC on the car-following task (PAPER.md section 3).
+
+Everything here plugs into stable-baselines3 through its documented extension points
+(``policy_kwargs``, a features-extractor class, a policy subclass overriding ``make_actor`` /
+``make_critic`` / ``_build``); the algorithms themselves are SB3's, used unchanged.
+
+* :class:`ScaledObs` divides the observation [e [m], e_v [m/s], a [m/s^2]] by fixed scales
+  (default 15 m, 5 m/s, 3 m/s^2) so every input is O(1). The scales are buffers, so they are
+  saved with the agent and the shipped agent takes raw ACC states.
+* :class:`BNTD3Policy` is SB3's ``TD3Policy`` (also used by DDPG) with two options the paper needs:
+  ``batch_norm`` (default on) inserts ``BatchNorm1d`` after each hidden ``Linear`` of actor and
+  critic (Linear -> BN -> ReLU), and ``actor_lr_scale`` gives the actor its own learning rate,
+  ``actor_lr_scale * learning_rate`` (SB3 has one ``learning_rate``, which it writes into every
+  optimizer before each update; :class:`ScaledAdam` applies the factor at step time).
+  SB3 already copies BN running statistics into the target networks (TD3.train) and switches the
+  policy between train mode (updates) and eval mode (rollouts, prediction), and ``save``/``load``
+  keep the running statistics, which live in the modules' state dicts.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.policies import ContinuousCritic
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+from stable_baselines3.td3.policies import Actor, TD3Policy
+from torch import nn
+
+DEFAULT_OBS_SCALE = (15.0, 5.0, 3.0)  # [m, m/s, m/s^2]: e_nmax, training e_v range, |u_min|
+
+
+class ScaledObs(BaseFeaturesExtractor):
+    """Observation divided element-wise by fixed positive scales (no learnable parameters)."""
+
+    def __init__(self, observation_space: spaces.Box, scale: Sequence[float] = DEFAULT_OBS_SCALE):
+        n = int(np.prod(observation_space.shape))
+        super().__init__(observation_space, features_dim=n)
+        scale_arr = np.asarray(scale, dtype=np.float32).reshape(-1)
+        if scale_arr.shape != (n,) or not np.all(np.isfinite(scale_arr)) or np.any(scale_arr <= 0):
+            raise ValueError(f"obs scale must be {n} positive numbers, got {list(scale)}")
+        self.register_buffer("inv_scale", th.as_tensor(1.0 / scale_arr))
+
+    def forward(self, observations: th.Tensor) -> th.Tensor:
+        """Scale a batch of observations."""
+        return th.flatten(observations, start_dim=1) * self.inv_scale
+
+
+class ScaledAdam(th.optim.Adam):
+    """Adam whose step size is ``lr_scale`` times the ``lr`` stored in its parameter groups.
+
+    SB3 overwrites every optimizer's ``lr`` with its schedule before each update; this keeps a
+    fixed ratio to that value (the actor's 1e-4 against the critic's 1e-3 in the paper).
+    """
+
+    def __init__(self, params: Any, lr: float = 1e-3, lr_scale: float = 1.0, **kwargs: Any):
+        if not (np.isfinite(lr_scale) and lr_scale > 0):
+            raise ValueError(f"lr_scale must be positive, got {lr_scale}")
+        super().__init__(params, lr=lr, **kwargs)
+        self.lr_scale = float(lr_scale)
+
+    @th.no_grad()
+    def step(self, closure: Callable[[], float] | None = None) -> Any:  # noqa: D102
+        saved = [group["lr"] for group in self.param_groups]
+        for group in self.param_groups:
+            group["lr"] = group["lr"] * self.lr_scale
+        try:
+            return super().step(closure)
+        finally:
+            for group, lr in zip(self.param_groups, saved, strict=True):
+                group["lr"] = lr
+
+
+def mlp(
+    n_in: int, n_out: int, hidden: Sequence[int], batch_norm: bool, squash: bool
+) -> nn.Sequential:
+    """Linear [-> BatchNorm1d] -> ReLU per hidden layer, then Linear [-> Tanh]."""
+    layers: list[nn.Module] = []
+    last = n_in
+    for width in hidden:
+        layers.append(nn.Linear(last, width))
+        if batch_norm:
+            layers.append(nn.BatchNorm1d(width))
+        layers.append(nn.ReLU())
+        last = width
+    layers.append(nn.Linear(last, n_out))
+    if squash:
+        layers.append(nn.Tanh())
+    return nn.Sequential(*layers)
+
+
+class BNTD3Policy(TD3Policy):
+    """SB3 ``TD3Policy`` with optional batch norm between hidden layers and a separate actor lr.
+
+    Args:
+        *args: As for ``TD3Policy``.
+        batch_norm: Insert ``BatchNorm1d`` after each hidden layer of actor and critic.
+        actor_lr_scale: Actor learning rate = ``actor_lr_scale * learning_rate``.
+        **kwargs: As for ``TD3Policy``.
+    """
+
+    def __init__(self, *args: Any, batch_norm: bool = True, actor_lr_scale: float = 1.0, **kwargs: Any):
+        self.batch_norm = bool(batch_norm)
+        self.actor_lr_scale = float(actor_lr_scale)
+        super().__init__(*args, **kwargs)
+
+    def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> Actor:
+        """SB3's actor with its ``mu`` network rebuilt with optional batch norm."""
+        actor = super().make_actor(features_extractor)
+        actor.mu = mlp(
+            actor.features_dim, int(np.prod(self.action_space.shape)), actor.net_arch,
+            self.batch_norm, squash=True,
+        ).to(self.device)
+        return actor
+
+    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> ContinuousCritic:
+        """SB3's critic with its Q networks rebuilt with optional batch norm."""
+        critic = super().make_critic(features_extractor)
+        n_in = critic.q_networks[0][0].in_features  # features + action
+        critic.q_networks = []
+        for idx in range(critic.n_critics):
+            q_net = mlp(n_in, 1, self.critic_kwargs["net_arch"], self.batch_norm, squash=False)
+            q_net = q_net.to(self.device)
+            critic.add_module(f"qf{idx}", q_net)  # replaces SB3's module of the same name
+            critic.q_networks.append(q_net)
+        return critic
+
+    def _build(self, lr_schedule: Callable[[float], float]) -> None:
+        super()._build(lr_schedule)
+        if self.actor_lr_scale != 1.0:
+            kwargs = {k: v for k, v in self.optimizer_kwargs.items() if k != "lr_scale"}
+            self.actor.optimizer = ScaledAdam(
+                self.actor.parameters(), lr=lr_schedule(1), lr_scale=self.actor_lr_scale, **kwargs
+            )
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(batch_norm=self.batch_norm, actor_lr_scale=self.actor_lr_scale)
+        return data

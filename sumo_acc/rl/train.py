@@ -1,0 +1,261 @@
+"""Train a car-following agent with stable-baselines3 (PAPER.md section 3), by composition.
+
+:func:`build_model` makes SB3's own ``DDPG`` / ``TD3`` / ``SAC`` with the paper's settings;
+:func:`train` runs it with SB3 tools only: ``Monitor`` (CSV of the undiscounted episode reward),
+``DummyVecEnv``, ``NormalActionNoise``, the SB3 logger (CSV + TensorBoard), its progress bar, and
+a :class:`ValidationCallback` that evaluates the deterministic policy on the fixed validation set
+and keeps the best model. Output folder::
+
+    best_model.zip     lowest mean validation cost so far (the agent to ship)
+    checkpoint.zip     latest model, + checkpoint_replay_buffer.pkl (resume / Ctrl-C)
+    eval.csv           steps, wall_s, val_cost (mean unclipped episode cost), best_val_cost
+    train.monitor.csv  SB3 Monitor: per training episode reward r (undiscounted, clipped), length
+    progress.csv       SB3 logger, also as TensorBoard events under tb/
+    run.json           config, seed, steps, wall time, best validation cost, provenance
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch as th
+from stable_baselines3 import DDPG, SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.logger import configure
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from sumo_acc.envs.com_env import CarFollowingEnv
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.provenance import provenance
+from sumo_acc.rl.config import TrainConfig
+from sumo_acc.rl.evaluation import episode_costs, sb3_batch_policy, validation_states
+from sumo_acc.rl.policies import BNTD3Policy, ScaledObs
+
+ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"ddpg": DDPG, "td3": TD3, "sac": SAC}
+BEST = "best_model.zip"
+CHECKPOINT = "checkpoint.zip"
+REPLAY = "checkpoint_replay_buffer.pkl"
+EVAL_CSV = "eval.csv"
+RUN_JSON = "run.json"
+
+
+def make_env(params: ACCParams, n_envs: int, out_dir: Path | None, seed: int) -> DummyVecEnv:
+    """``n_envs`` lockstep training envs, the first one logged by SB3's ``Monitor``."""
+
+    def factory(i: int):  # noqa: ANN202
+        def make() -> Monitor:
+            name = "train" if i == 0 else f"train{i}"
+            filename = None if out_dir is None else str(out_dir / name)
+            return Monitor(CarFollowingEnv(params), filename=filename, override_existing=False)
+
+        return make
+
+    venv = DummyVecEnv([factory(i) for i in range(n_envs)])
+    venv.seed(seed)
+    return venv
+
+
+def build_model(
+    config: TrainConfig,
+    env: DummyVecEnv,
+    params: ACCParams | None = None,
+    tensorboard_log: str | None = None,
+) -> BaseAlgorithm:
+    """SB3's algorithm with the configured hyper-parameters (paper defaults, section 3)."""
+    params = params or ACCParams()
+    policy_kwargs: dict[str, Any] = {
+        "net_arch": list(config.hidden),
+        "features_extractor_class": ScaledObs,
+        "features_extractor_kwargs": {"scale": list(config.obs_scale)},
+        # Fused Adam: the same update in one kernel per step (speed only).
+        "optimizer_kwargs": {"fused": True},
+    }
+    common: dict[str, Any] = {
+        "learning_rate": config.critic_lr,
+        "buffer_size": config.buffer_size,
+        "learning_starts": config.learning_starts,
+        "batch_size": config.batch_size,
+        "tau": config.tau,
+        "gamma": config.gamma,
+        "train_freq": (config.train_freq, "step"),
+        "gradient_steps": config.gradient_steps,
+        "seed": config.seed,
+        "device": "cpu",
+        "verbose": 0,
+        "tensorboard_log": tensorboard_log,
+    }
+    if config.algo == "sac":
+        return SAC("MlpPolicy", env, policy_kwargs=policy_kwargs, **common)
+    n_act = int(np.prod(env.action_space.shape))
+    sigma = config.noise_std * 2.0 / (params.u_max - params.u_min)  # m/s^2 -> action units
+    policy_kwargs.update(
+        batch_norm=config.use_batch_norm, actor_lr_scale=config.actor_lr / config.critic_lr
+    )
+    noise = None
+    if sigma > 0:
+        noise = NormalActionNoise(mean=np.zeros(n_act), sigma=np.full(n_act, sigma))
+    algo = ALGO_CLASSES[config.algo]
+    return algo(BNTD3Policy, env, action_noise=noise, policy_kwargs=policy_kwargs, **common)
+
+
+def load_algorithm(path: Path, algo: str, env: DummyVecEnv | None = None) -> BaseAlgorithm:
+    """Load a saved model of the given algorithm on the CPU."""
+    return ALGO_CLASSES[algo].load(str(path), env=env, device="cpu")
+
+
+class ValidationCallback(BaseCallback):
+    """Every ``eval_every`` transitions: validate, log, keep the best model, write a checkpoint."""
+
+    def __init__(self, out_dir: Path, states: np.ndarray, eval_every: int, params: ACCParams,
+                 t_start: float, wall_before: float = 0.0, best: float = float("inf")) -> None:
+        super().__init__(verbose=0)
+        self.out_dir = out_dir
+        self.states = states
+        self.eval_every = eval_every
+        self.params = params
+        self.t_start = t_start
+        self.wall_before = wall_before
+        self.best = best
+        self.best_step = -1
+        self._last = 0
+
+    def _on_training_start(self) -> None:
+        self._last = self.num_timesteps
+
+    def wall(self) -> float:
+        """Training wall time so far, including earlier segments of a resumed run [s]."""
+        return self.wall_before + time.perf_counter() - self.t_start
+
+    def validate(self) -> float:
+        """Evaluate now, append to ``eval.csv``, save the best model; return the mean cost."""
+        cost = float(np.mean(episode_costs(sb3_batch_policy(self.model), self.states, self.params)))
+        if cost < self.best:
+            self.best, self.best_step = cost, self.num_timesteps
+            self.model.save(self.out_dir / BEST)
+        path = self.out_dir / EVAL_CSV
+        new = not path.exists()
+        with path.open("a", newline="") as fh:
+            writer = csv.writer(fh)
+            if new:
+                writer.writerow(["steps", "wall_s", "val_cost", "best_val_cost"])
+            writer.writerow([self.num_timesteps, f"{self.wall():.2f}", f"{cost:.6f}", f"{self.best:.6f}"])
+        self.logger.record("eval/val_cost", cost)
+        self.logger.record("eval/best_val_cost", self.best)
+        return cost
+
+    def checkpoint(self) -> None:
+        """Save the model and its replay buffer so training can resume."""
+        self.model.save(self.out_dir / CHECKPOINT)
+        self.model.save_replay_buffer(self.out_dir / REPLAY)  # type: ignore[attr-defined]
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps - self._last >= self.eval_every:
+            self._last = self.num_timesteps
+            self.validate()
+            self.checkpoint()
+        return True
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """What a run produced."""
+
+    out_dir: Path
+    best_val_cost: float
+    steps: int
+    wall_s: float
+    interrupted: bool
+
+
+def _write_run(out_dir: Path, config: TrainConfig, cb: ValidationCallback, steps: int,
+               interrupted: bool, val_states: np.ndarray, best_step: int) -> None:
+    rows = []
+    if (out_dir / EVAL_CSV).exists():
+        with (out_dir / EVAL_CSV).open() as fh:
+            rows = list(csv.DictReader(fh))
+    record = {
+        "config": config.to_dict(),
+        "seed": config.seed,
+        "steps": steps,
+        "wall_s": cb.wall(),
+        "steps_per_s": steps / max(cb.wall(), 1e-9),
+        "best_val_cost": cb.best,
+        "best_step": best_step,
+        "evaluations": len(rows),
+        "validation": {"n": len(val_states), "states": val_states.tolist()},
+        "interrupted": interrupted,
+        "torch_threads": th.get_num_threads(),
+        **provenance(),
+    }
+    (out_dir / RUN_JSON).write_text(json.dumps(record, indent=2))
+
+
+def train(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: bool = True,
+          params: ACCParams | None = None, tensorboard: bool = True) -> TrainResult:
+    """Train per ``config`` into ``out_dir``; Ctrl-C saves a checkpoint and returns.
+
+    With ``resume`` the model and replay buffer in ``out_dir/checkpoint.zip`` are loaded and
+    training continues to ``config.total_steps`` transitions in all.
+    """
+    params = params or ACCParams()
+    out_dir = Path(out_dir)
+    provenance()  # cached now: the revision the run started from
+    th.set_num_threads(config.threads)
+    prior: dict[str, Any] = {}
+    if resume:
+        if not (out_dir / CHECKPOINT).is_file():
+            raise UserInputError(f"cannot resume: no {CHECKPOINT} in {out_dir}")
+        prior = json.loads((out_dir / RUN_JSON).read_text()) if (out_dir / RUN_JSON).is_file() else {}
+        saved = prior.get("config")
+        if saved is not None and {**saved, "total_steps": config.total_steps} != config.to_dict():
+            raise UserInputError(
+                f"cannot resume {out_dir}: its run.json has a different configuration"
+            )
+    elif (out_dir / CHECKPOINT).exists() or (out_dir / EVAL_CSV).exists():
+        raise UserInputError(f"{out_dir} already holds a training run; use --resume or a new --out")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
+
+    env = make_env(params, config.n_envs, out_dir, config.seed)
+    tb_dir = str(out_dir / "tb") if tensorboard else None
+    if resume:
+        model = load_algorithm(out_dir / CHECKPOINT, config.algo, env)
+        model.load_replay_buffer(out_dir / REPLAY)  # type: ignore[attr-defined]
+        model.tensorboard_log = tb_dir
+    else:
+        model = build_model(config, env, params, tensorboard_log=tb_dir)
+    formats = ["csv"] + (["tensorboard"] if tensorboard else [])
+    model.set_logger(configure(str(out_dir), formats))
+
+    states = validation_states(config.n_val)
+    cb = ValidationCallback(out_dir, states, config.eval_every, params, time.perf_counter(),
+                            wall_before=float(prior.get("wall_s", 0.0)),
+                            best=float(prior.get("best_val_cost", float("inf"))))
+    best_step = int(prior.get("best_step", -1))
+    remaining = config.total_steps - model.num_timesteps
+    interrupted = False
+    try:
+        if remaining > 0:
+            model.learn(remaining, callback=CallbackList([cb]), progress_bar=progress_bar,
+                        reset_num_timesteps=not resume, log_interval=10)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        cb.checkpoint()
+        if not interrupted and cb.num_timesteps != cb._last:
+            cb.validate()
+        if cb.best_step >= 0:
+            best_step = cb.best_step
+        _write_run(out_dir, config, cb, int(model.num_timesteps), interrupted, states, best_step)
+        env.close()
+    return TrainResult(out_dir, cb.best, int(model.num_timesteps), cb.wall(), interrupted)
