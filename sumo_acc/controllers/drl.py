@@ -1,0 +1,164 @@
+"""The DRL controller: a trained stable-baselines3 actor behind the controller protocol.
+
+PAPER.md section 3: the policy maps the ACC state [e [m], e_v [m/s], a [m/s^2]] to u. The agent
+zip is read with SB3's own ``load_from_zip_file`` and its policy rebuilt from the saved class and
+keyword arguments; the deterministic actor is then copied into numpy (observation scaling and the
+eval-mode batch norm folded into the affine layers), so one action costs a few microseconds and
+no torch call. Actions are deterministic; a policy producing NaN/inf returns it unchanged and the
+control loop reports ``nonfinite_action`` without applying it.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from torch import nn
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.paths import data_dir
+
+DEFAULT_AGENT = "ddpg_com.zip"  # in the repository's agents/ folder
+OBS_DIM = 3  # [e, e_v, a]
+
+
+def default_agent_path() -> Path:
+    """The shipped agent."""
+    return data_dir("agents") / DEFAULT_AGENT
+
+
+def metadata_path(agent: Path) -> Path:
+    """The JSON beside an agent zip."""
+    return Path(agent).with_suffix(".json")
+
+
+@dataclass(frozen=True)
+class NumpyActor:
+    """A deterministic MLP actor as numpy affine layers: obs (n, 3) -> action in [-1, 1]."""
+
+    weights: tuple[np.ndarray, ...]
+    biases: tuple[np.ndarray, ...]
+    activations: tuple[str, ...]  # after each affine layer: "relu", "tanh" or "none"
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Actions for a batch (or one) of observations."""
+        x = np.asarray(obs, dtype=np.float64)
+        for w, b, act in zip(self.weights, self.biases, self.activations, strict=True):
+            x = x @ w.T + b
+            if act == "relu":
+                x = np.maximum(x, 0.0)
+            elif act == "tanh":
+                x = np.tanh(x)
+        return x
+
+
+def _module_layers(actor: nn.Module) -> list[nn.Module]:
+    if hasattr(actor, "latent_pi"):  # SAC: latent_pi, mu, then tanh squashing
+        return [*actor.latent_pi, actor.mu, nn.Tanh()]
+    return list(actor.mu)  # DDPG/TD3 (SB3 Actor or BNTD3Policy)
+
+
+def numpy_actor(policy: nn.Module) -> NumpyActor:
+    """Copy an SB3 DDPG/TD3/SAC policy's deterministic actor into a :class:`NumpyActor`."""
+    actor = policy.actor
+    actor.eval()
+    fe = actor.features_extractor
+    if hasattr(fe, "inv_scale"):
+        in_scale = fe.inv_scale.detach().double().numpy()
+    elif isinstance(fe, nn.Flatten) or type(fe).__name__ == "FlattenExtractor":
+        in_scale = np.ones(OBS_DIM)
+    else:
+        raise UserInputError(f"agent has an unsupported features extractor {type(fe).__name__}")
+    weights: list[np.ndarray] = []
+    biases: list[np.ndarray] = []
+    acts: list[str] = []
+    for layer in _module_layers(actor):
+        if isinstance(layer, nn.Linear):
+            w = layer.weight.detach().double().numpy().copy()
+            b = layer.bias.detach().double().numpy().copy()
+            if not weights:
+                w = w * in_scale[None, :]
+            weights.append(w)
+            biases.append(b)
+            acts.append("none")
+        elif isinstance(layer, nn.BatchNorm1d) and weights and acts[-1] == "none":
+            g = layer.weight.detach().double().numpy()
+            beta = layer.bias.detach().double().numpy()
+            mean = layer.running_mean.detach().double().numpy()
+            inv = 1.0 / np.sqrt(layer.running_var.detach().double().numpy() + layer.eps)
+            weights[-1] = weights[-1] * (g * inv)[:, None]
+            biases[-1] = (biases[-1] - mean) * g * inv + beta
+        elif isinstance(layer, (nn.ReLU, nn.Tanh)) and weights and acts[-1] == "none":
+            acts[-1] = "relu" if isinstance(layer, nn.ReLU) else "tanh"
+        else:
+            raise UserInputError(f"agent actor has an unsupported layer {layer!r}")
+    return NumpyActor(tuple(weights), tuple(biases), tuple(acts))
+
+
+def load_policy(path: Path) -> Any:
+    """Rebuild the SB3 policy saved in an agent zip (CPU), or raise a one-line error."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    path = Path(path)
+    if not path.is_file():
+        raise UserInputError(f"agent file {path} not found")
+    try:
+        data, params, _ = load_from_zip_file(path, device="cpu", print_system_info=False)
+    except (zipfile.BadZipFile, ValueError, KeyError, RuntimeError, EOFError, OSError) as exc:
+        raise UserInputError(f"agent file {path} is not a readable stable-baselines3 agent ({exc})") from None
+    if not data or "policy_class" not in data or not params or "policy" not in params:
+        raise UserInputError(f"agent file {path} is not a stable-baselines3 agent (no policy inside)")
+    obs_space, act_space = data.get("observation_space"), data.get("action_space")
+    if getattr(obs_space, "shape", None) != (OBS_DIM,):
+        raise UserInputError(
+            f"agent {path} was trained for observations of shape {getattr(obs_space, 'shape', None)};"
+            f" the ACC state needs ({OBS_DIM},) = [e, e_v, a]"
+        )
+    if getattr(act_space, "shape", None) != (1,) or not (
+        np.allclose(act_space.low, -1.0) and np.allclose(act_space.high, 1.0)
+    ):
+        raise UserInputError(f"agent {path} has action space {act_space}; need Box(-1, 1, (1,))")
+    try:
+        policy = data["policy_class"](
+            obs_space, act_space, lambda _: 0.0, **(data.get("policy_kwargs") or {})
+        )
+        policy.load_state_dict(params["policy"])
+    except (TypeError, RuntimeError, KeyError) as exc:
+        raise UserInputError(f"agent file {path} does not match its policy class ({exc})") from None
+    policy.set_training_mode(False)
+    return policy
+
+
+class DRLController:
+    """Deterministic actor of a trained agent; ``act`` returns u [m/s^2]."""
+
+    name = "drl"
+
+    def __init__(self, agent: Path | None = None, params: ACCParams | None = None) -> None:
+        self.params = params or ACCParams()
+        self.agent = Path(agent) if agent is not None else default_agent_path()
+        self.actor = numpy_actor(load_policy(self.agent))
+        meta = metadata_path(self.agent)
+        self.metadata: dict[str, Any] = json.loads(meta.read_text()) if meta.is_file() else {}
+        self._nonfinite = 0
+
+    def reset(self) -> None:
+        """Stateless policy: only the counters are reset."""
+        self._nonfinite = 0
+
+    def act(self, state: np.ndarray) -> float:
+        """u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1]."""
+        a = float(self.actor(np.asarray(state, dtype=np.float64).reshape(1, -1))[0, 0])
+        if not np.isfinite(a):
+            self._nonfinite += 1
+            return a
+        return self.params.action_to_u(min(1.0, max(-1.0, a)))
+
+    def diagnostics(self) -> dict[str, Any]:
+        """The agent used and how many non-finite actions were produced."""
+        return {"agent": str(self.agent), "nonfinite_actions": self._nonfinite, "solver_failures": 0}
