@@ -7,6 +7,6 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from sumo_acc.commands import episode, table
+from sumo_acc.commands import episode, table, train
 
-COMMANDS: tuple[ModuleType, ...] = (episode, table)
+COMMANDS: tuple[ModuleType, ...] = (episode, table, train)

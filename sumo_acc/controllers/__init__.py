@@ -36,9 +36,16 @@ def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
     return IPO(params, n_steps=spec.n_steps, solver=spec.solver)
 
 
+def _make_drl(spec: ControllerSpec, params: ACCParams) -> Controller:
+    from sumo_acc.controllers.drl import DRLController  # torch/SB3 only when asked for
+
+    return DRLController(spec.agent, params)
+
+
 CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {
     "mpc": _make_mpc,
     "ipo": _make_ipo,
+    "drl": _make_drl,
 }
 
 

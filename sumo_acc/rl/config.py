@@ -19,7 +19,7 @@ class TrainConfig:
     Speed-only settings (they do not change the update rule or the 1:1 ratio of gradient steps
     to environment transitions): ``n_envs`` (lockstep copies of the env in one process, one
     batched policy call per step), ``train_freq`` (env steps between update bursts), ``threads``
-    (torch intra-op threads; 1 is fastest for these tiny nets). ``gradient_steps=-1`` means one
+    (torch intra-op threads; 1 is fastest for these tiny nets), ``fused_adam``. ``gradient_steps=-1`` means one
     gradient step per collected transition.
     """
 
@@ -43,6 +43,7 @@ class TrainConfig:
     eval_every: int = 10_000  # transitions between validations [-]
     n_val: int = 20  # validation initial states [-]
     threads: int = 1  # torch threads [-]
+    fused_adam: bool = True  # one fused kernel per Adam step (same update, faster)
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:

@@ -56,7 +56,9 @@ def make_env(params: ACCParams, n_envs: int, out_dir: Path | None, seed: int) ->
         def make() -> Monitor:
             name = "train" if i == 0 else f"train{i}"
             filename = None if out_dir is None else str(out_dir / name)
-            return Monitor(CarFollowingEnv(params), filename=filename, override_existing=False)
+            # a resumed run appends to its log; a new one writes the header
+            fresh = filename is None or not Path(filename + ".monitor.csv").exists()
+            return Monitor(CarFollowingEnv(params), filename=filename, override_existing=fresh)
 
         return make
 
@@ -78,7 +80,7 @@ def build_model(
         "features_extractor_class": ScaledObs,
         "features_extractor_kwargs": {"scale": list(config.obs_scale)},
         # Fused Adam: the same update in one kernel per step (speed only).
-        "optimizer_kwargs": {"fused": True},
+        "optimizer_kwargs": {"fused": True} if config.fused_adam else {},
     }
     common: dict[str, Any] = {
         "learning_rate": config.critic_lr,
@@ -217,7 +219,11 @@ def train(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar
             raise UserInputError(f"cannot resume: no {CHECKPOINT} in {out_dir}")
         prior = json.loads((out_dir / RUN_JSON).read_text()) if (out_dir / RUN_JSON).is_file() else {}
         saved = prior.get("config")
-        if saved is not None and {**saved, "total_steps": config.total_steps} != config.to_dict():
+        same = saved is None or (
+            TrainConfig.from_dict({**saved, "total_steps": config.total_steps}).to_dict()
+            == config.to_dict()
+        )
+        if not same:
             raise UserInputError(
                 f"cannot resume {out_dir}: its run.json has a different configuration"
             )

@@ -1,0 +1,155 @@
+"""Training throughput of DDPG on ``sumo_acc/CarFollowing-v0`` and DRL inference speed.
+
+Measures, in one run on this machine (PAPER.md section 3; the paper: 1M steps in 37 min on a
+16-core desktop with a GPU, i.e. ~450 steps/s):
+
+1. environment transitions per second of training (after ``learning_starts``, warm) for SB3's
+   DDPG defaults on the same env (the baseline) and for the paper's settings with the speed
+   options of :class:`sumo_acc.rl.TrainConfig` switched one at a time: torch threads, fused
+   Adam, ``train_freq`` (update bursts, same 1:1 gradient-step ratio), ``n_envs`` (lockstep envs,
+   one batched policy call) and, labelled as changing what is learned, fewer gradient steps per
+   transition with larger batches;
+2. the bare env step and the DRL controller's 200-step episode (numpy actor);
+3. with ``--runs``: wall time until each run's validation cost first came within 5.8 % (and 3 %)
+   of the IPO optimum on the same validation states (IPO costs cached in ``--ipo-cache``).
+
+    python benchmarks/train_speed.py [--steps 2000] [--runs RUN ...] [--ipo-cache FILE]
+
+The machine load (1-minute load average) is printed before and after: on a shared machine the
+figures scale with the CPU share actually obtained, so compare rows of the same run only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import torch as th
+
+from sumo_acc.params import ACCParams
+from sumo_acc.rl import TrainConfig
+from sumo_acc.rl.train import build_model, make_env
+from sumo_acc.threads import single_threaded_blas
+
+PAPER_STEPS_PER_S = 1_000_000 / (37 * 60)  # PAPER.md section 3 [steps/s], reference only
+
+
+def train_rate(config: TrainConfig | None, steps: int, threads: int) -> float:
+    """Transitions per second of ``learn`` after the warm-up (``None``: SB3's DDPG defaults)."""
+    from stable_baselines3 import DDPG
+
+    th.set_num_threads(threads)
+    params = ACCParams()
+    if config is None:
+        env = make_env(params, 1, None, 0)
+        model = DDPG("MlpPolicy", env, seed=0, device="cpu", learning_starts=200)
+    else:
+        env = make_env(params, config.n_envs, None, 0)
+        model = build_model(config, env, params)
+    model.learn(max(400, 2 * model.learning_starts))
+    t0 = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    rate = steps / (time.perf_counter() - t0)
+    env.close()
+    return rate
+
+
+def env_rate(n: int = 4000) -> float:
+    """Bare env steps per second (zero action)."""
+    from sumo_acc.envs.com_env import CarFollowingEnv
+
+    env = CarFollowingEnv()
+    env.reset(seed=0)
+    action = np.zeros(1, dtype=np.float32)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        if env.step(action)[3]:
+            env.reset()
+    return n / (time.perf_counter() - t0)
+
+
+def drl_episode_s(agent: Path | None) -> dict[str, float]:
+    """Wall time of a 200-step DRL episode (loop summary) and of 200 actions alone."""
+    from sumo_acc.controllers import ControllerSpec, make_controller
+    from sumo_acc.experiment import com_episode
+
+    ctrl = make_controller(ControllerSpec("drl", agent=agent))
+    walls = [com_episode(ctrl, [5.0, 5.0, 0.0]).summary["wall_s"] for _ in range(5)]
+    state = np.array([5.0, 5.0, 0.0])
+    t0 = time.perf_counter()
+    for _ in range(200):
+        ctrl.act(state)
+    return {"episode_s_median": float(np.median(walls)), "act_200_s": time.perf_counter() - t0}
+
+
+def time_to_target(run: Path, ipo_cache: Path) -> dict[str, object]:
+    """First wall time / step at which the run's validation cost was within 5.8 % and 3 % of IPO."""
+    from sumo_acc.rl.evaluation import validation_states
+    from sumo_acc.rl.reference import ipo_costs
+
+    config = json.loads((run / "config.json").read_text())
+    ipo = float(ipo_costs(validation_states(config["n_val"]), ipo_cache).mean())
+    with (run / "eval.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    out: dict[str, object] = {"run": str(run), "ipo_val_cost": ipo, "evaluations": len(rows)}
+    if rows:
+        best = min(rows, key=lambda r: float(r["val_cost"]))
+        out["best_val_vs_ipo_pct"] = 100 * (float(best["val_cost"]) / ipo - 1)
+        out["best_at_steps"] = int(best["steps"])
+        out["last_steps"] = int(rows[-1]["steps"])
+        out["last_wall_s"] = float(rows[-1]["wall_s"])
+    for pct in (5.8, 3.0):
+        hit = next((r for r in rows if float(r["val_cost"]) <= ipo * (1 + pct / 100)), None)
+        out[f"wall_s_to_{pct}pct"] = None if hit is None else float(hit["wall_s"])
+        out[f"steps_to_{pct}pct"] = None if hit is None else int(hit["steps"])
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=2000, help="timed transitions per setting")
+    ap.add_argument("--agent", type=Path, default=None, help="agent for the inference timing")
+    ap.add_argument("--runs", type=Path, nargs="*", default=[])
+    ap.add_argument("--ipo-cache", type=Path, default=Path("ipo_reference.json"))
+    ap.add_argument("--skip-training", action="store_true", help="only inference and --runs")
+    args = ap.parse_args()
+    print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(f"bare env: {env_rate():.0f} steps/s")
+    paper = TrainConfig(learning_starts=200)
+    settings = [
+        ("SB3 DDPG defaults (400x300, batch 256, tau 0.005), torch threads=2", None, 2),
+        ("SB3 DDPG defaults, torch threads=1", None, 1),
+        ("paper settings, torch threads=2, plain Adam", TrainConfig(learning_starts=200, fused_adam=False), 2),
+        ("paper settings, threads=1, plain Adam", TrainConfig(learning_starts=200, fused_adam=False), 1),
+        ("paper settings, threads=1, fused Adam [chosen]", paper, 1),
+        ("  + train_freq=4 (4 updates per 4 steps)", TrainConfig(learning_starts=200, train_freq=4), 1),
+        ("  + n_envs=4 (lockstep, batched policy)", TrainConfig(learning_starts=200, n_envs=4), 1),
+        ("  without batch norm", TrainConfig(learning_starts=200, batch_norm=False), 1),
+        ("  CHANGES LEARNING: 1 update (batch 256) per 4 steps",
+         TrainConfig(learning_starts=200, batch_size=256, train_freq=4, gradient_steps=1), 1),
+    ]
+    if not args.skip_training:
+        print(f"\ntraining throughput ({args.steps} timed transitions each; paper: "
+              f"{PAPER_STEPS_PER_S:.0f} steps/s on 16 cores + GPU)")
+        base = None
+        for label, cfg, threads in settings:
+            rate = train_rate(cfg, args.steps, threads)
+            base = base or rate
+            print(f"  {label:68s} {rate:7.1f} steps/s  x{rate / base:4.2f} vs SB3 defaults", flush=True)
+    with single_threaded_blas():
+        inf = drl_episode_s(args.agent)
+    print(f"\nDRL 200-step episode (COM, loop included): {inf['episode_s_median'] * 1e3:.1f} ms median;"
+          f" 200 actions alone: {inf['act_200_s'] * 1e3:.1f} ms (paper: 0.7 s per episode)")
+    for run in args.runs:
+        with single_threaded_blas():
+            print(json.dumps(time_to_target(run, args.ipo_cache)))
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,109 @@
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3 import DDPG
+from torch import nn
+
+from sumo_acc.params import ACCParams
+from sumo_acc.rl.policies import ScaledAdam, ScaledObs
+from sumo_acc.rl.train import build_model, make_env
+
+
+def _model(tiny_config, **kw):
+    cfg = tiny_config(**kw)
+    return build_model(cfg, make_env(ACCParams(), 1, None, cfg.seed)), cfg
+
+
+def _count(module, kind):
+    return sum(isinstance(m, kind) for m in module.modules())
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3"])
+def test_batch_norm_between_hidden_layers(tiny_config, algo):
+    model, _ = _model(tiny_config, algo=algo)
+    mu = model.policy.actor.mu
+    assert [type(m) for m in mu] == [
+        nn.Linear, nn.BatchNorm1d, nn.ReLU, nn.Linear, nn.BatchNorm1d, nn.ReLU, nn.Linear, nn.Tanh
+    ]
+    n_critics = 1 if algo == "ddpg" else 2
+    assert _count(model.policy.critic, nn.BatchNorm1d) == 2 * n_critics
+    assert _count(model.policy.critic_target, nn.BatchNorm1d) == 2 * n_critics
+    # the replaced networks are the ones the optimizer trains
+    opt_params = {id(p) for g in model.policy.critic.optimizer.param_groups for p in g["params"]}
+    assert {id(p) for p in model.policy.critic.q_networks[0].parameters()} <= opt_params
+
+
+def test_batch_norm_off(tiny_config):
+    model, _ = _model(tiny_config, batch_norm=False)
+    assert _count(model.policy, nn.BatchNorm1d) == 0
+    assert [m.out_features for m in model.policy.actor.mu if isinstance(m, nn.Linear)] == [64, 64, 1]
+
+
+def test_save_load_keeps_batch_norm_statistics(tiny_config, tmp_path):
+    model, _ = _model(tiny_config)
+    model.learn(600)
+    bn = model.policy.actor.mu[1]
+    assert int(bn.num_batches_tracked) > 0
+    assert not np.allclose(bn.running_mean.numpy(), 0.0)
+    model.save(tmp_path / "m.zip")
+    loaded = DDPG.load(tmp_path / "m.zip", device="cpu")
+    for name in ("actor", "critic", "actor_target", "critic_target"):
+        a = dict(getattr(model.policy, name).named_buffers())
+        b = dict(getattr(loaded.policy, name).named_buffers())
+        assert a.keys() == b.keys() and any("running_var" in k for k in a)
+        for k in a:
+            assert th.equal(a[k], b[k]), (name, k)
+    obs = np.random.default_rng(1).uniform([-5, -5, -3], [5, 5, 2], (64, 3)).astype(np.float32)
+    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0],
+                                  loaded.predict(obs, deterministic=True)[0])
+
+
+def test_target_networks_get_running_statistics(tiny_config):
+    model, _ = _model(tiny_config)
+    model.learn(600)
+    a = model.policy.actor.mu[1].running_mean
+    t = model.policy.actor_target.mu[1].running_mean
+    assert th.equal(a, t)  # SB3 copies BN statistics to the targets every update
+
+
+def test_separate_actor_learning_rate(tiny_config):
+    model, cfg = _model(tiny_config, critic_lr=1e-3, actor_lr=1e-4)
+    model.learn(400)  # SB3 rewrites every optimizer's lr before each update
+    actor_opt, critic_opt = model.policy.actor.optimizer, model.policy.critic.optimizer
+    assert isinstance(actor_opt, ScaledAdam)
+    assert critic_opt.param_groups[0]["lr"] == pytest.approx(1e-3)
+    assert actor_opt.lr_scale * actor_opt.param_groups[0]["lr"] == pytest.approx(1e-4)
+
+
+def test_scaled_adam_is_adam_with_scaled_lr():
+    th.manual_seed(0)
+    a = nn.Linear(3, 2)
+    b = nn.Linear(3, 2)
+    b.load_state_dict(a.state_dict())
+    opt_a = ScaledAdam(a.parameters(), lr=1e-3, lr_scale=0.1)
+    opt_b = th.optim.Adam(b.parameters(), lr=1e-4)
+    x = th.randn(16, 3)
+    for _ in range(5):
+        for net, opt in ((a, opt_a), (b, opt_b)):
+            opt.zero_grad()
+            net(x).pow(2).sum().backward()
+            opt.step()
+    for pa, pb in zip(a.parameters(), b.parameters(), strict=True):
+        th.testing.assert_close(pa, pb)
+    assert opt_a.param_groups[0]["lr"] == 1e-3  # the stored lr is left as SB3 wrote it
+
+
+def test_scaled_obs_divides_by_scales():
+    from gymnasium import spaces
+
+    fe = ScaledObs(spaces.Box(-1, 1, (3,)), scale=(15.0, 5.0, 3.0))
+    out = fe(th.tensor([[15.0, -5.0, 3.0]]))
+    th.testing.assert_close(out, th.tensor([[1.0, -1.0, 1.0]]))
+    with pytest.raises(ValueError, match="positive"):
+        ScaledObs(spaces.Box(-1, 1, (3,)), scale=(1.0, 0.0, 1.0))
+
+
+def test_exploration_noise_in_action_units(tiny_config):
+    model, cfg = _model(tiny_config, noise_std=0.02)
+    # 0.02 m/s^2 on u in [-3, 2] is 0.008 on the normalised action in [-1, 1]
+    np.testing.assert_allclose(model.action_noise._sigma, [0.02 * 2 / 5])
