@@ -35,7 +35,9 @@ def read_eval(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Steps and validation cost of each evaluation."""
     with path.open() as fh:
         rows = list(csv.DictReader(fh))
-    return np.array([float(r["steps"]) for r in rows]), np.array([float(r["val_cost"]) for r in rows])
+    return np.array([float(r["steps"]) for r in rows]), np.array(
+        [float(r["val_cost"]) for r in rows]
+    )
 
 
 def ipo_validation_cost(run: Path, cache: Path) -> float:
@@ -63,8 +65,13 @@ def main(argv: list[str] | None = None) -> None:
         (line,) = ax_r.plot(steps, reward, lw=0.4, alpha=0.3)
         if len(reward) >= args.window:
             kernel = np.ones(args.window) / args.window
-            ax_r.plot(steps[args.window - 1:], np.convolve(reward, kernel, "valid"),
-                      color=line.get_color(), lw=1.5, label=label)
+            ax_r.plot(
+                steps[args.window - 1 :],
+                np.convolve(reward, kernel, "valid"),
+                color=line.get_color(),
+                lw=1.5,
+                label=label,
+            )
         es, cost = read_eval(run / "eval.csv")
         ax_c.plot(es, cost, "o-", ms=3, color=line.get_color(), label=label)
         if args.ipo_cache is not None and ipo is None:

@@ -124,27 +124,50 @@ def main() -> None:
     settings = [
         ("SB3 DDPG defaults (400x300, batch 256, tau 0.005), torch threads=2", None, 2),
         ("SB3 DDPG defaults, torch threads=1", None, 1),
-        ("paper settings, torch threads=2, plain Adam", TrainConfig(learning_starts=200, fused_adam=False), 2),
-        ("paper settings, threads=1, plain Adam", TrainConfig(learning_starts=200, fused_adam=False), 1),
+        (
+            "paper settings, torch threads=2, plain Adam",
+            TrainConfig(learning_starts=200, fused_adam=False),
+            2,
+        ),
+        (
+            "paper settings, threads=1, plain Adam",
+            TrainConfig(learning_starts=200, fused_adam=False),
+            1,
+        ),
         ("paper settings, threads=1, fused Adam [chosen]", paper, 1),
-        ("  + train_freq=4 (4 updates per 4 steps)", TrainConfig(learning_starts=200, train_freq=4), 1),
+        (
+            "  + train_freq=4 (4 updates per 4 steps)",
+            TrainConfig(learning_starts=200, train_freq=4),
+            1,
+        ),
         ("  + n_envs=4 (lockstep, batched policy)", TrainConfig(learning_starts=200, n_envs=4), 1),
         ("  without batch norm", TrainConfig(learning_starts=200, batch_norm=False), 1),
-        ("  CHANGES LEARNING: 1 update (batch 256) per 4 steps",
-         TrainConfig(learning_starts=200, batch_size=256, train_freq=4, gradient_steps=1), 1),
+        (
+            "  CHANGES LEARNING: 1 update (batch 256) per 4 steps",
+            TrainConfig(learning_starts=200, batch_size=256, train_freq=4, gradient_steps=1),
+            1,
+        ),
     ]
     if not args.skip_training:
-        print(f"\ntraining throughput ({args.steps} timed transitions each; paper: "
-              f"{PAPER_STEPS_PER_S:.0f} steps/s on 16 cores + GPU)")
+        print(
+            f"\ntraining throughput ({args.steps} timed transitions each; paper: "
+            f"{PAPER_STEPS_PER_S:.0f} steps/s on 16 cores + GPU)"
+        )
         base = None
         for label, cfg, threads in settings:
             rate = train_rate(cfg, args.steps, threads)
             base = base or rate
-            print(f"  {label:68s} {rate:7.1f} steps/s  x{rate / base:4.2f} vs SB3 defaults", flush=True)
+            print(
+                f"  {label:68s} {rate:7.1f} steps/s  x{rate / base:4.2f} vs SB3 defaults",
+                flush=True,
+            )
     with single_threaded_blas():
         inf = drl_episode_s(args.agent)
-    print(f"\nDRL 200-step episode (COM, loop included): {inf['episode_s_median'] * 1e3:.1f} ms median;"
-          f" 200 actions alone: {inf['act_200_s'] * 1e3:.1f} ms (paper: 0.7 s per episode)")
+    print(
+        "\nDRL 200-step episode (COM, loop included): "
+        f"{inf['episode_s_median'] * 1e3:.1f} ms median;"
+        f" 200 actions alone: {inf['act_200_s'] * 1e3:.1f} ms (paper: 0.7 s per episode)"
+    )
     for run in args.runs:
         with single_threaded_blas():
             print(json.dumps(time_to_target(run, args.ipo_cache)))

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from sumo_acc.commands._common import dump_json, positive_float
 
+
 def _defaults() -> dict:
     from sumo_acc.rl.config import TrainConfig
 
@@ -34,18 +35,41 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--gamma", type=positive_float, default=d["gamma"])
     p.add_argument("--buffer-size", type=int, default=d["buffer_size"])
     p.add_argument("--batch-size", type=int, default=d["batch_size"])
-    p.add_argument("--noise-std", type=float, default=d["noise_std"],
-                   help="Gaussian exploration noise on u [m/s^2] (ddpg/td3)")
-    p.add_argument("--hidden", type=int, nargs="+", default=list(d["hidden"]),
-                   help="hidden layer widths of actor and critic")
-    p.add_argument("--batch-norm", action=argparse.BooleanOptionalAction, default=None,
-                   help="batch norm between hidden layers (default: on for ddpg/td3)")
-    p.add_argument("--obs-scale", type=positive_float, nargs=3, default=list(d["obs_scale"]),
-                   metavar=("E", "EV", "A"), help="observation scales [m, m/s, m/s^2]")
+    p.add_argument(
+        "--noise-std",
+        type=float,
+        default=d["noise_std"],
+        help="Gaussian exploration noise on u [m/s^2] (ddpg/td3)",
+    )
+    p.add_argument(
+        "--hidden",
+        type=int,
+        nargs="+",
+        default=list(d["hidden"]),
+        help="hidden layer widths of actor and critic",
+    )
+    p.add_argument(
+        "--batch-norm",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="batch norm between hidden layers (default: on for ddpg/td3)",
+    )
+    p.add_argument(
+        "--obs-scale",
+        type=positive_float,
+        nargs=3,
+        default=list(d["obs_scale"]),
+        metavar=("E", "EV", "A"),
+        help="observation scales [m, m/s, m/s^2]",
+    )
     p.add_argument("--learning-starts", type=int, default=d["learning_starts"])
     p.add_argument("--train-freq", type=int, default=d["train_freq"])
-    p.add_argument("--gradient-steps", type=int, default=d["gradient_steps"],
-                   help="-1: one per collected transition")
+    p.add_argument(
+        "--gradient-steps",
+        type=int,
+        default=d["gradient_steps"],
+        help="-1: one per collected transition",
+    )
     p.add_argument("--n-envs", type=int, default=d["n_envs"])
     p.add_argument("--eval-every", type=int, default=d["eval_every"])
     p.add_argument("--n-val", type=int, default=d["n_val"], help="validation initial states")
@@ -60,13 +84,26 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
     from sumo_acc.rl.config import TrainConfig
 
     return TrainConfig(
-        algo=args.algo, total_steps=args.steps, seed=args.seed, critic_lr=args.critic_lr,
-        actor_lr=args.actor_lr, tau=args.tau, gamma=args.gamma, buffer_size=args.buffer_size,
-        batch_size=args.batch_size, noise_std=args.noise_std, hidden=tuple(args.hidden),
-        batch_norm=args.batch_norm, obs_scale=tuple(args.obs_scale),
-        learning_starts=args.learning_starts, train_freq=args.train_freq,
-        gradient_steps=args.gradient_steps, n_envs=args.n_envs, eval_every=args.eval_every,
-        n_val=args.n_val, threads=args.threads,
+        algo=args.algo,
+        total_steps=args.steps,
+        seed=args.seed,
+        critic_lr=args.critic_lr,
+        actor_lr=args.actor_lr,
+        tau=args.tau,
+        gamma=args.gamma,
+        buffer_size=args.buffer_size,
+        batch_size=args.batch_size,
+        noise_std=args.noise_std,
+        hidden=tuple(args.hidden),
+        batch_norm=args.batch_norm,
+        obs_scale=tuple(args.obs_scale),
+        learning_starts=args.learning_starts,
+        train_freq=args.train_freq,
+        gradient_steps=args.gradient_steps,
+        n_envs=args.n_envs,
+        eval_every=args.eval_every,
+        n_val=args.n_val,
+        threads=args.threads,
     )
 
 
@@ -75,13 +112,22 @@ def run(args: argparse.Namespace) -> int:
     from sumo_acc.rl.train import BEST, train
 
     config = config_from_args(args)
-    result = train(config, args.out, resume=args.resume, progress_bar=not args.no_progress,
-                   tensorboard=not args.no_tensorboard)
-    print(dump_json({
-        "best_model": str(result.out_dir / BEST),
-        "best_val_cost": result.best_val_cost,
-        "steps": result.steps,
-        "wall_s": result.wall_s,
-        "interrupted": result.interrupted,
-    }))
+    result = train(
+        config,
+        args.out,
+        resume=args.resume,
+        progress_bar=not args.no_progress,
+        tensorboard=not args.no_tensorboard,
+    )
+    print(
+        dump_json(
+            {
+                "best_model": str(result.out_dir / BEST),
+                "best_val_cost": result.best_val_cost,
+                "steps": result.steps,
+                "wall_s": result.wall_s,
+                "interrupted": result.interrupted,
+            }
+        )
+    )
     return 130 if result.interrupted else 0

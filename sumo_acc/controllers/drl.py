@@ -110,13 +110,18 @@ def load_policy(path: Path) -> Any:
     try:
         data, params, _ = load_from_zip_file(path, device="cpu", print_system_info=False)
     except (zipfile.BadZipFile, ValueError, KeyError, RuntimeError, EOFError, OSError) as exc:
-        raise UserInputError(f"agent file {path} is not a readable stable-baselines3 agent ({exc})") from None
+        raise UserInputError(
+            f"agent file {path} is not a readable stable-baselines3 agent ({exc})"
+        ) from None
     if not data or "policy_class" not in data or not params or "policy" not in params:
-        raise UserInputError(f"agent file {path} is not a stable-baselines3 agent (no policy inside)")
+        raise UserInputError(
+            f"agent file {path} is not a stable-baselines3 agent (no policy inside)"
+        )
     obs_space, act_space = data.get("observation_space"), data.get("action_space")
     if getattr(obs_space, "shape", None) != (OBS_DIM,):
+        shape = getattr(obs_space, "shape", None)
         raise UserInputError(
-            f"agent {path} was trained for observations of shape {getattr(obs_space, 'shape', None)};"
+            f"agent {path} was trained for observations of shape {shape};"
             f" the ACC state needs ({OBS_DIM},) = [e, e_v, a]"
         )
     if getattr(act_space, "shape", None) != (1,) or not (
@@ -152,7 +157,7 @@ class DRLController:
         self._nonfinite = 0
 
     def act(self, state: np.ndarray) -> float:
-        """u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1]."""
+        """Return u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1]."""
         a = float(self.actor(np.asarray(state, dtype=np.float64).reshape(1, -1))[0, 0])
         if not np.isfinite(a):
             self._nonfinite += 1
@@ -161,4 +166,8 @@ class DRLController:
 
     def diagnostics(self) -> dict[str, Any]:
         """The agent used and how many non-finite actions were produced."""
-        return {"agent": str(self.agent), "nonfinite_actions": self._nonfinite, "solver_failures": 0}
+        return {
+            "agent": str(self.agent),
+            "nonfinite_actions": self._nonfinite,
+            "solver_failures": 0,
+        }

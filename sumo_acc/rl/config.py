@@ -19,8 +19,8 @@ class TrainConfig:
     Speed-only settings (they do not change the update rule or the 1:1 ratio of gradient steps
     to environment transitions): ``n_envs`` (lockstep copies of the env in one process, one
     batched policy call per step), ``train_freq`` (env steps between update bursts), ``threads``
-    (torch intra-op threads; 1 is fastest for these tiny nets), ``fused_adam``. ``gradient_steps=-1`` means one
-    gradient step per collected transition.
+    (torch intra-op threads; 1 is fastest for these tiny nets), ``fused_adam``.
+    ``gradient_steps=-1`` means one gradient step per collected transition.
     """
 
     algo: str = "ddpg"
@@ -48,30 +48,57 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
             raise UserInputError(f"algo must be one of {', '.join(ALGOS)}, got {self.algo!r}")
-        ints = ("total_steps", "buffer_size", "batch_size", "train_freq", "n_envs", "eval_every",
-                "n_val", "threads")
+        ints = (
+            "total_steps",
+            "buffer_size",
+            "batch_size",
+            "train_freq",
+            "n_envs",
+            "eval_every",
+            "n_val",
+            "threads",
+        )
         for name in ints:
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 1):
                 raise UserInputError(f"TrainConfig.{name} must be an integer >= 1, got {value!r}")
         if not (isinstance(self.learning_starts, int) and self.learning_starts >= 0):
-            raise UserInputError(f"TrainConfig.learning_starts must be >= 0, got {self.learning_starts!r}")
-        if not (isinstance(self.gradient_steps, int) and (self.gradient_steps >= 1 or self.gradient_steps == -1)):
-            raise UserInputError(f"TrainConfig.gradient_steps must be >= 1 or -1, got {self.gradient_steps!r}")
+            raise UserInputError(
+                f"TrainConfig.learning_starts must be >= 0, got {self.learning_starts!r}"
+            )
+        if not (
+            isinstance(self.gradient_steps, int)
+            and (self.gradient_steps >= 1 or self.gradient_steps == -1)
+        ):
+            raise UserInputError(
+                f"TrainConfig.gradient_steps must be >= 1 or -1, got {self.gradient_steps!r}"
+            )
         if not (isinstance(self.seed, int) and self.seed >= 0):
-            raise UserInputError(f"TrainConfig.seed must be a non-negative integer, got {self.seed!r}")
+            raise UserInputError(
+                f"TrainConfig.seed must be a non-negative integer, got {self.seed!r}"
+            )
         for name in ("critic_lr", "actor_lr", "tau", "gamma"):
             value = getattr(self, name)
             if not (math.isfinite(value) and 0 < value <= 1):
                 raise UserInputError(f"TrainConfig.{name} must be in (0, 1], got {value!r}")
         if not (math.isfinite(self.noise_std) and self.noise_std >= 0):
-            raise UserInputError(f"TrainConfig.noise_std must be >= 0 m/s^2, got {self.noise_std!r}")
+            raise UserInputError(
+                f"TrainConfig.noise_std must be >= 0 m/s^2, got {self.noise_std!r}"
+            )
         if not self.hidden or any(not (isinstance(h, int) and h >= 1) for h in self.hidden):
-            raise UserInputError(f"TrainConfig.hidden must be positive layer widths, got {self.hidden!r}")
-        if len(self.obs_scale) != 3 or any(not (math.isfinite(s) and s > 0) for s in self.obs_scale):
-            raise UserInputError(f"TrainConfig.obs_scale must be 3 positive numbers, got {self.obs_scale!r}")
+            raise UserInputError(
+                f"TrainConfig.hidden must be positive layer widths, got {self.hidden!r}"
+            )
+        if len(self.obs_scale) != 3 or any(
+            not (math.isfinite(s) and s > 0) for s in self.obs_scale
+        ):
+            raise UserInputError(
+                f"TrainConfig.obs_scale must be 3 positive numbers, got {self.obs_scale!r}"
+            )
         if self.algo == "sac" and self.batch_norm:
-            raise UserInputError("batch norm is available for ddpg and td3 only; use --no-batch-norm with sac")
+            raise UserInputError(
+                "batch norm is available for ddpg and td3 only; use --no-batch-norm with sac"
+            )
 
     @property
     def use_batch_norm(self) -> bool:

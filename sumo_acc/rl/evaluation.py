@@ -39,7 +39,9 @@ def episode_costs(
     states = np.atleast_2d(np.asarray(states, dtype=float))
     envs = [CarFollowingEnv(params) for _ in states]
     try:
-        obs = np.stack([env.reset(options={"x0": x0})[0] for env, x0 in zip(envs, states, strict=True)])
+        obs = np.stack(
+            [env.reset(options={"x0": x0})[0] for env, x0 in zip(envs, states, strict=True)]
+        )
         costs = np.zeros(len(envs))
         for _ in range(params.n_steps):
             actions = np.asarray(policy(obs), dtype=np.float64).reshape(len(envs), -1)

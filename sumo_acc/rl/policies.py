@@ -102,7 +102,9 @@ class BNTD3Policy(TD3Policy):
         **kwargs: As for ``TD3Policy``.
     """
 
-    def __init__(self, *args: Any, batch_norm: bool = True, actor_lr_scale: float = 1.0, **kwargs: Any):
+    def __init__(
+        self, *args: Any, batch_norm: bool = True, actor_lr_scale: float = 1.0, **kwargs: Any
+    ):
         self.batch_norm = bool(batch_norm)
         self.actor_lr_scale = float(actor_lr_scale)
         super().__init__(*args, **kwargs)
@@ -111,12 +113,17 @@ class BNTD3Policy(TD3Policy):
         """SB3's actor with its ``mu`` network rebuilt with optional batch norm."""
         actor = super().make_actor(features_extractor)
         actor.mu = mlp(
-            actor.features_dim, int(np.prod(self.action_space.shape)), actor.net_arch,
-            self.batch_norm, squash=True,
+            actor.features_dim,
+            int(np.prod(self.action_space.shape)),
+            actor.net_arch,
+            self.batch_norm,
+            squash=True,
         ).to(self.device)
         return actor
 
-    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> ContinuousCritic:
+    def make_critic(
+        self, features_extractor: BaseFeaturesExtractor | None = None
+    ) -> ContinuousCritic:
         """SB3's critic with its Q networks rebuilt with optional batch norm."""
         critic = super().make_critic(features_extractor)
         n_in = critic.q_networks[0][0].in_features  # features + action

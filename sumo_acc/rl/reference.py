@@ -24,7 +24,9 @@ def _key(x0: Iterable[float]) -> str:
     return ",".join(f"{float(v):.6g}" for v in x0)
 
 
-def ipo_costs(states: np.ndarray, cache: Path | None = None, params: ACCParams | None = None) -> np.ndarray:
+def ipo_costs(
+    states: np.ndarray, cache: Path | None = None, params: ACCParams | None = None
+) -> np.ndarray:
     """IPO episode cost from each initial state, read from / added to the JSON ``cache``."""
     params = params or ACCParams()
     data: dict = {"costs": {}, "status": {}}

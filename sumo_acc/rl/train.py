@@ -118,8 +118,16 @@ def load_algorithm(path: Path, algo: str, env: DummyVecEnv | None = None) -> Bas
 class ValidationCallback(BaseCallback):
     """Every ``eval_every`` transitions: validate, log, keep the best model, write a checkpoint."""
 
-    def __init__(self, out_dir: Path, states: np.ndarray, eval_every: int, params: ACCParams,
-                 t_start: float, wall_before: float = 0.0, best: float = float("inf")) -> None:
+    def __init__(
+        self,
+        out_dir: Path,
+        states: np.ndarray,
+        eval_every: int,
+        params: ACCParams,
+        t_start: float,
+        wall_before: float = 0.0,
+        best: float = float("inf"),
+    ) -> None:
         super().__init__(verbose=0)
         self.out_dir = out_dir
         self.states = states
@@ -150,7 +158,9 @@ class ValidationCallback(BaseCallback):
             writer = csv.writer(fh)
             if new:
                 writer.writerow(["steps", "wall_s", "val_cost", "best_val_cost"])
-            writer.writerow([self.num_timesteps, f"{self.wall():.2f}", f"{cost:.6f}", f"{self.best:.6f}"])
+            writer.writerow(
+                [self.num_timesteps, f"{self.wall():.2f}", f"{cost:.6f}", f"{self.best:.6f}"]
+            )
         self.logger.record("eval/val_cost", cost)
         self.logger.record("eval/best_val_cost", self.best)
         return cost
@@ -179,8 +189,15 @@ class TrainResult:
     interrupted: bool
 
 
-def _write_run(out_dir: Path, config: TrainConfig, cb: ValidationCallback, steps: int,
-               interrupted: bool, val_states: np.ndarray, best_step: int) -> None:
+def _write_run(
+    out_dir: Path,
+    config: TrainConfig,
+    cb: ValidationCallback,
+    steps: int,
+    interrupted: bool,
+    val_states: np.ndarray,
+    best_step: int,
+) -> None:
     rows = []
     if (out_dir / EVAL_CSV).exists():
         with (out_dir / EVAL_CSV).open() as fh:
@@ -202,8 +219,14 @@ def _write_run(out_dir: Path, config: TrainConfig, cb: ValidationCallback, steps
     (out_dir / RUN_JSON).write_text(json.dumps(record, indent=2))
 
 
-def train(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: bool = True,
-          params: ACCParams | None = None, tensorboard: bool = True) -> TrainResult:
+def train(
+    config: TrainConfig,
+    out_dir: Path,
+    resume: bool = False,
+    progress_bar: bool = True,
+    params: ACCParams | None = None,
+    tensorboard: bool = True,
+) -> TrainResult:
     """Train per ``config`` into ``out_dir``; Ctrl-C saves a checkpoint and returns.
 
     With ``resume`` the model and replay buffer in ``out_dir/checkpoint.zip`` are loaded and
@@ -217,7 +240,9 @@ def train(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar
     if resume:
         if not (out_dir / CHECKPOINT).is_file():
             raise UserInputError(f"cannot resume: no {CHECKPOINT} in {out_dir}")
-        prior = json.loads((out_dir / RUN_JSON).read_text()) if (out_dir / RUN_JSON).is_file() else {}
+        prior = (
+            json.loads((out_dir / RUN_JSON).read_text()) if (out_dir / RUN_JSON).is_file() else {}
+        )
         saved = prior.get("config")
         same = saved is None or (
             TrainConfig.from_dict({**saved, "total_steps": config.total_steps}).to_dict()
@@ -244,16 +269,27 @@ def train(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar
     model.set_logger(configure(str(out_dir), formats))
 
     states = validation_states(config.n_val)
-    cb = ValidationCallback(out_dir, states, config.eval_every, params, time.perf_counter(),
-                            wall_before=float(prior.get("wall_s", 0.0)),
-                            best=float(prior.get("best_val_cost", float("inf"))))
+    cb = ValidationCallback(
+        out_dir,
+        states,
+        config.eval_every,
+        params,
+        time.perf_counter(),
+        wall_before=float(prior.get("wall_s", 0.0)),
+        best=float(prior.get("best_val_cost", float("inf"))),
+    )
     best_step = int(prior.get("best_step", -1))
     remaining = config.total_steps - model.num_timesteps
     interrupted = False
     try:
         if remaining > 0:
-            model.learn(remaining, callback=CallbackList([cb]), progress_bar=progress_bar,
-                        reset_num_timesteps=not resume, log_interval=10)
+            model.learn(
+                remaining,
+                callback=CallbackList([cb]),
+                progress_bar=progress_bar,
+                reset_num_timesteps=not resume,
+                log_interval=10,
+            )
     except KeyboardInterrupt:
         interrupted = True
     finally:

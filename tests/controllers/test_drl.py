@@ -9,7 +9,7 @@ from sumo_acc.controllers import CONTROLLERS, Controller, ControllerSpec, make_c
 from sumo_acc.controllers.drl import DRLController, default_agent_path, numpy_actor
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
-from sumo_acc.params import ACCParams, GRIDS
+from sumo_acc.params import GRIDS, ACCParams
 from sumo_acc.rl import TrainConfig
 from sumo_acc.rl.train import build_model, make_env
 

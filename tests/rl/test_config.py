@@ -13,7 +13,9 @@ def test_defaults_are_the_papers():
 
 def test_round_trip():
     c = TrainConfig(algo="td3", seed=3, hidden=(32, 32))
-    assert TrainConfig.from_dict(c.to_dict()) == TrainConfig(algo="td3", seed=3, hidden=(32, 32), batch_norm=True)
+    assert TrainConfig.from_dict(c.to_dict()) == TrainConfig(
+        algo="td3", seed=3, hidden=(32, 32), batch_norm=True
+    )
 
 
 @pytest.mark.parametrize(

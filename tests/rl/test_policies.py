@@ -23,7 +23,14 @@ def test_batch_norm_between_hidden_layers(tiny_config, algo):
     model, _ = _model(tiny_config, algo=algo)
     mu = model.policy.actor.mu
     assert [type(m) for m in mu] == [
-        nn.Linear, nn.BatchNorm1d, nn.ReLU, nn.Linear, nn.BatchNorm1d, nn.ReLU, nn.Linear, nn.Tanh
+        nn.Linear,
+        nn.BatchNorm1d,
+        nn.ReLU,
+        nn.Linear,
+        nn.BatchNorm1d,
+        nn.ReLU,
+        nn.Linear,
+        nn.Tanh,
     ]
     n_critics = 1 if algo == "ddpg" else 2
     assert _count(model.policy.critic, nn.BatchNorm1d) == 2 * n_critics
@@ -36,7 +43,11 @@ def test_batch_norm_between_hidden_layers(tiny_config, algo):
 def test_batch_norm_off(tiny_config):
     model, _ = _model(tiny_config, batch_norm=False)
     assert _count(model.policy, nn.BatchNorm1d) == 0
-    assert [m.out_features for m in model.policy.actor.mu if isinstance(m, nn.Linear)] == [64, 64, 1]
+    assert [m.out_features for m in model.policy.actor.mu if isinstance(m, nn.Linear)] == [
+        64,
+        64,
+        1,
+    ]
 
 
 def test_save_load_keeps_batch_norm_statistics(tiny_config, tmp_path):
@@ -54,8 +65,9 @@ def test_save_load_keeps_batch_norm_statistics(tiny_config, tmp_path):
         for k in a:
             assert th.equal(a[k], b[k]), (name, k)
     obs = np.random.default_rng(1).uniform([-5, -5, -3], [5, 5, 2], (64, 3)).astype(np.float32)
-    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0],
-                                  loaded.predict(obs, deterministic=True)[0])
+    np.testing.assert_array_equal(
+        model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0]
+    )
 
 
 def test_target_networks_get_running_statistics(tiny_config):

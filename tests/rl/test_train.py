@@ -28,8 +28,11 @@ def _rows(path):
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory, tiny_config):
     out = tmp_path_factory.mktemp("run")
-    train(tiny_config(total_steps=2_000, learning_starts=500, eval_every=500, seed=1), out,
-          progress_bar=False)
+    train(
+        tiny_config(total_steps=2_000, learning_starts=500, eval_every=500, seed=1),
+        out,
+        progress_bar=False,
+    )
     return out
 
 
@@ -74,8 +77,12 @@ def test_resume_continues(run_dir, tiny_config, tmp_path):
 
     out = tmp_path / "resumed"
     shutil.copytree(run_dir, out)
-    res = train(tiny_config(total_steps=2_500, learning_starts=500, eval_every=500, seed=1), out,
-                resume=True, progress_bar=False)
+    res = train(
+        tiny_config(total_steps=2_500, learning_starts=500, eval_every=500, seed=1),
+        out,
+        resume=True,
+        progress_bar=False,
+    )
     assert res.steps == 2500 and not res.interrupted
     assert [int(r["steps"]) for r in _rows(out / EVAL_CSV)][-2:] == [2000, 2500]
     run = json.loads((out / RUN_JSON).read_text())
@@ -84,8 +91,12 @@ def test_resume_continues(run_dir, tiny_config, tmp_path):
 
 def test_resume_refuses_other_config_and_fresh_run_refuses_old_dir(run_dir, tiny_config, tmp_path):
     with pytest.raises(UserInputError, match="different configuration"):
-        train(tiny_config(total_steps=2_500, learning_starts=500, eval_every=500, seed=2), run_dir,
-              resume=True, progress_bar=False)
+        train(
+            tiny_config(total_steps=2_500, learning_starts=500, eval_every=500, seed=2),
+            run_dir,
+            resume=True,
+            progress_bar=False,
+        )
     with pytest.raises(UserInputError, match="already holds"):
         train(tiny_config(), run_dir, progress_bar=False)
     with pytest.raises(UserInputError, match="no checkpoint"):
@@ -99,8 +110,12 @@ def _actor_params(path):
 def test_same_seed_same_agent(tiny_config, tmp_path):
     runs = {}
     for name, seed in (("a", 5), ("b", 5), ("c", 6)):
-        train(tiny_config(total_steps=700, learning_starts=300, seed=seed), tmp_path / name,
-              progress_bar=False, tensorboard=False)
+        train(
+            tiny_config(total_steps=700, learning_starts=300, seed=seed),
+            tmp_path / name,
+            progress_bar=False,
+            tensorboard=False,
+        )
         runs[name] = _actor_params(tmp_path / name / CHECKPOINT)
     assert all(th.equal(x, y) for x, y in zip(runs["a"], runs["b"], strict=True))
     assert not all(th.equal(x, y) for x, y in zip(runs["a"], runs["c"], strict=True))
@@ -108,8 +123,12 @@ def test_same_seed_same_agent(tiny_config, tmp_path):
 
 @pytest.mark.parametrize("algo", ["td3", "sac"])
 def test_other_algorithms_train_and_control(algo, tiny_config, tmp_path):
-    res = train(tiny_config(algo=algo, total_steps=500, eval_every=500), tmp_path, progress_bar=False,
-                tensorboard=False)
+    res = train(
+        tiny_config(algo=algo, total_steps=500, eval_every=500),
+        tmp_path,
+        progress_bar=False,
+        tensorboard=False,
+    )
     assert np.isfinite(res.best_val_cost)
     ctrl = make_controller(ControllerSpec("drl", agent=tmp_path / BEST))
     assert com_episode(ctrl, [0.0, 0.0, 0.0]).summary["status"] == "ok"
@@ -125,9 +144,26 @@ def test_validation_set_is_fixed_and_from_the_training_range():
 
 def test_ctrl_c_leaves_a_usable_checkpoint(tmp_path):
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "sumo_acc.cli", "train", "--out", str(out), "--steps", "200000",
-           "--learning-starts", "200", "--eval-every", "300", "--n-val", "1", "--buffer-size", "5000",
-           "--no-progress", "--no-tensorboard"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "sumo_acc.cli",
+        "train",
+        "--out",
+        str(out),
+        "--steps",
+        "200000",
+        "--learning-starts",
+        "200",
+        "--eval-every",
+        "300",
+        "--n-val",
+        "1",
+        "--buffer-size",
+        "5000",
+        "--no-progress",
+        "--no-tensorboard",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 240
     while not (out / EVAL_CSV).exists() and time.monotonic() < deadline and proc.poll() is None:
