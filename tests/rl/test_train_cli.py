@@ -1,0 +1,54 @@
+import json
+
+import pytest
+
+from sumo_acc.cli import main
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--algo", "sac", "--batch-norm"], "batch norm"),
+        (["--steps", "0"], "total_steps"),
+        (["--n-envs", "0"], "n_envs"),
+        (["--resume"], "cannot resume"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(tmp_path, capsys, extra, message):
+    assert main(["train", "--out", str(tmp_path / "run"), *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err and "Traceback" not in err
+
+
+def test_cli_trains_and_episode_accepts_drl(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = [
+        "train",
+        "--out",
+        str(out),
+        "--steps",
+        "400",
+        "--learning-starts",
+        "200",
+        "--eval-every",
+        "400",
+        "--n-val",
+        "1",
+        "--buffer-size",
+        "2000",
+        "--no-progress",
+        "--no-tensorboard",
+        "--seed",
+        "3",
+        "--algo",
+        "td3",
+    ]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["steps"] == 400 and not report["interrupted"]
+    assert main(["episode", "--controller", "drl", "--agent", report["best_model"], "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["status"] == "ok" and summary["steps"] == 200
+    assert summary["config"]["controller"] == "drl" and summary["diagnostics"]["agent"].endswith(
+        ".zip"
+    )
