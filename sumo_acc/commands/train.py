@@ -31,6 +31,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.zip")
     p.add_argument("--critic-lr", type=positive_float, default=d["critic_lr"])
     p.add_argument("--actor-lr", type=positive_float, default=d["actor_lr"])
+    p.add_argument(
+        "--lr-decay",
+        action="store_true",
+        help="decay both learning rates linearly to 0 over --steps (SB3 schedule)",
+    )
     p.add_argument("--tau", type=positive_float, default=d["tau"])
     p.add_argument("--gamma", type=positive_float, default=d["gamma"])
     p.add_argument("--buffer-size", type=int, default=d["buffer_size"])
@@ -89,6 +94,7 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
         seed=args.seed,
         critic_lr=args.critic_lr,
         actor_lr=args.actor_lr,
+        lr_decay=args.lr_decay,
         tau=args.tau,
         gamma=args.gamma,
         buffer_size=args.buffer_size,

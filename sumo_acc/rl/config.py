@@ -27,6 +27,7 @@ class TrainConfig:
     total_steps: int = 1_000_000  # environment transitions [-]
     seed: int = 0
     critic_lr: float = 1e-3  # SB3 learning_rate (critic; SAC: all nets) [-]
+    lr_decay: bool = False  # decay both learning rates linearly to 0 over total_steps
     actor_lr: float = 1e-4  # [-]
     tau: float = 0.001  # target update rate [-]
     gamma: float = 0.99  # discount [-]

@@ -31,6 +31,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from sumo_acc.envs.com_env import CarFollowingEnv
@@ -83,7 +84,10 @@ def build_model(
         "optimizer_kwargs": {"fused": True} if config.fused_adam else {},
     }
     common: dict[str, Any] = {
-        "learning_rate": config.critic_lr,
+        # SB3's own schedule; the actor follows it through ScaledAdam's fixed ratio
+        "learning_rate": (
+            LinearSchedule(config.critic_lr, 0.0, 1.0) if config.lr_decay else config.critic_lr
+        ),
         "buffer_size": config.buffer_size,
         "learning_starts": config.learning_starts,
         "batch_size": config.batch_size,
