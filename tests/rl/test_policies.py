@@ -119,3 +119,11 @@ def test_exploration_noise_in_action_units(tiny_config):
     model, cfg = _model(tiny_config, noise_std=0.02)
     # 0.02 m/s^2 on u in [-3, 2] is 0.008 on the normalised action in [-1, 1]
     np.testing.assert_allclose(model.action_noise._sigma, [0.02 * 2 / 5])
+
+
+def test_lr_decay_follows_sb3_schedule(tiny_config):
+    model, cfg = _model(tiny_config, lr_decay=True, total_steps=600)
+    model.learn(600)  # progress remaining -> 0: both rates decayed to (near) 0
+    critic_lr = model.policy.critic.optimizer.param_groups[0]["lr"]
+    assert 0.0 <= critic_lr < 1e-5
+    assert model.policy.actor.optimizer.lr_scale == pytest.approx(cfg.actor_lr / cfg.critic_lr)
