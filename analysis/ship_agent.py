@@ -91,6 +91,13 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--ipo-cache", type=Path, required=True)
     ap.add_argument("--name", default="ddpg_com")
     ap.add_argument("--command", default="", help="the command lines that produced the runs")
+    ap.add_argument(
+        "--curve-runs",
+        type=Path,
+        nargs="*",
+        default=None,
+        help="runs drawn in the training-curve PNG (default: all)",
+    )
     args = ap.parse_args(argv)
     runs = [summarise_run(r) for r in args.runs]
     chosen = min(runs, key=lambda r: r["best_val_cost"])
@@ -146,7 +153,7 @@ def main(argv: list[str] | None = None) -> None:
     (out / f"{args.name}_per_state.json").write_text(json.dumps(figures, indent=1))
     training_curve.main(
         [
-            *map(str, args.runs),
+            *map(str, args.curve_runs or args.runs),
             "--out",
             str(out / f"{args.name}_training.png"),
             "--ipo-cache",

@@ -56,6 +56,17 @@ class NumpyActor:
                 x = np.tanh(x)
         return x
 
+    def single(self, state: np.ndarray) -> float:
+        """Action for one observation (matrix-vector products, no batch axis)."""
+        x = np.asarray(state, dtype=np.float64).reshape(-1)
+        for w, b, act in zip(self.weights, self.biases, self.activations, strict=True):
+            x = w @ x + b
+            if act == "relu":
+                np.maximum(x, 0.0, out=x)
+            elif act == "tanh":
+                np.tanh(x, out=x)
+        return float(x[0])
+
 
 def _module_layers(actor: nn.Module) -> list[nn.Module]:
     if hasattr(actor, "latent_pi"):  # SAC: latent_pi, mu, then tanh squashing
@@ -158,7 +169,7 @@ class DRLController:
 
     def act(self, state: np.ndarray) -> float:
         """Return u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1]."""
-        a = float(self.actor(np.asarray(state, dtype=np.float64).reshape(1, -1))[0, 0])
+        a = self.actor.single(state)
         if not np.isfinite(a):
             self._nonfinite += 1
             return a
