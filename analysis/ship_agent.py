@@ -127,7 +127,7 @@ def main(argv: list[str] | None = None) -> None:
         "seed": chosen["seed"],
         "steps": chosen["best_step"],
         "wall_s": chosen["wall_s_at_best"],
-        "training_run": {k: v for k, v in chosen.items() if k != "run"},
+        "training_run": {**chosen, "run": run.name},
         "validation": {
             "n": len(val),
             "seed": VALIDATION_SEED,
@@ -135,7 +135,7 @@ def main(argv: list[str] | None = None) -> None:
             "ipo_cost": ipo_val,
             "vs_ipo_pct": 100 * (chosen["best_val_cost"] / ipo_val - 1),
         },
-        "selection": [{k: v for k, v in r.items() if k != "run"} for r in runs],
+        "selection": [{**r, "run": Path(str(r["run"])).name} for r in runs],
         "test": {
             k: (
                 {kk: vv for kk, vv in v.items() if kk != "per_state"}
