@@ -13,6 +13,7 @@ from pathlib import Path
 from sumo_acc.controllers.base import Controller, NonFiniteActionError
 from sumo_acc.controllers.ipo import IPO
 from sumo_acc.controllers.mpc import MPC
+from sumo_acc.controllers.sumo_builtin import SumoBuiltinACC
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
@@ -26,6 +27,7 @@ class ControllerSpec:
     agent: Path | None = None  # trained DRL agent (zip); None = the shipped one
     n_steps: int | None = None  # IPO plan length [steps]; None = the episode length
     solver: str = "newton"  # MPC/IPO solver: "newton" (tailored) or "ipopt"
+    replan_tol: float | None = None  # IPO: re-solve when the state leaves the plan by this much
 
 
 def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
@@ -33,7 +35,7 @@ def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
 
 
 def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
-    return IPO(params, n_steps=spec.n_steps, solver=spec.solver)
+    return IPO(params, n_steps=spec.n_steps, solver=spec.solver, replan_tol=spec.replan_tol)
 
 
 def _make_drl(spec: ControllerSpec, params: ACCParams) -> Controller:
@@ -46,6 +48,7 @@ CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {
     "mpc": _make_mpc,
     "ipo": _make_ipo,
     "drl": _make_drl,
+    "sumo-acc": lambda spec, params: SumoBuiltinACC(params),
 }
 
 
