@@ -13,7 +13,7 @@ def grid(request):
 
 def test_mpc_within_half_a_percent_of_ipo_on_average(grid):
     rows = {r["method"]: r for r in grid["rows"]}
-    assert grid["n_states"] == 75 and len(grid["per_state"]) == 150
+    assert grid["n_states"] == 75 and len(grid["per_state"]) == 75 * len(grid["rows"])
     assert rows["IPO"]["vs_ipo_pct"] == 0.0
     assert 0.0 <= rows["MPC h=5 s"]["vs_ipo_pct"] < 0.5
     assert rows["MPC h=5 s"]["solver_failures"] == 0
