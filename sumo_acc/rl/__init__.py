@@ -17,9 +17,11 @@
   ``n_envs`` (same one-gradient-step-per-transition ratio).
 * **Settings that do change learning**, used for the shipped agent because they learned far
   more per CPU second here (see ``agents/ddpg_com.json`` for the exact configuration and the
-  README for the command): no batch norm (with BN the DDPG runs diverged), one gradient step with
-  a batch of 256 per 4 transitions, tau 0.005, actor lr 3e-4, and a linear decay of both learning
-  rates to 0 (``--lr-decay``, SB3's schedule).
+  README for the command): no batch norm (with BN the DDPG runs here diverged: validation cost
+  45 -> 466 between 20k and 70k steps, while the same run without BN reached 9.0 at 30k), one
+  gradient step with a batch of 256 per 4 transitions (about 3x the transitions per CPU second
+  of the 1:1 ratio), tau 0.005, actor lr 3e-4, and a linear decay of both learning rates to 0
+  (``--lr-decay``, SB3's schedule).
 """
 
 from sumo_acc.rl.config import ALGOS, TrainConfig
