@@ -24,6 +24,11 @@ from sumo_acc.model import com_step
 from sumo_acc.params import ACCParams
 
 
+def _box(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Elementwise projection onto [lo, hi] (np.clip's dispatch costs more than the work here)."""
+    return np.minimum(np.maximum(x, lo), hi)
+
+
 @functools.cache
 def discrete_matrices(params: ACCParams) -> tuple[np.ndarray, np.ndarray]:
     """A_d (3x3) and B_d (3,) of one RK4/ZOH step of the COM with a_lead = 0 (exact: linear)."""
@@ -69,7 +74,8 @@ class CondensedProblem:
         self.M = np.vstack([g[:, 0, :] / p.e_nmax, eye / p.u_min, (eye - g[:, 2, :]) * jerk_scale])
         self.C = np.vstack([phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale])
         # Blocks of M: the input rows are diagonal, so the Hessian is built from the two dense ones.
-        self._m_dense = np.ascontiguousarray(np.vstack([self.M[:n], self.M[2 * n :]]))
+        self._dense_rows = np.r_[0:n, 2 * n : 3 * n]
+        self._m_dense = np.ascontiguousarray(self.M[self._dense_rows])
         self._u_scale2 = 1.0 / p.u_min**2
         self.w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self.lb = np.full(n, p.u_min)
@@ -115,8 +121,7 @@ class CondensedProblem:
         return -sol if info == 0 else -g
 
     def _sqrt_rows(self, dmat: np.ndarray) -> np.ndarray:
-        n = self.n
-        return np.sqrt(np.concatenate([dmat[:n], dmat[2 * n :]]))
+        return np.sqrt(dmat[self._dense_rows])
 
     def solve(
         self,
@@ -147,8 +152,8 @@ class CondensedProblem:
         y = w * z / r if y0 is None else np.clip(np.asarray(y0, dtype=float), -w, w)
         for it in range(max_iter):
             grad = M.T @ (w * z / r)
-            pg = u - np.clip(u - grad, lb, ub)
-            res = float(np.max(np.abs(pg)))
+            pg = u - _box(u - grad, lb, ub)
+            res = float(np.abs(pg).max())
             if res < tol:
                 return u, w * z / r, SolveInfo(True, it, "converged", f)
             act_tol = min(1e-3, res)
@@ -162,12 +167,12 @@ class CondensedProblem:
                 d[active] = -grad[active]
             alpha = 1.0
             for _ in range(60):
-                u_new = np.clip(u + alpha * d, lb, ub)
+                u_new = _box(u + alpha * d, lb, ub)
                 z_new = M @ u_new + c
                 r_new = np.sqrt(z_new * z_new + eps)
                 f_new = float(w @ r_new)
                 step = u - u_new
-                decrease = float(grad[free] @ step[free]) + float(grad[active] @ step[active])
+                decrease = float(grad @ step)
                 if f - f_new >= 1e-4 * decrease and f_new <= f:
                     break
                 alpha *= 0.5
@@ -180,6 +185,6 @@ class CondensedProblem:
                 return u_new, w * z_new / r_new, SolveInfo(True, it + 1, "stalled", f_new)
             # Dual Newton update for the step taken, kept inside |y| <= w.
             dz = z_new - z
-            y = np.clip(w * z / r + dmat * dz, -w, w)
+            y = _box(w * z / r + dmat * dz, -w, w)
             u, z, r, f = u_new, z_new, r_new, f_new
         return u, y, SolveInfo(False, max_iter, "iteration limit", f)
