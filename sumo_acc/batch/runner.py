@@ -132,8 +132,14 @@ def default_workers() -> int:
 
 
 def _mp_context() -> multiprocessing.context.BaseContext:
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    ctx = multiprocessing.get_context("forkserver")
+    # The fork server imports the episode code once; each worker forked from it starts with
+    # numpy, pandas, CasADi and the package loaded (no simulation is started before the fork,
+    # so nothing fork-unsafe is inherited) instead of paying ~0.8 s of imports per worker.
+    ctx.set_forkserver_preload([__name__])
+    return ctx
 
 
 # ---------------------------------------------------------------- executors
