@@ -1,6 +1,6 @@
 """Figure of PAPER.md section 4.2: DRL average cost increase vs IPO per initial gap error e0.
 
-Reads ``agents/NAME_per_state.json`` written by ``analysis/ship_agent.py`` (per-state DRL and
+Reads ``agents/NAME_per_state.json`` written by ``scripts/ship_agent.py`` (per-state DRL and
 IPO costs on the normal and cut-in grids) and draws the increase of the average cost over the
 15 states sharing each e0; the training range of e0 ([-5, 5] m) is shaded.
 

@@ -6,7 +6,11 @@ test grids). The chosen ``best_model.zip`` is copied to ``agents/NAME.zip``; bes
 the selection table and the test figures of sections 4.1-4.2 against IPO) and
 ``NAME_training.png`` (drawn by ``analysis/training_curve.py`` from the runs' CSV logs).
 
-    python analysis/ship_agent.py RUN [RUN ...] --ipo-cache FILE [--name ddpg_com]
+    python scripts/ship_agent.py RUN [RUN ...] --ipo-cache FILE [--name ddpg_com]
+
+It lives in ``scripts/``, not ``analysis/``, because it evaluates the agent (runs episodes);
+analysis scripts only read stored results. (Agents shipped before the move record the command
+as ``analysis/ship_agent.py``.)
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "analysis"))
 
 import training_curve  # noqa: E402
 
