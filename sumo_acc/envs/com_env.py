@@ -11,7 +11,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from sumo_acc.errors import UserInputError
+from sumo_acc.envs._common import check_options, control_step, step_tuple
 from sumo_acc.loop import DEFAULT_V0, ControlLoop
 from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange, validate_state
 from sumo_acc.plants.com import COMPlant
@@ -79,12 +79,7 @@ class CarFollowingEnv(gym.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode; see the class docstring for ``options``."""
         super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = set(options) - _OPTION_KEYS
-        if unknown:
-            raise UserInputError(
-                f"unknown reset option(s) {sorted(unknown)}; allowed: {sorted(_OPTION_KEYS)}"
-            )
+        options = check_options(options, _OPTION_KEYS)
         if "delay" in options or "lead_accel" in options:
             self._loop = self._make_loop(
                 options.get("delay", self._delay), options.get("lead_accel", self._lead_accel)
@@ -101,22 +96,9 @@ class CarFollowingEnv(gym.Env):
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Apply the normalised action for one 0.1 s step."""
-        a = float(np.clip(np.asarray(action, dtype=np.float64).reshape(-1)[0], -1.0, 1.0))
-        u = self.params.action_to_u(a)
-        out = self._loop.step(u)
+        u, out = control_step(self._loop, self.params, action)
         self._k += 1
-        row = out.row
-        reward = float(np.clip(-row["cost"], -1.0, 0.0))
-        terminated = bool(out.events.collision)
-        truncated = (not terminated) and self._k >= self.params.n_steps
-        info = {
-            "c_e": row["c_e"],
-            "c_u": row["c_u"],
-            "c_j": row["c_j"],
-            "cost": row["cost"],
-            "u": u,
-        }
-        return out.state.astype(np.float32), reward, terminated, truncated, info
+        return step_tuple(out, u, self._k, self.params.n_steps)
 
     def close(self) -> None:
         """Close the loop."""

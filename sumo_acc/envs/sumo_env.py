@@ -15,8 +15,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from sumo_acc.envs._common import check_options, control_step, step_tuple
 from sumo_acc.envs.com_env import OBS_BOUND
-from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop
 from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange, validate_state
 from sumo_acc.plants import PlantSpec, make_plant
@@ -97,12 +97,7 @@ class SumoCarFollowingEnv(gym.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode; see the class docstring for ``options``."""
         super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = set(options) - _OPTION_KEYS
-        if unknown:
-            raise UserInputError(
-                f"unknown reset option(s) {sorted(unknown)}; allowed: {sorted(_OPTION_KEYS)}"
-            )
+        options = check_options(options, _OPTION_KEYS)
         if "route" in options:
             self._set_route(options["route"])
         if "delay" in options:
@@ -129,25 +124,11 @@ class SumoCarFollowingEnv(gym.Env):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Apply the normalised action for one 0.1 s step."""
         assert self._loop is not None, "reset() first"
-        a = float(np.clip(np.asarray(action, dtype=np.float64).reshape(-1)[0], -1.0, 1.0))
-        u = self.params.action_to_u(a)
-        out = self._loop.step(u)
+        u, out = control_step(self._loop, self.params, action)
         self._k += 1
-        row = out.row
-        reward = float(np.clip(-row["cost"], -1.0, 0.0))
-        terminated = bool(out.events.collision)
-        truncated = (not terminated) and self._k >= self.scenario.n_steps(self.params.dt)
-        info: dict[str, Any] = {
-            "c_e": row["c_e"],
-            "c_u": row["c_u"],
-            "c_j": row["c_j"],
-            "cost": row["cost"],
-            "u": u,
-            "leader": self._scene.observe().vehicle,
-        }
-        if terminated:
-            info["collision"] = {"vehicles": list(out.events.vehicles), "detail": out.events.detail}
-        return out.state.astype(np.float32), reward, terminated, truncated, info
+        result = step_tuple(out, u, self._k, self.scenario.n_steps(self.params.dt))
+        result[4]["leader"] = self._scene.observe().vehicle
+        return result
 
     def close(self) -> None:
         """End the SUMO simulation."""
