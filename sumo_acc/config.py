@@ -10,10 +10,9 @@ Example (``acc.toml``)::
 from __future__ import annotations
 
 import dataclasses
+import tomllib
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams

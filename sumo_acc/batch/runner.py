@@ -82,7 +82,7 @@ def execute(episode: Episode) -> Outcome:
 
 def _execute(episode: Episode) -> Outcome:
     t0 = time.perf_counter()
-    started = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     record: dict[str, Any] = episode.config()
     config_keys = set(record)
     record.update({"status": "failed", "error": "", "collisions": 0, "solver_failures": 0,
@@ -347,7 +347,7 @@ def run_batch(
         "workers": workers,
         "scheduler": str(scheduler) if scheduler is not None else None,
         "command": " ".join(sys.argv),
-        "started_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "started_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "git_revision": git_revision(),
         "versions": versions(),
         "state": "running",
@@ -404,7 +404,7 @@ def run_batch(
             "recorded": len(table),
             "failed_total": int((table["status"] == "failed").sum()) if len(table) else 0,
             "wall_s": wall,
-            "ended_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "ended_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         })
         manifest["runs"] = [*history, {
             k: manifest[k] for k in ("started_utc", "ended_utc", "state", "ran",

@@ -45,16 +45,11 @@ import itertools
 import json
 import math
 import re
-import sys
+import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, resolve_path

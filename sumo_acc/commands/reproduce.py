@@ -136,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the suite, print per-experiment wall times, write the report."""
     out = args.out / "quick" if args.quick else args.out
     t0 = time.perf_counter()
-    started = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     rows = run_experiments(out, quick=args.quick, workers=args.workers,
                            scheduler=args.scheduler, only=args.only,
                            progress=not args.no_progress)
