@@ -13,6 +13,7 @@ from pathlib import Path
 from sumo_acc.commands._common import dump_json, finite_float, format_table, positive_float
 from sumo_acc.controllers import ControllerSpec
 from sumo_acc.errors import UserInputError
+from sumo_acc.fileio import atomic_write_text
 from sumo_acc.hfm_study import V0S, run_hfm_speeds
 from sumo_acc.provenance import provenance
 
@@ -50,8 +51,9 @@ def run(args: argparse.Namespace) -> int:
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         for (name, v0), traj in study.trajectories.items():
-            traj.to_csv(args.out / trajectory_name(name, v0), index=False)
-        (args.out / "hfm_speeds.json").write_text(
+            atomic_write_text(args.out / trajectory_name(name, v0), traj.to_csv(index=False))
+        atomic_write_text(
+            args.out / "hfm_speeds.json",
             dump_json({"rows": study.rows, "config": study.config, **provenance()}) + "\n"
         )
     if args.json:

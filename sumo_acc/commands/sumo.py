@@ -10,6 +10,7 @@ from sumo_acc.commands._common import dump_json, finite_float, format_table, pos
 from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
+from sumo_acc.fileio import atomic_write_text
 from sumo_acc.params import ACCParams, validate_state
 from sumo_acc.plants import PLANTS, PlantSpec
 from sumo_acc.provenance import provenance
@@ -75,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
-        res.trajectory.to_csv(args.trajectory, index=False)
+        atomic_write_text(args.trajectory, res.trajectory.to_csv(index=False))
     if args.json:
         out = {
             **summary,
