@@ -39,8 +39,15 @@ def plot(traj: pd.DataFrame, title: str):
     ax.legend(loc="lower right")
     ax = axes[2]
     ax.step(t, traj["u"], where="post", color="C1", label="command u")
-    ax.step(t, traj["u_applied"], where="post", color="C1", alpha=0.4, ls=":",
-            label="applied (delayed) u")
+    ax.step(
+        t,
+        traj["u_applied"],
+        where="post",
+        color="C1",
+        alpha=0.4,
+        ls=":",
+        label="applied (delayed) u",
+    )
     ax.plot(t, traj["a"], color="C0", label="acceleration a")
     on = traj["engine_on"].to_numpy() > 0.5
     lo, hi = ax.get_ylim()

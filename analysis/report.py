@@ -38,8 +38,15 @@ BATCHES = {
     "4.4": "sec4_4_hfm_speeds",
     "4.5": "sec4_5_hfm_cycles",
 }
-PAPER_LABEL = {"drl": "DRL", "ipo": "IPO", "mpc h=5": "MPC h=5 s", "mpc h=2.5": "MPC h=2.5 s",
-               "mpc h=2.7": "MPC h=2.7 s", "mpc h=2.8": "MPC h=2.8 s", "mpc h=3": "MPC h=3 s"}
+PAPER_LABEL = {
+    "drl": "DRL",
+    "ipo": "IPO",
+    "mpc h=5": "MPC h=5 s",
+    "mpc h=2.5": "MPC h=2.5 s",
+    "mpc h=2.7": "MPC h=2.7 s",
+    "mpc h=2.8": "MPC h=2.8 s",
+    "mpc h=3": "MPC h=3 s",
+}
 CLAIMS = (
     ("c1", "DRL ~ MPC with a long enough horizon when there is no modelling error"),
     ("c2", "DRL generalises worse outside its training range"),
@@ -47,10 +54,14 @@ CLAIMS = (
     ("c4", "MPC handles hard constraints, DRL does not"),
     ("c5", "DRL is far cheaper online"),
 )
-SEC43_CLAIM = ("similar costs for delays <= 0.2 s; at 0.4 s MPC oscillates in steady state and "
-               "costs much more; DRL settles with zero steady-state error")
-SEC44_CLAIM = ("for v0 <= 15 m/s DRL and MPC are similar; at 25 m/s the power limit binds, MPC's "
-               "input jumps at about 10 s and its cost is much larger than DRL's")
+SEC43_CLAIM = (
+    "similar costs for delays <= 0.2 s; at 0.4 s MPC oscillates in steady state and "
+    "costs much more; DRL settles with zero steady-state error"
+)
+SEC44_CLAIM = (
+    "for v0 <= 15 m/s DRL and MPC are similar; at 25 m/s the power limit binds, MPC's "
+    "input jumps at about 10 s and its cost is much larger than DRL's"
+)
 
 
 def pct(a: float, ref: float) -> float:
@@ -115,8 +126,9 @@ def _save(fig: Any, out: Path, name: str) -> str:
     return f"figures/{name}.png"
 
 
-def _timeseries(trajs: dict[str, pd.DataFrame], title: str, out: Path, name: str,
-                speeds: bool = False) -> str:
+def _timeseries(
+    trajs: dict[str, pd.DataFrame], title: str, out: Path, name: str, speeds: bool = False
+) -> str:
     """Gap error, relative speed (or speeds), command and acceleration against time."""
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
     for label, t in trajs.items():
@@ -161,22 +173,37 @@ def sec41(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     for plabel, p in paper.COM_SINGLE.items():
         r = ours_by_label.get(ours_label.get(plabel, ""))
         ours = pct(r.cost, ref) if r is not None else None
-        rows.append({"method": plabel, "cost": r.cost if r is not None else None,
-                     "ours vs IPO [%]": ours, "paper vs IPO [%]": p["vs_ipo_pct"],
-                     "diff [pp]": ours - p["vs_ipo_pct"] if ours is not None else None,
-                     "our time [s]": r.episode_wall_s if r is not None else None,
-                     "paper time [s]": p["wall_s"],
-                     "status": r.status if r is not None else "not run"})
+        rows.append(
+            {
+                "method": plabel,
+                "cost": r.cost if r is not None else None,
+                "ours vs IPO [%]": ours,
+                "paper vs IPO [%]": p["vs_ipo_pct"],
+                "diff [pp]": ours - p["vs_ipo_pct"] if ours is not None else None,
+                "our time [s]": r.episode_wall_s if r is not None else None,
+                "paper time [s]": p["wall_s"],
+                "status": r.status if r is not None else "not run",
+            }
+        )
     # ... then our rows the paper does not have
     for label, r in ours_by_label.items():
         if PAPER_LABEL.get(label) not in paper.COM_SINGLE:
-            rows.append({"method": label, "cost": r.cost, "ours vs IPO [%]": pct(r.cost, ref),
-                         "our time [s]": r.episode_wall_s, "status": r.status})
+            rows.append(
+                {
+                    "method": label,
+                    "cost": r.cost,
+                    "ours vs IPO [%]": pct(r.cost, ref),
+                    "our time [s]": r.episode_wall_s,
+                    "status": r.status,
+                }
+            )
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_1.csv", index=False)
     text = md_table(rows, list(rows[0]))
     facts["sec41"] = {r["method"]: r["ours vs IPO [%]"] for r in rows}
-    text = ("Time = wall time of the whole episode, solver construction excluded "
-            "(the paper's is its Python episode time).\n\n" + text)
+    text = (
+        "Time = wall time of the whole episode, solver construction excluded "
+        "(the paper's is its Python episode time).\n\n" + text
+    )
     mpc = df[df["controller_kind"] == "mpc"].sort_values("horizon")
     links = []
     if len(mpc):
@@ -201,9 +228,17 @@ def sec41(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
             if t is not None:
                 trajs[label] = t
     if trajs:
-        links.append(("Single-state time series", _timeseries(
-            trajs, "Section 4.1: x0 = [5 m, 5 m/s, 0 m/s^2] on the COM", out,
-            "sec4_1_timeseries")))
+        links.append(
+            (
+                "Single-state time series",
+                _timeseries(
+                    trajs,
+                    "Section 4.1: x0 = [5 m, 5 m/s, 0 m/s^2] on the COM",
+                    out,
+                    "sec4_1_timeseries",
+                ),
+            )
+        )
     return text + _links(links), facts
 
 
@@ -227,17 +262,26 @@ def sec42(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
         for r in g.itertuples():
             p = paper.COM_GRID.get(scen, {}).get(PAPER_LABEL.get(r.controller, ""))
             ours = pct(r.mean, ref)
-            rows.append({"scenario": scen, "method": r.controller, "episodes": r.count,
-                         "mean cost": r.mean, "ours vs IPO [%]": ours, "paper vs IPO [%]": p,
-                         "diff [pp]": ours - p if p is not None else None})
+            rows.append(
+                {
+                    "scenario": scen,
+                    "method": r.controller,
+                    "episodes": r.count,
+                    "mean cost": r.mean,
+                    "ours vs IPO [%]": ours,
+                    "paper vs IPO [%]": p,
+                    "diff [pp]": ours - p if p is not None else None,
+                }
+            )
             facts.setdefault("sec42", {})[(scen, r.controller)] = ours
     have = {(r["scenario"], r["method"]) for r in rows}
     for scen, methods in paper.COM_GRID.items():
         for plabel, pval in methods.items():
             label = {v: k for k, v in PAPER_LABEL.items()}.get(plabel, plabel)
             if (scen, label) not in have:
-                rows.append({"scenario": scen, "method": label, "episodes": 0,
-                             "paper vs IPO [%]": pval})
+                rows.append(
+                    {"scenario": scen, "method": label, "episodes": 0, "paper vs IPO [%]": pval}
+                )
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_2.csv", index=False)
     text = md_table(rows, list(rows[0])) if rows else "_IPO reference missing_\n"
     # cost increase vs IPO per e0, paired by initial state
@@ -252,8 +296,13 @@ def sec42(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
                 per = g.groupby("e0").apply(
                     lambda q: pct(q["cost"].mean(), q["ipo"].mean()), include_groups=False
                 )
-                ax.plot(per.index, per.values, "os"[j % 2] + "-", color=f"C{i}",
-                        label=f"{ctrl}, {scen} grid")
+                ax.plot(
+                    per.index,
+                    per.values,
+                    "os"[j % 2] + "-",
+                    color=f"C{i}",
+                    label=f"{ctrl}, {scen} grid",
+                )
                 facts.setdefault("sec42_e0", {})[(ctrl, scen)] = per.to_dict()
         ax.axvspan(-5, 5, color="C2", alpha=0.08, label="DRL training range of e0")
         ax.set_xlabel("initial gap error e0 [m]")
@@ -280,9 +329,16 @@ def sec43(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     rows = []
     for (ctrl, delay), g in allrows.groupby(["controller", "delay"]):
         late = _steady_state(res, g)
-        rows.append({"method": ctrl, "delay [s]": delay, "episodes": len(g),
-                     "mean cost": g["cost"].mean(),
-                     "mean abs(e), last 5 s [m]": late[0], "std(u), last 5 s [m/s^2]": late[1]})
+        rows.append(
+            {
+                "method": ctrl,
+                "delay [s]": delay,
+                "episodes": len(g),
+                "mean cost": g["cost"].mean(),
+                "mean abs(e), last 5 s [m]": late[0],
+                "std(u), last 5 s [m/s^2]": late[1],
+            }
+        )
     for r in rows:
         ref = [q for q in rows if q["method"] == r["method"] and q["delay [s]"] == 0.0]
         r["vs delay 0 [%]"] = pct(r["mean cost"], ref[0]["mean cost"]) if ref else None
@@ -298,10 +354,22 @@ def sec43(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     ax.grid(alpha=0.3)
     ax.legend()
     link = _save(fig, out, "sec4_3_cost_vs_delay")
-    text = md_table(rows, ["method", "delay [s]", "episodes", "mean cost", "vs delay 0 [%]",
-                           "mean abs(e), last 5 s [m]", "std(u), last 5 s [m/s^2]"], 3)
-    return (f"Paper (qualitative): {SEC43_CLAIM}.\n\n" + text
-            + _links([("Cost vs delay", link)])), facts
+    text = md_table(
+        rows,
+        [
+            "method",
+            "delay [s]",
+            "episodes",
+            "mean cost",
+            "vs delay 0 [%]",
+            "mean abs(e), last 5 s [m]",
+            "std(u), last 5 s [m/s^2]",
+        ],
+        3,
+    )
+    return (
+        f"Paper (qualitative): {SEC43_CLAIM}.\n\n" + text + _links([("Cost vs delay", link)])
+    ), facts
 
 
 def _steady_state(res: Results, g: pd.DataFrame) -> tuple[float, float]:
@@ -358,12 +426,22 @@ def sec44(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
         if t is not None:
             trajs[r.controller] = t
     if trajs:
-        links.append((f"HFM at {df['v0'].max():g} m/s", _timeseries(
-            trajs, f"Section 4.4: HFM, v0 = {df['v0'].max():g} m/s, lead + 5 m/s", out,
-            "sec4_4_timeseries_fast", speeds=True)))
+        links.append(
+            (
+                f"HFM at {df['v0'].max():g} m/s",
+                _timeseries(
+                    trajs,
+                    f"Section 4.4: HFM, v0 = {df['v0'].max():g} m/s, lead + 5 m/s",
+                    out,
+                    "sec4_4_timeseries_fast",
+                    speeds=True,
+                ),
+            )
+        )
     cols = list(rows[0]) if rows else []
-    return (f"Paper (qualitative): {SEC44_CLAIM}.\n\n" + md_table(rows, cols, 3)
-            + _links(links)), facts
+    return (
+        f"Paper (qualitative): {SEC44_CLAIM}.\n\n" + md_table(rows, cols, 3) + _links(links)
+    ), facts
 
 
 def _cycle_name(route: str) -> str:
@@ -386,15 +464,19 @@ def sec45(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
         for r in g.itertuples():
             key = {"drl": "DRL", "mpc h=5": "MPC"}.get(r.controller)
             p = paper.DRIVE_CYCLES.get(cycle, {}).get(key or "", {})
-            row = {"cycle": cycle, "method": r.controller, "cost": r.cost,
-                   "e min/mean/max [m]": f"{r.e_min:.1f} / {r.e_mean:.1f} / {r.e_max:.1f}",
-                   "paper e": " / ".join(f"{v:.1f}" for v in p["e"]) if p else "-",
-                   "jerk min/mean/max [m/s^3]":
-                       f"{r.jerk_min:.1f} / {r.jerk_mean:.1f} / {r.jerk_max:.1f}",
-                   "paper jerk": " / ".join(f"{v:.1f}" for v in p["jerk"]) if p else "-",
-                   "vs DRL [%]": pct(r.cost, ref) if r.controller != "drl" else None,
-                   "paper MPC vs DRL [%]": p.get("vs_drl_pct") if p else None,
-                   "collisions": r.collisions, "steps": r.steps}
+            row = {
+                "cycle": cycle,
+                "method": r.controller,
+                "cost": r.cost,
+                "e min/mean/max [m]": f"{r.e_min:.1f} / {r.e_mean:.1f} / {r.e_max:.1f}",
+                "paper e": " / ".join(f"{v:.1f}" for v in p["e"]) if p else "-",
+                "jerk min/mean/max [m/s^3]": f"{r.jerk_min:.1f} / {r.jerk_mean:.1f} / {r.jerk_max:.1f}",
+                "paper jerk": " / ".join(f"{v:.1f}" for v in p["jerk"]) if p else "-",
+                "vs DRL [%]": pct(r.cost, ref) if r.controller != "drl" else None,
+                "paper MPC vs DRL [%]": p.get("vs_drl_pct") if p else None,
+                "collisions": r.collisions,
+                "steps": r.steps,
+            }
             rows.append(row)
         trajs = {}
         for r in g.itertuples():
@@ -402,20 +484,35 @@ def sec45(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
             if t is not None:
                 trajs[r.controller] = t
         if trajs:
-            links.append((f"{cycle} time series", _timeseries(
-                trajs, f"Section 4.5: HFM behind a {cycle} lead in SUMO", out,
-                f"sec4_5_{cycle}", speeds=True)))
+            links.append(
+                (
+                    f"{cycle} time series",
+                    _timeseries(
+                        trajs,
+                        f"Section 4.5: HFM behind a {cycle} lead in SUMO",
+                        out,
+                        f"sec4_5_{cycle}",
+                        speeds=True,
+                    ),
+                )
+            )
     have = {(r["cycle"], r["method"]) for r in rows}
     for cycle, methods in paper.DRIVE_CYCLES.items():
         for plabel, p in methods.items():
             label = {"DRL": "drl", "MPC": "mpc h=5"}[plabel]
             if (cycle, label) not in have:
-                rows.append({"cycle": cycle, "method": label, "cost": None,
-                             "e min/mean/max [m]": "not run",
-                             "paper e": " / ".join(f"{v:.1f}" for v in p["e"]),
-                             "jerk min/mean/max [m/s^3]": "not run",
-                             "paper jerk": " / ".join(f"{v:.1f}" for v in p["jerk"]),
-                             "paper MPC vs DRL [%]": p.get("vs_drl_pct")})
+                rows.append(
+                    {
+                        "cycle": cycle,
+                        "method": label,
+                        "cost": None,
+                        "e min/mean/max [m]": "not run",
+                        "paper e": " / ".join(f"{v:.1f}" for v in p["e"]),
+                        "jerk min/mean/max [m/s^3]": "not run",
+                        "paper jerk": " / ".join(f"{v:.1f}" for v in p["jerk"]),
+                        "paper MPC vs DRL [%]": p.get("vs_drl_pct"),
+                    }
+                )
     facts["sec45"] = rows
     pd.DataFrame(rows).to_csv(_tables_dir(out) / "sec4_5.csv", index=False)
     return md_table(rows, list(rows[0]), 1) + _links(links), facts
@@ -445,17 +542,29 @@ def claims(res: Results, facts: dict[str, Any]) -> list[dict[str, str]]:
     c = dict(CLAIMS)
     if ("normal", "drl") in g and ("normal", "mpc h=5") in g:
         d, m = g[("normal", "drl")], g[("normal", "mpc h=5")]
-        verdict("c1", c["c1"], "supported" if abs(d - m) < 10 else "not supported",
-                f"normal grid vs IPO: DRL {d:+.1f} %, MPC h=5 {m:+.2f} %")
+        verdict(
+            "c1",
+            c["c1"],
+            "supported" if abs(d - m) < 10 else "not supported",
+            f"normal grid vs IPO: DRL {d:+.1f} %, MPC h=5 {m:+.2f} %",
+        )
     elif ("normal", "mpc h=5") in g:
-        verdict("c1", c["c1"], "not tested (no DRL results)",
-                f"MPC h=5 alone: {g[('normal', 'mpc h=5')]:+.2f} % vs IPO on the normal grid")
+        verdict(
+            "c1",
+            c["c1"],
+            "not tested (no DRL results)",
+            f"MPC h=5 alone: {g[('normal', 'mpc h=5')]:+.2f} % vs IPO on the normal grid",
+        )
     else:
         verdict("c1", c["c1"], "not tested", "section 4.2 not run")
     if ("normal", "drl") in g and ("cutin", "drl") in g:
         n, ci = g[("normal", "drl")], g[("cutin", "drl")]
-        verdict("c2", c["c2"], "supported" if ci > n else "not supported",
-                f"DRL vs IPO: normal {n:+.1f} %, cut-in {ci:+.1f} %")
+        verdict(
+            "c2",
+            c["c2"],
+            "supported" if ci > n else "not supported",
+            f"DRL vs IPO: normal {n:+.1f} %, cut-in {ci:+.1f} %",
+        )
     else:
         verdict("c2", c["c2"], "not tested (no DRL results)", "needs DRL on both grids")
     s43 = facts.get("sec43", {})
@@ -467,8 +576,11 @@ def claims(res: Results, facts: dict[str, Any]) -> list[dict[str, str]]:
             ev.append(f"delay 0.4 s vs none: DRL {d:+.1f} %, MPC {m:+.1f} %")
             votes.append(d < m)
     for row in facts.get("sec44", []):
-        if (row["v0 [m/s]"] == 25.0 and "MPC vs DRL [%]" in row
-                and math.isfinite(row["MPC vs DRL [%]"])):
+        if (
+            row["v0 [m/s]"] == 25.0
+            and "MPC vs DRL [%]" in row
+            and math.isfinite(row["MPC vs DRL [%]"])
+        ):
             ev.append(f"HFM 25 m/s: MPC {row['MPC vs DRL [%]']:+.1f} % vs DRL")
             votes.append(row["MPC vs DRL [%]"] > 0)
     for row in facts.get("sec45", []):
@@ -477,20 +589,33 @@ def claims(res: Results, facts: dict[str, Any]) -> list[dict[str, str]]:
             ev.append(f"{row['cycle']}: MPC {row['vs DRL [%]']:+.1f} % vs DRL")
             votes.append(row["vs DRL [%]"] > 0)
     if votes:
-        state = ("supported" if all(votes) else "not supported" if not any(votes)
-                 else f"partly supported ({sum(votes)} of {len(votes)} tests)")
+        state = (
+            "supported"
+            if all(votes)
+            else "not supported"
+            if not any(votes)
+            else f"partly supported ({sum(votes)} of {len(votes)} tests)"
+        )
         verdict("c3", c["c3"], state, "; ".join(ev))
     else:
         verdict("c3", c["c3"], "not tested", "needs DRL and MPC under delay, HFM or cycles")
-    verdict("c4", c["c4"], "not tested",
-            "the study's cost has no hard state constraints (everything is soft); only the "
-            "input bounds are enforced, by both controllers")
+    verdict(
+        "c4",
+        c["c4"],
+        "not tested",
+        "the study's cost has no hard state constraints (everything is soft); only the "
+        "input bounds are enforced, by both controllers",
+    )
     s41 = res.ok("4.1")
     if len(s41) and {"drl", "mpc h=5"} <= set(s41["controller"]):
         d = float(s41[s41["controller"] == "drl"]["solve_s_median"].iloc[0])
         m = float(s41[s41["controller"] == "mpc h=5"]["solve_s_median"].iloc[0])
-        verdict("c5", c["c5"], "supported" if d < m else "not supported",
-                f"median compute per step: DRL {d * 1e3:.3f} ms, MPC h=5 {m * 1e3:.3f} ms")
+        verdict(
+            "c5",
+            c["c5"],
+            "supported" if d < m else "not supported",
+            f"median compute per step: DRL {d * 1e3:.3f} ms, MPC h=5 {m * 1e3:.3f} ms",
+        )
     else:
         verdict("c5", c["c5"], "not tested (no DRL results)", "needs DRL in section 4.1")
     return out
@@ -505,13 +630,14 @@ def build_report(results: Path, out: Path) -> Path:
     res = Results(results)
     facts: dict[str, Any] = {}
     sections = []
-    titles = {"4.1": "COM, single initial state x0 = [5, 5, 0]",
-              "4.2": "COM, 75 initial states, normal and cut-in grids",
-              "4.3": "COM with control delay",
-              "4.4": "HFM, constant-speed lead",
-              "4.5": "HFM, lead on a drive cycle (SUMO)"}
-    for sec, fn in (("4.1", sec41), ("4.2", sec42), ("4.3", sec43), ("4.4", sec44),
-                    ("4.5", sec45)):
+    titles = {
+        "4.1": "COM, single initial state x0 = [5, 5, 0]",
+        "4.2": "COM, 75 initial states, normal and cut-in grids",
+        "4.3": "COM with control delay",
+        "4.4": "HFM, constant-speed lead",
+        "4.5": "HFM, lead on a drive cycle (SUMO)",
+    }
+    for sec, fn in (("4.1", sec41), ("4.2", sec42), ("4.3", sec43), ("4.4", sec44), ("4.5", sec45)):
         text, f = fn(res, out)
         facts.update(f)
         sections.append(f"## {sec} {titles[sec]}\n\n{_run_note(res, sec)}{text}")
@@ -519,45 +645,99 @@ def build_report(results: Path, out: Path) -> Path:
     pd.DataFrame(verdicts).to_csv(_tables_dir(out) / "claims.csv", index=False)
     repro = results / "reproduce.json"
     meta = json.loads(repro.read_text()) if repro.is_file() else {}
-    lines = ["# sumo-acc: the paper's experiments with our numbers", "",
-             f"Results folder: `{results}`" + (" (quick, reduced run: not the full study)"
-                                               if meta.get("quick") else ""), "",
-             "Paper: Lin, McPhee & Azad, arXiv:1910.12047 (PAPER.md section 4). "
-             "Reference values from `sumo_acc/paper.py`; every other number below is read from "
-             "the stored results.", ""]
+    lines = [
+        "# sumo-acc: the paper's experiments with our numbers",
+        "",
+        f"Results folder: `{results}`"
+        + (" (quick, reduced run: not the full study)" if meta.get("quick") else ""),
+        "",
+        "Paper: Lin, McPhee & Azad, arXiv:1910.12047 (PAPER.md section 4). "
+        "Reference values from `sumo_acc/paper.py`; every other number below is read from "
+        "the stored results.",
+        "",
+    ]
     if meta:
         by_batch = {m["batch"]: m for m in res.manifests.values()}
-        lines += ["## Run", "",
-                  "The last `sumo-acc reproduce` run; `wall, all runs` adds the earlier runs of "
-                  "the same batch (an interrupted or extended batch is resumed, not redone).", "",
-                  md_table([{
-            "section": e["section"], "batch": e["batch"], "state": e["state"],
-            "episodes": e["episodes"], "run now": e["ran"], "failed": e["failed"],
-            "wall now [s]": e["wall_s"],
-            "wall, all runs [s]": by_batch.get(e["batch"], {}).get("wall_s_all_runs"),
-            "skipped parts": "; ".join(e["skipped_parts"]) or "-",
-        } for e in meta.get("experiments", [])], ["section", "batch", "state", "episodes",
-                                                    "run now", "failed", "wall now [s]",
-                                                    "wall, all runs [s]", "skipped parts"], 1),
+        lines += [
+            "## Run",
+            "",
+            "The last `sumo-acc reproduce` run; `wall, all runs` adds the earlier runs of "
+            "the same batch (an interrupted or extended batch is resumed, not redone).",
+            "",
+            md_table(
+                [
+                    {
+                        "section": e["section"],
+                        "batch": e["batch"],
+                        "state": e["state"],
+                        "episodes": e["episodes"],
+                        "run now": e["ran"],
+                        "failed": e["failed"],
+                        "wall now [s]": e["wall_s"],
+                        "wall, all runs [s]": by_batch.get(e["batch"], {}).get("wall_s_all_runs"),
+                        "skipped parts": "; ".join(e["skipped_parts"]) or "-",
+                    }
+                    for e in meta.get("experiments", [])
+                ],
+                [
+                    "section",
+                    "batch",
+                    "state",
+                    "episodes",
+                    "run now",
+                    "failed",
+                    "wall now [s]",
+                    "wall, all runs [s]",
+                    "skipped parts",
+                ],
+                1,
+            ),
             f"Total wall time of the last run: {meta.get('total_wall_s', math.nan):.1f} s; "
             f"git revision `{meta.get('git_revision')}`; started {meta.get('started_utc')}.",
-            "", "Versions: " + ", ".join(f"{k} {v}" for k, v in
-                                         meta.get("versions", {}).items()), ""]
+            "",
+            "Versions: " + ", ".join(f"{k} {v}" for k, v in meta.get("versions", {}).items()),
+            "",
+        ]
     lines += sections
-    lines += ["## Timings per controller", "",
-              "Wall time per episode and compute per control step, as stored in each row "
-              "(this machine, shared with other jobs while it ran).", "",
-              md_table(timings(res), ["section", "controller", "plant", "episodes",
-                                      "mean episode [s]", "median step [ms]",
-                                      "p99 step [ms]"], 3), ""]
-    lines += ["## Claims of the paper (section 4.6), re-tested", "",
-              md_table(verdicts, ["claim", "statement", "our verdict", "evidence"]), ""]
+    lines += [
+        "## Timings per controller",
+        "",
+        "Wall time per episode and compute per control step, as stored in each row "
+        "(this machine, shared with other jobs while it ran).",
+        "",
+        md_table(
+            timings(res),
+            [
+                "section",
+                "controller",
+                "plant",
+                "episodes",
+                "mean episode [s]",
+                "median step [ms]",
+                "p99 step [ms]",
+            ],
+            3,
+        ),
+        "",
+    ]
+    lines += [
+        "## Claims of the paper (section 4.6), re-tested",
+        "",
+        md_table(verdicts, ["claim", "statement", "our verdict", "evidence"]),
+        "",
+    ]
     lines += ["## Configuration", ""]
     for sec, man in res.manifests.items():
-        lines += [f"### {sec}: `{man['batch']}` ({man.get('recorded', '?')} of "
-                  f"{man.get('planned', '?')} episodes stored, {man.get('wall_s', math.nan):.1f}"
-                  f" s, {man.get('workers')} workers)", "", "```toml",
-                  man.get("source_text", "").strip(), "```", ""]
+        lines += [
+            f"### {sec}: `{man['batch']}` ({man.get('recorded', '?')} of "
+            f"{man.get('planned', '?')} episodes stored, {man.get('wall_s', math.nan):.1f}"
+            f" s, {man.get('workers')} workers)",
+            "",
+            "```toml",
+            man.get("source_text", "").strip(),
+            "```",
+            "",
+        ]
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
@@ -569,10 +749,17 @@ def timings(res: Results) -> list[dict[str, Any]]:
     for sec, df in res.tables.items():
         ok = df[df["status"] != "failed"]
         for (ctrl, plant), g in ok.groupby(["controller", "plant"], sort=False):
-            rows.append({"section": sec, "controller": ctrl, "plant": plant, "episodes": len(g),
-                         "mean episode [s]": g["episode_wall_s"].mean(),
-                         "median step [ms]": 1e3 * g["solve_s_median"].median(),
-                         "p99 step [ms]": 1e3 * g["solve_s_p99"].median()})
+            rows.append(
+                {
+                    "section": sec,
+                    "controller": ctrl,
+                    "plant": plant,
+                    "episodes": len(g),
+                    "mean episode [s]": g["episode_wall_s"].mean(),
+                    "median step [ms]": 1e3 * g["solve_s_median"].median(),
+                    "p99 step [ms]": 1e3 * g["solve_s_p99"].median(),
+                }
+            )
     return rows
 
 

@@ -66,15 +66,20 @@ def machine_speedup(n: int) -> float:
             pool.map(_raw_work, np.array_split(states, k))
             walls[k] = time.perf_counter() - t0
     s = walls[1] / walls[2]
-    print(f"  bare processes (no runner): 1 x {n} episodes {walls[1]:.2f} s, 2 x {n // 2} "
-          f"{walls[2]:.2f} s: the machine gives {s:.2f}x")
+    print(
+        f"  bare processes (no runner): 1 x {n} episodes {walls[1]:.2f} s, 2 x {n // 2} "
+        f"{walls[2]:.2f} s: the machine gives {s:.2f}x"
+    )
     return s
 
 
 def speedup(folder: Path, n: int) -> None:
     """Wall time of an n-episode batch on 1 and 2 workers."""
     states = GRIDS["normal"].states()[:n]
-    path = _write(folder, "speed", f"""
+    path = _write(
+        folder,
+        "speed",
+        f"""
         [batch]
         name = "speed"
         trajectories = true
@@ -85,7 +90,8 @@ def speedup(folder: Path, n: int) -> None:
         [[controllers]]
         kind = "mpc"
         horizon = 5.0
-        """)
+        """,
+    )
     spec = load_batch(path)
     walls = {}
     for workers in (1, 2):
@@ -95,9 +101,11 @@ def speedup(folder: Path, n: int) -> None:
         assert rep.ran == n and rep.failed == 0
         per = rep.table["episode_wall_s"].mean()
         busy = rep.table["wall_s"].sum() / (workers * walls[workers])
-        print(f"  {workers} worker(s): {walls[workers]:7.2f} s for {n} episodes "
-              f"(mean episode {per:.2f} s; workers busy {100 * busy:.0f} % of the wall time; "
-              f"load average {os.getloadavg()[0]:.2f})")
+        print(
+            f"  {workers} worker(s): {walls[workers]:7.2f} s for {n} episodes "
+            f"(mean episode {per:.2f} s; workers busy {100 * busy:.0f} % of the wall time; "
+            f"load average {os.getloadavg()[0]:.2f})"
+        )
     s = walls[1] / walls[2]
     verdict = "met" if s >= 1.7 else "NOT met"
     print(f"  speed-up 2 vs 1 workers: {s:.2f}x (target >= 1.7x: {verdict})")
@@ -109,7 +117,10 @@ def memory(folder: Path, n: int = 500) -> None:
     """Peak RSS of the batch process and its workers at 50 and n episodes."""
     rng = np.random.default_rng(0)
     states = TRAINING_RANGE.sample(rng, n // 2)
-    path = _write(folder, "memory", f"""
+    path = _write(
+        folder,
+        "memory",
+        f"""
         [batch]
         name = "memory"
         [params]
@@ -121,7 +132,8 @@ def memory(folder: Path, n: int = 500) -> None:
         [[controllers]]
         kind = "mpc"
         horizon = [0.5, 1.0]
-        """)
+        """,
+    )
     spec = load_batch(path)
     me = psutil.Process(os.getpid())
     samples: dict[int, tuple[float, float]] = {}
@@ -143,14 +155,20 @@ def memory(folder: Path, n: int = 500) -> None:
     assert rep.ran == n
     print(f"  {n} episodes in {wall:.1f} s on 2 workers")
     for k, (main, workers) in sorted(samples.items()):
-        print(f"  after {k:3d} episodes: peak RSS batch process {main:6.1f} MiB, "
-              f"workers together {workers:6.1f} MiB")
+        print(
+            f"  after {k:3d} episodes: peak RSS batch process {main:6.1f} MiB, "
+            f"workers together {workers:6.1f} MiB"
+        )
     if 50 in samples and n in samples:
         growth = samples[n][0] - samples[50][0]
-        print(f"  batch process growth 50 -> {n}: {growth:+.1f} MiB; "
-              f"workers {samples[n][1] - samples[50][1]:+.1f} MiB")
-    print(f"  ru_maxrss of the batch process: "
-          f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.1f} MiB")
+        print(
+            f"  batch process growth 50 -> {n}: {growth:+.1f} MiB; "
+            f"workers {samples[n][1] - samples[50][1]:+.1f} MiB"
+        )
+    print(
+        f"  ru_maxrss of the batch process: "
+        f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.1f} MiB"
+    )
 
 
 def main() -> None:

@@ -51,8 +51,10 @@ def main() -> None:
     t, v = load_cycle(args.cycle, p.dt)
     sim_s = float(t[-1])
     plants = {"com (baseline)": COMPlant(p, delay=0.2), "hfm": PriusPlant(p)}
-    print(f"cycle {args.cycle}: {sim_s:.0f} s simulated, best of {args.repeat}; "
-          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(
+        f"cycle {args.cycle}: {sim_s:.0f} s simulated, best of {args.repeat}; "
+        f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+    )
     print(f"{'plant':16s} {'step_s':>8s} {'loop_s':>8s} {'x real time':>12s}")
     best = {}
     for name, plant in plants.items():

@@ -77,14 +77,18 @@ def main() -> None:
     if args.json:
         print(json.dumps({"reference_cost": ref_cost, "load_1min": load, "results": results}))
         return
-    print(f"MPC h = 5 s, x0 = {list(SINGLE_X0)}, 200 steps; best of {args.repeats}; "
-          f"1-min load average {load:.2f} on {os.cpu_count()} cores")
+    print(
+        f"MPC h = 5 s, x0 = {list(SINGLE_X0)}, 200 steps; best of {args.repeats}; "
+        f"1-min load average {load:.2f} on {os.cpu_count()} cores"
+    )
     print(f"fully converged IPOPT (tol 1e-10) episode cost: {ref_cost:.9f}")
     hdr = f"{'variant':22s} {'median ms':>10s} {'p99 ms':>9s} {'episode s':>10s} "
     print(hdr + f"{'cost vs converged %':>20s} {'failures':>8s}")
     for name, r in results.items():
-        print(f"{name:22s} {r['median_ms']:10.3f} {r['p99_ms']:9.3f} {r['episode_s']:10.3f} "
-              f"{r['cost_vs_converged_pct']:20.2e} {r['failures']:8d}")
+        print(
+            f"{name:22s} {r['median_ms']:10.3f} {r['p99_ms']:9.3f} {r['episode_s']:10.3f} "
+            f"{r['cost_vs_converged_pct']:20.2e} {r['failures']:8d}"
+        )
     base = results["baseline: ipopt cold"]["episode_s"]
     fast = results["newton (default)"]["episode_s"]
     print(f"speed-up of the default over the baseline: {base / fast:.1f}x per episode")

@@ -67,31 +67,37 @@ def run_hfm_speeds(
         for v0 in v0s:
             res = com_episode(ctrl, x0, PlantSpec("hfm", delay), v0=float(v0), params=params)
             s, traj = res.summary, res.trajectory
-            rows.append({
-                "controller": name,
-                "v0": float(v0),
-                "v_lead": float(v0) + float(x0[1]),
-                "cost": s["cost"],
-                "cost_com": com.summary["cost"],
-                "vs_com_pct": 100.0 * (s["cost"] / com.summary["cost"] - 1.0),
-                "e_min": s["e_min"],
-                "e_mean": s["e_mean"],
-                "e_max": s["e_max"],
-                "jerk_min": s["jerk_min"],
-                "jerk_max": s["jerk_max"],
-                "u_max": float(traj["u"].max()),
-                "a_max": float(traj["a"].max()),
-                "engine_starts": s["engine_starts"],
-                "fuel_energy_J": s["fuel_energy_J"],
-                "battery_energy_J": s["battery_energy_J"],
-                "status": s["status"],
-                "wall_s": s["wall_s"],
-            })
+            rows.append(
+                {
+                    "controller": name,
+                    "v0": float(v0),
+                    "v_lead": float(v0) + float(x0[1]),
+                    "cost": s["cost"],
+                    "cost_com": com.summary["cost"],
+                    "vs_com_pct": 100.0 * (s["cost"] / com.summary["cost"] - 1.0),
+                    "e_min": s["e_min"],
+                    "e_mean": s["e_mean"],
+                    "e_max": s["e_max"],
+                    "jerk_min": s["jerk_min"],
+                    "jerk_max": s["jerk_max"],
+                    "u_max": float(traj["u"].max()),
+                    "a_max": float(traj["a"].max()),
+                    "engine_starts": s["engine_starts"],
+                    "fuel_energy_J": s["fuel_energy_J"],
+                    "battery_energy_J": s["battery_energy_J"],
+                    "status": s["status"],
+                    "wall_s": s["wall_s"],
+                }
+            )
             trajs[(name, float(v0))] = traj
     config = {
-        "x0": x0.tolist(), "v0s": [float(v) for v in v0s], "delay": delay,
-        "controllers": {k: (asdict(v) if isinstance(v, ControllerSpec) else type(v).__name__)
-                        for k, v in specs.items()},
+        "x0": x0.tolist(),
+        "v0s": [float(v) for v in v0s],
+        "delay": delay,
+        "controllers": {
+            k: (asdict(v) if isinstance(v, ControllerSpec) else type(v).__name__)
+            for k, v in specs.items()
+        },
         "episode_s": params.episode_s,
     }
     return HFMStudy(rows, trajs, config)

@@ -10,8 +10,15 @@ from importlib import metadata
 from sumo_acc.paths import project_root
 
 _PACKAGES = (
-    "sumo-acc", "numpy", "pandas", "casadi", "gymnasium", "stable-baselines3", "torch",
-    "eclipse-sumo", "libsumo",
+    "sumo-acc",
+    "numpy",
+    "pandas",
+    "casadi",
+    "gymnasium",
+    "stable-baselines3",
+    "torch",
+    "eclipse-sumo",
+    "libsumo",
 )
 
 
@@ -34,11 +41,17 @@ def git_revision() -> str:
     try:
         rev = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],
-            capture_output=True, text=True, timeout=5, check=True,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
         ).stdout.strip()
         dirty = subprocess.run(
             ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True, text=True, timeout=5, check=True,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
         ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"

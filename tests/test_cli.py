@@ -19,8 +19,20 @@ def run_cli(*args):
 
 def test_episode_json(tmp_path):
     traj = tmp_path / "traj.csv"
-    proc = run_cli("episode", "--controller", "mpc", "--horizon", "5", "--x0", "5", "5", "0",
-                   "--json", "--trajectory", str(traj))
+    proc = run_cli(
+        "episode",
+        "--controller",
+        "mpc",
+        "--horizon",
+        "5",
+        "--x0",
+        "5",
+        "5",
+        "0",
+        "--json",
+        "--trajectory",
+        str(traj),
+    )
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert EPISODE_KEYS <= set(out)
@@ -67,8 +79,10 @@ def test_bad_input_from_the_console_has_no_traceback():
 def test_params_file_and_its_errors(tmp_path, capsys):
     good = tmp_path / "acc.toml"
     good.write_text("[acc]\nt_g = 1.5\n")
-    assert main(["episode", "--controller", "mpc", "--horizon", "1", "--params", str(good),
-                 "--json"]) == 0
+    assert (
+        main(["episode", "--controller", "mpc", "--horizon", "1", "--params", str(good), "--json"])
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["config"]["params"]["t_g"] == 1.5
     for text, needle in [
         ("[acc]\nu_min = 2.0\n", "u_min"),

@@ -85,15 +85,15 @@ def _execute(episode: Episode) -> Outcome:
     started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     record: dict[str, Any] = episode.config()
     config_keys = set(record)
-    record.update({"status": "failed", "error": "", "collisions": 0, "solver_failures": 0,
-                   "steps": 0})
+    record.update(
+        {"status": "failed", "error": "", "collisions": 0, "solver_failures": 0, "steps": 0}
+    )
     traj = None
     build = 0.0
     try:
         kind = SCENARIO_KINDS[episode.case.kind]
         ctrl, build = cached_controller(episode.controller.spec, episode.params)
-        result = kind.episode(episode.case, ctrl, episode.plant.spec, episode.params,
-                              episode.seed)
+        result = kind.episode(episode.case, ctrl, episode.plant.spec, episode.params, episode.seed)
     except Exception as exc:  # noqa: BLE001 - an episode's failure is data, not a crash
         record["error"] = f"{type(exc).__name__}: {exc}"
         record["traceback"] = traceback.format_exc(limit=8)
@@ -102,8 +102,9 @@ def _execute(episode: Episode) -> Outcome:
         summary["collisions"] = int(bool(summary.pop("collision", False)))
         summary["solver_failures"] = int(summary.get("solver_failures", 0))
         # summary keys never overwrite the configuration columns (e.g. a scene's "scenario")
-        record.update({(f"summary_{k}" if k in config_keys else k): _scalar(v)
-                       for k, v in summary.items()})
+        record.update(
+            {(f"summary_{k}" if k in config_keys else k): _scalar(v) for k, v in summary.items()}
+        )
         record["episode_wall_s"] = summary.get("wall_s", math.nan)
         record["error"] = ""
         if episode.trajectory:
@@ -232,10 +233,17 @@ def _local_pool(episodes: list[Episode], pool: WorkerPool) -> Iterator[tuple[Epi
 
 def _died(ep: Episode) -> Outcome:
     record = ep.config()
-    record.update({"status": "failed", "collisions": 0, "solver_failures": 0, "steps": 0,
-                   "error": "worker process died while running this episode (twice)",
-                   "git_revision": git_revision(),
-                   "versions": json.dumps(versions(), sort_keys=True)})
+    record.update(
+        {
+            "status": "failed",
+            "collisions": 0,
+            "solver_failures": 0,
+            "steps": 0,
+            "error": "worker process died while running this episode (twice)",
+            "git_revision": git_revision(),
+            "versions": json.dumps(versions(), sort_keys=True),
+        }
+    )
     return Outcome(record, None)
 
 
@@ -366,8 +374,11 @@ def run_batch(
             pool = own_pool = WorkerPool(workers)
         stream = _local_pool(todo, pool)
         where = f"{workers} worker" + ("s" if workers > 1 else "")
-    print(f"{spec.name}: {len(episodes)} episodes, {skipped} already done, "
-          f"running {len(todo)} on {where}", file=sys.stderr)
+    print(
+        f"{spec.name}: {len(episodes)} episodes, {skipped} already done, "
+        f"running {len(todo)} on {where}",
+        file=sys.stderr,
+    )
     failed = 0
     ran = 0
     bar = _progress_bar(spec.name, len(todo), progress)
@@ -397,27 +408,43 @@ def run_batch(
                 own_pool.restart()
         wall = time.perf_counter() - t0
         table = store.consolidate(ids)
-        manifest.update({
-            "state": state,
-            "ran": ran,
-            "failed_this_run": failed,
-            "recorded": len(table),
-            "failed_total": int((table["status"] == "failed").sum()) if len(table) else 0,
-            "wall_s": wall,
-            "ended_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-        })
-        manifest["runs"] = [*history, {
-            k: manifest[k] for k in ("started_utc", "ended_utc", "state", "ran",
-                                     "failed_this_run", "wall_s", "workers", "scheduler",
-                                     "git_revision")
-        }]
+        manifest.update(
+            {
+                "state": state,
+                "ran": ran,
+                "failed_this_run": failed,
+                "recorded": len(table),
+                "failed_total": int((table["status"] == "failed").sum()) if len(table) else 0,
+                "wall_s": wall,
+                "ended_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+            }
+        )
+        manifest["runs"] = [
+            *history,
+            {
+                k: manifest[k]
+                for k in (
+                    "started_utc",
+                    "ended_utc",
+                    "state",
+                    "ran",
+                    "failed_this_run",
+                    "wall_s",
+                    "workers",
+                    "scheduler",
+                    "git_revision",
+                )
+            },
+        ]
         manifest["wall_s_all_runs"] = sum(r["wall_s"] for r in manifest["runs"])
         store.write_manifest(manifest)
         if state != "complete":
-            print(f"{spec.name}: stopped with {len(table)} of {len(episodes)} episodes stored; "
-                  "run the same command again to resume", file=sys.stderr)
-    return BatchReport(spec.name, len(episodes), skipped, ran, failed, wall, table,
-                       str(store.dir))
+            print(
+                f"{spec.name}: stopped with {len(table)} of {len(episodes)} episodes stored; "
+                "run the same command again to resume",
+                file=sys.stderr,
+            )
+    return BatchReport(spec.name, len(episodes), skipped, ran, failed, wall, table, str(store.dir))
 
 
 def _failed_ids(store: ResultStore, ids: set[str]) -> set[str]:
@@ -432,5 +459,6 @@ def _progress_bar(name: str, total: int, enabled: bool) -> Any:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=name, unit="ep", file=sys.stderr, dynamic_ncols=True,
-                smoothing=0.1)
+    return tqdm(
+        total=total, desc=name, unit="ep", file=sys.stderr, dynamic_ncols=True, smoothing=0.1
+    )

@@ -69,9 +69,9 @@ class ScenarioCase:
             "ev0": self.x0[1],
             "a0": self.x0[2],
             "v0": self.v0,
-            "lead_accel": "" if la is None else (
-                f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"
-            ),
+            "lead_accel": ""
+            if la is None
+            else (f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"),
             "duration_s": math.nan if self.duration_s is None else self.duration_s,
         }
 
@@ -164,8 +164,10 @@ def _expand_com(
     lead: float | tuple[float, ...] | None = None
     if "lead_accel" in table:
         la = table["lead_accel"]
-        lead = tuple(_numbers(la, where, "lead_accel")) if isinstance(la, list) else _number(
-            la, where, "lead_accel"
+        lead = (
+            tuple(_numbers(la, where, "lead_accel"))
+            if isinstance(la, list)
+            else _number(la, where, "lead_accel")
         )
     if lead is None:
         dv_lead = 0.0
@@ -251,8 +253,7 @@ def _expand_sumo(
         raise UserInputError(f"{where}: route must not be an empty list")
     paths = [resolve_path(r, where, "route", base) for r in routes]
     given_states = _states(table["x0"], where) if "x0" in table else None
-    given_speeds = (_numbers(table["v0"], where, "v0", minimum=0.0) if "v0" in table
-                    else None)
+    given_speeds = _numbers(table["v0"], where, "v0", minimum=0.0) if "v0" in table else None
     duration = None
     if "duration_s" in table:
         duration = _number(table["duration_s"], where, "duration_s", minimum=params.dt)
@@ -294,8 +295,9 @@ def sumo_episode_fn(
     scenario = traffic.load_scenario(Path(case.route))
     if case.duration_s is not None and case.duration_s < scenario.duration:
         scenario = dataclasses.replace(scenario, duration=case.duration_s)
-    return traffic.sumo_episode(controller, scenario, plant, x0=np.array(case.x0), v0=case.v0,
-                                params=params, seed=seed)
+    return traffic.sumo_episode(
+        controller, scenario, plant, x0=np.array(case.x0), v0=case.v0, params=params, seed=seed
+    )
 
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {

@@ -115,8 +115,10 @@ class Episode:
         cfg = {
             "batch": self.batch,
             "case": case,
-            "controller": {k: portable(v) if isinstance(v, Path) else v
-                           for k, v in dataclasses.asdict(self.controller.spec).items()},
+            "controller": {
+                k: portable(v) if isinstance(v, Path) else v
+                for k, v in dataclasses.asdict(self.controller.spec).items()
+            },
             "plant": dataclasses.asdict(self.plant.spec),
             "seed": self.seed,
             "params": dataclasses.asdict(self.params),
@@ -184,19 +186,26 @@ class BatchSpec:
             if c.label in self.unbuildable:
                 out.append(f"controller {c.label!r}: {self.unbuildable[c.label]}")
             elif c.spec.kind not in CONTROLLERS:
-                out.append(f"controller {c.label!r}: kind {c.spec.kind!r} is not registered "
-                           f"(have {', '.join(sorted(CONTROLLERS))})")
+                out.append(
+                    f"controller {c.label!r}: kind {c.spec.kind!r} is not registered "
+                    f"(have {', '.join(sorted(CONTROLLERS))})"
+                )
         for p in self.plants:
             if p.spec.kind not in PLANTS:
-                out.append(f"plant {p.label!r}: kind {p.spec.kind!r} is not registered "
-                           f"(have {', '.join(sorted(PLANTS))})")
+                out.append(
+                    f"plant {p.label!r}: kind {p.spec.kind!r} is not registered "
+                    f"(have {', '.join(sorted(PLANTS))})"
+                )
         return out
 
     def available_only(self) -> BatchSpec | None:
         """This batch without its unregistered parts, or None when nothing is left to run."""
         scen = tuple(s for s in self.scenarios if SCENARIO_KINDS[s[1]].available() is None)
-        ctrl = tuple(c for c in self.controllers
-                     if c.spec.kind in CONTROLLERS and c.label not in self.unbuildable)
+        ctrl = tuple(
+            c
+            for c in self.controllers
+            if c.spec.kind in CONTROLLERS and c.label not in self.unbuildable
+        )
         plants = tuple(p for p in self.plants if p.spec.kind in PLANTS)
         if not (scen and ctrl and plants):
             return None
@@ -216,17 +225,30 @@ class BatchSpec:
             spec = dataclasses.replace(spec, scenarios=tuple(scen))
         if "max_speeds" in self.quick:
             m = self.quick["max_speeds"]
-            spec = dataclasses.replace(spec, scenarios=tuple(
-                (name, kind, _fewer_speeds(cases, m)) for name, kind, cases in spec.scenarios
-            ))
+            spec = dataclasses.replace(
+                spec,
+                scenarios=tuple(
+                    (name, kind, _fewer_speeds(cases, m)) for name, kind, cases in spec.scenarios
+                ),
+            )
         if "duration_s" in self.quick:
             cap = float(self.quick["duration_s"])
-            spec = dataclasses.replace(spec, scenarios=tuple(
-                (name, kind, tuple(
-                    dataclasses.replace(c, duration_s=min(c.duration_s or cap, cap))
-                    if kind == "sumo" else c for c in cases))
-                for name, kind, cases in spec.scenarios
-            ))
+            spec = dataclasses.replace(
+                spec,
+                scenarios=tuple(
+                    (
+                        name,
+                        kind,
+                        tuple(
+                            dataclasses.replace(c, duration_s=min(c.duration_s or cap, cap))
+                            if kind == "sumo"
+                            else c
+                            for c in cases
+                        ),
+                    )
+                    for name, kind, cases in spec.scenarios
+                ),
+            )
         return spec
 
 
@@ -377,8 +399,11 @@ def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> Ba
     if not isinstance(description, str):
         raise UserInputError(f"{src}: [batch] description must be a string")
     seeds = batch.get("seeds", [0])
-    if (not isinstance(seeds, list) or not seeds
-            or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)):
+    if (
+        not isinstance(seeds, list)
+        or not seeds
+        or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)
+    ):
         raise UserInputError(f"{src}: [batch] seeds must be a non-empty list of integers >= 0")
     if len(set(seeds)) != len(seeds):
         raise UserInputError(f"{src}: [batch] seeds has duplicates: {seeds}")
@@ -405,8 +430,10 @@ def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> Ba
             raise UserInputError(f"{src}: [quick] {key} must be an integer >= 1")
     if "duration_s" in quick:
         d = quick["duration_s"]
-        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (
-            math.isfinite(d) and d > 0 and is_multiple(float(d), params.dt)
+        if (
+            isinstance(d, bool)
+            or not isinstance(d, (int, float))
+            or not (math.isfinite(d) and d > 0 and is_multiple(float(d), params.dt))
         ):
             raise UserInputError(
                 f"{src}: [quick] duration_s must be a positive multiple of dt, got {d!r}"
@@ -461,9 +488,7 @@ def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> Ba
         controllers.append(ControllerEntry(spec, label, given))
     plant_tables = _tables(doc, "plants", src, required=False) or [{"kind": "com"}]
     plants = []
-    for spec, label, _given, where in _parse_entries(
-        plant_tables, "plants", PlantSpec, src, base
-    ):
+    for spec, label, _given, where in _parse_entries(plant_tables, "plants", PlantSpec, src, base):
         if spec.kind in PLANTS:  # build it once: the plant validates its own values
             try:
                 make_plant(spec, params)
@@ -474,9 +499,16 @@ def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> Ba
     if len(set(labels)) != len(labels):
         raise UserInputError(f"{src}: two [[controllers]] have the same name; set name = ...")
     return BatchSpec(
-        name=name, source=source, description=description, seeds=tuple(seeds),
-        trajectories=traj, params=params, scenarios=tuple(scenarios),
-        controllers=tuple(controllers), plants=tuple(plants), quick=dict(quick),
+        name=name,
+        source=source,
+        description=description,
+        seeds=tuple(seeds),
+        trajectories=traj,
+        params=params,
+        scenarios=tuple(scenarios),
+        controllers=tuple(controllers),
+        plants=tuple(plants),
+        quick=dict(quick),
         unbuildable=unbuildable,
     )
 

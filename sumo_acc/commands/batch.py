@@ -28,13 +28,22 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the sub-command."""
     p = sub.add_parser("batch", help="run a batch file (scenarios x controllers x plants x seeds)")
     p.add_argument("file", type=Path, help="batch definition (.toml)")
-    p.add_argument("--workers", type=_non_negative_int, default=None,
-                   help="local worker processes (default: one per core; 0 = in this process)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="run on a Dask cluster, e.g. tcp://host:8786 (needs sumo-acc[dask])")
+    p.add_argument(
+        "--workers",
+        type=_non_negative_int,
+        default=None,
+        help="local worker processes (default: one per core; 0 = in this process)",
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Dask cluster, e.g. tcp://host:8786 (needs sumo-acc[dask])",
+    )
     p.add_argument("--out", type=Path, default=Path("results"), help="results folder")
-    p.add_argument("--retry-failed", action="store_true",
-                   help="run again the episodes stored as failed")
+    p.add_argument(
+        "--retry-failed", action="store_true", help="run again the episodes stored as failed"
+    )
     p.add_argument("--quick", action="store_true", help="the file's reduced [quick] version")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
@@ -45,23 +54,49 @@ def run(args: argparse.Namespace) -> int:
     spec = load_batch(args.file)
     if args.quick:
         spec = spec.reduced()
-    report = run_batch(spec, args.out, workers=args.workers, scheduler=args.scheduler,
-                       progress=not args.no_progress, retry_failed=args.retry_failed)
+    report = run_batch(
+        spec,
+        args.out,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=not args.no_progress,
+        retry_failed=args.retry_failed,
+    )
     table = report.table
-    print(f"{report.name}: {report.planned} episodes ({report.skipped} already done, "
-          f"{report.ran} run now, {report.failed} failed now) in {report.wall_s:.1f} s")
+    print(
+        f"{report.name}: {report.planned} episodes ({report.skipped} already done, "
+        f"{report.ran} run now, {report.failed} failed now) in {report.wall_s:.1f} s"
+    )
     print(f"results: {report.out_dir}/episodes.parquet")
     if len(table):
         rows = []
-        for (scen, ctrl, plant), g in table.groupby(["scenario", "controller", "plant"],
-                                                    sort=False):
+        for (scen, ctrl, plant), g in table.groupby(
+            ["scenario", "controller", "plant"], sort=False
+        ):
             ok = g[g["status"] != "failed"]
-            rows.append({
-                "scenario": scen, "controller": ctrl, "plant": plant, "episodes": len(g),
-                "failed": int((g["status"] == "failed").sum()),
-                "collisions": int(g["collisions"].sum()),
-                "mean cost": float(ok["cost"].mean()) if len(ok) and "cost" in ok else None,
-            })
-        print(format_table(rows, ["scenario", "controller", "plant", "episodes", "failed",
-                                  "collisions", "mean cost"]))
+            rows.append(
+                {
+                    "scenario": scen,
+                    "controller": ctrl,
+                    "plant": plant,
+                    "episodes": len(g),
+                    "failed": int((g["status"] == "failed").sum()),
+                    "collisions": int(g["collisions"].sum()),
+                    "mean cost": float(ok["cost"].mean()) if len(ok) and "cost" in ok else None,
+                }
+            )
+        print(
+            format_table(
+                rows,
+                [
+                    "scenario",
+                    "controller",
+                    "plant",
+                    "episodes",
+                    "failed",
+                    "collisions",
+                    "mean cost",
+                ],
+            )
+        )
     return 0

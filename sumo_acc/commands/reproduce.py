@@ -51,14 +51,30 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the sub-command."""
     p = sub.add_parser("reproduce", help="run the paper's experiments and write the report")
     p.add_argument("--out", type=Path, default=Path("results"), help="results folder")
-    p.add_argument("--quick", action="store_true",
-                   help="reduced versions (smoke test), stored under OUT/quick/")
-    p.add_argument("--workers", type=_non_negative_int, default=None,
-                   help="local worker processes (default: one per core)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="run on a Dask cluster instead of local processes")
-    p.add_argument("--only", nargs="+", default=None, metavar="SECTION",
-                   help="run only these sections, e.g. --only 4.1 4.2")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="reduced versions (smoke test), stored under OUT/quick/",
+    )
+    p.add_argument(
+        "--workers",
+        type=_non_negative_int,
+        default=None,
+        help="local worker processes (default: one per core)",
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Dask cluster instead of local processes",
+    )
+    p.add_argument(
+        "--only",
+        nargs="+",
+        default=None,
+        metavar="SECTION",
+        help="run only these sections, e.g. --only 4.1 4.2",
+    )
     p.add_argument("--no-report", action="store_true", help="skip analysis/report.py")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.set_defaults(run=run)
@@ -93,13 +109,28 @@ def run_experiments(
 
 
 def _run_one(
-    exp: Experiment, folder: Path, out: Path, quick: bool, workers: int | None,
-    scheduler: str | None, pool: WorkerPool | None, progress: bool,
+    exp: Experiment,
+    folder: Path,
+    out: Path,
+    quick: bool,
+    workers: int | None,
+    scheduler: str | None,
+    pool: WorkerPool | None,
+    progress: bool,
 ) -> dict[str, Any]:
     """Run one section (or say why it is skipped); its status row."""
-    row: dict[str, Any] = {"section": exp.section, "title": exp.title, "file": exp.file,
-                           "batch": "", "episodes": 0, "ran": 0, "failed": 0,
-                           "wall_s": 0.0, "state": "", "skipped_parts": []}
+    row: dict[str, Any] = {
+        "section": exp.section,
+        "title": exp.title,
+        "file": exp.file,
+        "batch": "",
+        "episodes": 0,
+        "ran": 0,
+        "failed": 0,
+        "wall_s": 0.0,
+        "state": "",
+        "skipped_parts": [],
+    }
     try:
         spec = load_batch(folder / exp.file, strict=False)
     except UserInputError as exc:
@@ -121,14 +152,22 @@ def _run_one(
         return row
     print(f"[{exp.section}] {exp.title}: {len(runnable.episodes())} episodes")
     t0 = time.perf_counter()
-    report = run_batch(runnable, out, workers=workers, scheduler=scheduler,
-                       progress=progress, pool=pool)
-    row.update({"episodes": report.planned, "ran": report.ran,
-                "failed": int((report.table["status"] == "failed").sum()),
-                "wall_s": time.perf_counter() - t0,
-                "state": "partial" if missing else "complete"})
-    print(f"[{exp.section}] done in {row['wall_s']:.1f} s "
-          f"({report.ran} run, {report.skipped} already stored, {row['failed']} failed)")
+    report = run_batch(
+        runnable, out, workers=workers, scheduler=scheduler, progress=progress, pool=pool
+    )
+    row.update(
+        {
+            "episodes": report.planned,
+            "ran": report.ran,
+            "failed": int((report.table["status"] == "failed").sum()),
+            "wall_s": time.perf_counter() - t0,
+            "state": "partial" if missing else "complete",
+        }
+    )
+    print(
+        f"[{exp.section}] done in {row['wall_s']:.1f} s "
+        f"({report.ran} run, {report.skipped} already stored, {row['failed']} failed)"
+    )
     return row
 
 
@@ -137,25 +176,42 @@ def run(args: argparse.Namespace) -> int:
     out = args.out / "quick" if args.quick else args.out
     t0 = time.perf_counter()
     started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    rows = run_experiments(out, quick=args.quick, workers=args.workers,
-                           scheduler=args.scheduler, only=args.only,
-                           progress=not args.no_progress)
+    rows = run_experiments(
+        out,
+        quick=args.quick,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        only=args.only,
+        progress=not args.no_progress,
+    )
     total = time.perf_counter() - t0
     path = out / "reproduce.json"
     try:
         history = json.loads(path.read_text(encoding="utf-8")).get("runs", [])
     except (OSError, ValueError):
         history = []
-    this = {"started_utc": started, "quick": args.quick, "total_wall_s": total,
-            "workers": args.workers, "scheduler": args.scheduler, "experiments": rows,
-            **provenance()}
-    write_json({**this, "runs": [*history, {k: v for k, v in this.items()
-                                           if k != "experiments"}]}, path)
+    this = {
+        "started_utc": started,
+        "quick": args.quick,
+        "total_wall_s": total,
+        "workers": args.workers,
+        "scheduler": args.scheduler,
+        "experiments": rows,
+        **provenance(),
+    }
+    write_json(
+        {**this, "runs": [*history, {k: v for k, v in this.items() if k != "experiments"}]}, path
+    )
     print()
-    print(format_table(
-        [{**r, "wall [s]": r["wall_s"], "skipped parts": len(r["skipped_parts"])} for r in rows],
-        ["section", "title", "state", "episodes", "ran", "failed", "wall [s]", "skipped parts"],
-    ))
+    print(
+        format_table(
+            [
+                {**r, "wall [s]": r["wall_s"], "skipped parts": len(r["skipped_parts"])}
+                for r in rows
+            ],
+            ["section", "title", "state", "episodes", "ran", "failed", "wall [s]", "skipped parts"],
+        )
+    )
     print(f"total wall time: {total:.1f} s")
     if not args.no_report:
         script = project_root() / "analysis" / "report.py"

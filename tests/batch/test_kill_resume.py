@@ -14,8 +14,18 @@ import pandas as pd
 from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.batch.store import PARTS
 
-VOLATILE = {"wall_s", "episode_wall_s", "build_s", "started_utc", "pid", "host",
-            "solve_s_median", "solve_s_p99", "solve_s_max", "solve_s_total"}
+VOLATILE = {
+    "wall_s",
+    "episode_wall_s",
+    "build_s",
+    "started_utc",
+    "pid",
+    "host",
+    "solve_s_median",
+    "solve_s_p99",
+    "solve_s_max",
+    "solve_s_total",
+}
 
 KILL_BATCH = """
 [batch]
@@ -52,10 +62,22 @@ def stable(df: pd.DataFrame) -> pd.DataFrame:
 def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> None:
     path = write(KILL_BATCH)
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "sumo_acc.cli", "batch", str(path), "--quick",
-           "--workers", "2", "--out", str(out), "--no-progress"]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE)
+    cmd = [
+        sys.executable,
+        "-m",
+        "sumo_acc.cli",
+        "batch",
+        str(path),
+        "--quick",
+        "--workers",
+        "2",
+        "--out",
+        str(out),
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(
+        cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
     parts = out / "killme" / PARTS
     deadline = time.monotonic() + 120
     try:
@@ -86,10 +108,22 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> N
 def test_ctrl_c_stops_cleanly_and_resumes(write, tmp_path: Path) -> None:
     path = write(KILL_BATCH)
     out = tmp_path / "interrupted"
-    cmd = [sys.executable, "-m", "sumo_acc.cli", "batch", str(path), "--quick",
-           "--workers", "2", "--out", str(out), "--no-progress"]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
+    cmd = [
+        sys.executable,
+        "-m",
+        "sumo_acc.cli",
+        "batch",
+        str(path),
+        "--quick",
+        "--workers",
+        "2",
+        "--out",
+        str(out),
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(
+        cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
     parts = out / "killme" / PARTS
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:

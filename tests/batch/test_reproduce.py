@@ -41,7 +41,13 @@ def test_grid_sections_hold_the_papers_rows() -> None:
     assert {p.spec.delay for p in delay.plants} == {0.1, 0.2, 0.4}
     single = load_batch(data_dir("experiments") / "sec4_1_single.toml")
     assert {c.label for c in single.controllers} >= {
-        "mpc h=2.5", "mpc h=2.7", "mpc h=2.8", "mpc h=3", "mpc h=5", "ipo"}
+        "mpc h=2.5",
+        "mpc h=2.7",
+        "mpc h=2.8",
+        "mpc h=3",
+        "mpc h=5",
+        "ipo",
+    }
 
 
 def test_reproduce_quick_41_and_report(tmp_path: Path, capsys) -> None:
@@ -51,9 +57,17 @@ def test_reproduce_quick_41_and_report(tmp_path: Path, capsys) -> None:
     assert rows[0]["failed"] == 0 and rows[0]["ran"] == rows[0]["episodes"] > 0
     if "drl" not in CONTROLLERS:
         assert "skipping controller 'drl'" in out and rows[0]["state"] == "partial"
-    done = subprocess.run([sys.executable, str(project_root() / "analysis" / "report.py"),
-                           "--results", str(tmp_path)], capture_output=True, text=True,
-                          timeout=120)
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(project_root() / "analysis" / "report.py"),
+            "--results",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
     report = (tmp_path / "report" / "report.md").read_text()
     assert "mpc h=2.5" in report and "paper vs IPO [%]" in report and "1413.10" in report

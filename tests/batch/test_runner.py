@@ -18,8 +18,18 @@ from sumo_acc.params import ACCParams
 from sumo_acc.plants import PlantSpec
 
 # Columns that differ between two runs of the same episode (timings, process, clock).
-VOLATILE = {"wall_s", "episode_wall_s", "build_s", "started_utc", "pid", "host",
-            "solve_s_median", "solve_s_p99", "solve_s_max", "solve_s_total"}
+VOLATILE = {
+    "wall_s",
+    "episode_wall_s",
+    "build_s",
+    "started_utc",
+    "pid",
+    "host",
+    "solve_s_median",
+    "solve_s_p99",
+    "solve_s_max",
+    "solve_s_total",
+}
 
 
 def stable(df: pd.DataFrame) -> pd.DataFrame:
@@ -34,8 +44,12 @@ def test_serial_run_matches_single_episodes(small_batch: Path, tmp_path: Path) -
     assert (df["status"] == "ok").all() and (df["steps"] == 10).all()
     params = ACCParams(episode_s=1.0)
     for row in df.itertuples():
-        res = com_episode(ControllerSpec("mpc", horizon=row.horizon),
-                          (row.e0, row.ev0, row.a0), PlantSpec("com", row.delay), params=params)
+        res = com_episode(
+            ControllerSpec("mpc", horizon=row.horizon),
+            (row.e0, row.ev0, row.a0),
+            PlantSpec("com", row.delay),
+            params=params,
+        )
         assert row.cost == pytest.approx(res.summary["cost"], rel=1e-9)
         traj = load_trajectory(rep.out_dir, row.episode_id)
         assert len(traj) == 10 and traj["cost"].sum() == pytest.approx(row.cost, rel=1e-12)
@@ -120,8 +134,9 @@ def test_controller_cache_reuses_solvers() -> None:
 
 
 def test_cli_batch(small_batch: Path, tmp_path: Path, capsys) -> None:
-    code = main(["batch", str(small_batch), "--out", str(tmp_path), "--workers", "0",
-                 "--no-progress"])
+    code = main(
+        ["batch", str(small_batch), "--out", str(tmp_path), "--workers", "0", "--no-progress"]
+    )
     out = capsys.readouterr().out
     assert code == 0
     assert "small: 8 episodes" in out and "mpc h=0.5" in out
@@ -149,8 +164,12 @@ def test_lead_acceleration_matches_closed_form(write, tmp_path: Path) -> None:
         """)
     rep = run_batch(load_batch(path), tmp_path, workers=0, progress=False)
     row = rep.table.iloc[0]
-    res = com_episode(ControllerSpec("mpc", horizon=1.0), (0.0, 0.0, 0.0),
-                      params=ACCParams(episode_s=2.0), lead_accel=lambda t: -1.0)
+    res = com_episode(
+        ControllerSpec("mpc", horizon=1.0),
+        (0.0, 0.0, 0.0),
+        params=ACCParams(episode_s=2.0),
+        lead_accel=lambda t: -1.0,
+    )
     assert row["cost"] == pytest.approx(res.summary["cost"], rel=1e-12)
     traj = load_trajectory(rep.out_dir, row["episode_id"])
     np.testing.assert_allclose(traj["v_lead"], 20.0 - 1.0 * traj["t"], atol=1e-12)

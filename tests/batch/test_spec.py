@@ -34,7 +34,8 @@ def test_ids_depend_on_config_not_position(write, small_text: str) -> None:
 
 
 def test_grid_expands_to_the_papers_75_states(write) -> None:
-    spec = load_batch(write("""
+    spec = load_batch(
+        write("""
         [batch]
         name = "g"
         [[scenarios]]
@@ -44,7 +45,8 @@ def test_grid_expands_to_the_papers_75_states(write) -> None:
         v0 = [10.0, 20.0]
         [[controllers]]
         kind = "ipo"
-        """))
+        """)
+    )
     eps = spec.episodes()
     assert len(eps) == 2 * 75
     assert [e.case.x0 for e in eps[:75]] == [tuple(r) for r in GRIDS["normal"].states()]
@@ -59,7 +61,8 @@ def test_quick_reduction(write, small_text: str) -> None:
 
 
 def test_quick_speeds(write) -> None:
-    spec = load_batch(write("""
+    spec = load_batch(
+        write("""
         [batch]
         name = "speeds"
         [[scenarios]]
@@ -71,7 +74,8 @@ def test_quick_speeds(write) -> None:
         kind = "ipo"
         [quick]
         max_speeds = 2
-        """)).reduced()
+        """)
+    ).reduced()
     assert [e.case.v0 for e in spec.episodes()] == [0.0, 25.0]
 
 
@@ -96,40 +100,75 @@ CTRL = "[[controllers]]\nkind='mpc'\nhorizon=1.0\n"
 
 BAD += [
     ("[batch]\nname='x'\n" + SCEN, "at least one [[controllers]]"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[1.0,0.0]\n" + CTRL,
-     "x0 must have 3 values"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\ngrid='huge'\n" + CTRL,
-     "grid 'huge' is not known"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\ngrid='normal'\nx0=[0,0,0]\n"
-     + CTRL, "exactly one of grid"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='teleport'\n" + CTRL,
-     "kind 'teleport' is not known"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nroute='a.xml'\n"
-     + CTRL, "unknown key 'route'"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nv0=-1.0\n" + CTRL,
-     "v0 must be >= 0"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nv0=5.0\n"
-     "lead_accel=-1.0\n" + CTRL, "drives the lead backwards"),
-    ("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\nroute='nowhere.rou.xml'\n"
-     + CTRL, "route file 'nowhere.rou.xml' not found"),
-    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizn=1.0\n",
-     "[[controllers]] #1: unknown key 'horizn'"),
-    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon=0.25\n",
-     "horizon (0.25 s) must be a positive multiple of dt"),
-    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon='long'\n",
-     "horizon has a bad value 'long'"),
-    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon=[]\n",
-     "horizon must not be an empty list"),
-    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nsolver='magic'\n",
-     "[[controllers]] #1: unknown MPC solver 'magic'"),
-    ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='ipo'\nn_steps=0\n",
-     "n_steps must be >= 1"),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[1.0,0.0]\n" + CTRL,
+        "x0 must have 3 values",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\ngrid='huge'\n" + CTRL,
+        "grid 'huge' is not known",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\ngrid='normal'\nx0=[0,0,0]\n"
+        + CTRL,
+        "exactly one of grid",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='teleport'\n" + CTRL,
+        "kind 'teleport' is not known",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nroute='a.xml'\n"
+        + CTRL,
+        "unknown key 'route'",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nv0=-1.0\n" + CTRL,
+        "v0 must be >= 0",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='com'\nx0=[0,0,0]\nv0=5.0\n"
+        "lead_accel=-1.0\n" + CTRL,
+        "drives the lead backwards",
+    ),
+    (
+        "[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\nroute='nowhere.rou.xml'\n" + CTRL,
+        "route file 'nowhere.rou.xml' not found",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizn=1.0\n",
+        "[[controllers]] #1: unknown key 'horizn'",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon=0.25\n",
+        "horizon (0.25 s) must be a positive multiple of dt",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon='long'\n",
+        "horizon has a bad value 'long'",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nhorizon=[]\n",
+        "horizon must not be an empty list",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nsolver='magic'\n",
+        "[[controllers]] #1: unknown MPC solver 'magic'",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='ipo'\nn_steps=0\n",
+        "n_steps must be >= 1",
+    ),
     ("[batch]\nname='x'\n" + SCEN + "[[controllers]]\nhorizon=1.0\n", "kind (a name) is required"),
     ("[batch]\nname='x'\n" + SCEN + CTRL + CTRL, "same name"),
-    ("[batch]\nname='x'\n" + SCEN + CTRL + "[[plants]]\nkind='com'\ndelay=-0.1\n",
-     "[[plants]] #1: delay must be"),
-    ("[batch]\nname='x'\n" + SCEN + CTRL + "[[plants]]\nkind='com'\nlag=0.1\n",
-     "[[plants]] #1: unknown key 'lag'"),
+    (
+        "[batch]\nname='x'\n" + SCEN + CTRL + "[[plants]]\nkind='com'\ndelay=-0.1\n",
+        "[[plants]] #1: delay must be",
+    ),
+    (
+        "[batch]\nname='x'\n" + SCEN + CTRL + "[[plants]]\nkind='com'\nlag=0.1\n",
+        "[[plants]] #1: unknown key 'lag'",
+    ),
     ("[batch]\nname='x'\n" + SCEN + CTRL + "[quick]\nmax_states=0\n", "max_states"),
     ("[batch]\nname='x'\n" + SCEN + CTRL + "[quick]\nmax_speeds=1.5\n", "max_speeds"),
     ("[batch]\nname='x'\n" + SCEN + CTRL + "[quick]\nepisode_s=0.33\n", "[quick] episode_s"),
@@ -163,15 +202,28 @@ def test_malformed_file_rejected_before_anything_runs(write, small_text, tmp_pat
 
 
 def test_unregistered_kinds_are_listed_not_run(write, tmp_path) -> None:
-    spec = load_batch(write("[batch]\nname='x'\n" + SCEN + CTRL
-                            + "[[controllers]]\nkind='not-yet'\n[[plants]]\nkind='future'\n"))
+    spec = load_batch(
+        write(
+            "[batch]\nname='x'\n"
+            + SCEN
+            + CTRL
+            + "[[controllers]]\nkind='not-yet'\n[[plants]]\nkind='future'\n"
+        )
+    )
     missing = spec.unavailable()
     assert any("'not-yet' is not registered" in m for m in missing)
     assert any("'future' is not registered" in m for m in missing)
     assert spec.available_only() is None  # no registered plant left: nothing to run
-    spec = load_batch(write("[batch]\nname='x'\n" + SCEN + CTRL
-                            + "[[controllers]]\nkind='not-yet'\n[[plants]]\nkind='future'\n"
-                            + "[[plants]]\nkind='com'\n", "b.toml"))
+    spec = load_batch(
+        write(
+            "[batch]\nname='x'\n"
+            + SCEN
+            + CTRL
+            + "[[controllers]]\nkind='not-yet'\n[[plants]]\nkind='future'\n"
+            + "[[plants]]\nkind='com'\n",
+            "b.toml",
+        )
+    )
     kept = spec.available_only()
     assert kept is not None
     assert [c.spec.kind for c in kept.controllers] == ["mpc"]
@@ -207,5 +259,8 @@ def test_bad_route_file_rejected_at_load(write, tmp_path) -> None:
     bad = tmp_path / "broken.rou.xml"
     bad.write_text("<routes><vehicle id='ego'", encoding="utf-8")
     with pytest.raises(UserInputError, match=r"\[\[scenarios\]\] #1: route broken.rou.xml"):
-        load_batch(write("[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\n"
-                         f"route='{bad}'\n" + CTRL))
+        load_batch(
+            write(
+                f"[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\nroute='{bad}'\n" + CTRL
+            )
+        )

@@ -149,8 +149,22 @@ def test_charge_sustaining_on_us06_holds_soc_and_closes_balance():
 
 
 def test_cli_episode_reports_energy(capsys):
-    code = main(["episode", "--plant", "hfm", "--v0", "25", "--x0", "5", "5", "0",
-                 "--controller", "mpc", "--json"])
+    code = main(
+        [
+            "episode",
+            "--plant",
+            "hfm",
+            "--v0",
+            "25",
+            "--x0",
+            "5",
+            "5",
+            "0",
+            "--controller",
+            "mpc",
+            "--json",
+        ]
+    )
     assert code == 0
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "ok"

@@ -82,20 +82,45 @@ class EMSConstants:
         """Derive the constants from the validated parameters."""
         kr, ks = planetary_split(p)
         return cls(
-            kr=kr, ks=ks, k_ring=p.k_ring, g2=p.mg2_ratio, eta_fd=p.final_drive_eff,
-            eta1=p.mg1_eff, eta2=p.mg2_eff, eta_c=p.converter_eff,
-            t1_max=p.mg1_torque_max, p1_max=p.mg1_power_max, w1_max=p.mg1_speed_max,
-            t2_max=p.mg2_torque_max, p2_max=p.mg2_power_max,
-            p_dis=p.battery_discharge_max, p_chg=p.battery_charge_max, aux=p.aux_power,
-            soc_min=p.soc_min, soc_max=p.soc_max, soc_cs=p.soc_cs,
-            v_ev=p.ev_speed_max, v_ev_off=p.ev_speed_max - p.ev_speed_hyst,
-            on_frac=p.ev_on_frac, off_frac=p.ev_off_frac,
-            cs_on=p.cs_power_on, cs_off=p.cs_power_off, cs_gain=p.cs_soc_gain,
-            cs_chg_max=p.cs_charge_max, min_on=p.engine_min_on, min_off=p.engine_min_off,
-            path_eff=p.path_eff, p_e_min=p.engine_power_min, p_e_max=p.engine_power_max,
-            w_e_top=p.engine_speed_pts[-1], w_fire=p.engine_speed_fire,
-            fade_lo=p.regen_fade_low, fade_hi=p.regen_fade_high, fb_max=p.brake_force_max,
-            fric_c0=p.engine_friction_c0, fric_c1=p.engine_friction_c1,
+            kr=kr,
+            ks=ks,
+            k_ring=p.k_ring,
+            g2=p.mg2_ratio,
+            eta_fd=p.final_drive_eff,
+            eta1=p.mg1_eff,
+            eta2=p.mg2_eff,
+            eta_c=p.converter_eff,
+            t1_max=p.mg1_torque_max,
+            p1_max=p.mg1_power_max,
+            w1_max=p.mg1_speed_max,
+            t2_max=p.mg2_torque_max,
+            p2_max=p.mg2_power_max,
+            p_dis=p.battery_discharge_max,
+            p_chg=p.battery_charge_max,
+            aux=p.aux_power,
+            soc_min=p.soc_min,
+            soc_max=p.soc_max,
+            soc_cs=p.soc_cs,
+            v_ev=p.ev_speed_max,
+            v_ev_off=p.ev_speed_max - p.ev_speed_hyst,
+            on_frac=p.ev_on_frac,
+            off_frac=p.ev_off_frac,
+            cs_on=p.cs_power_on,
+            cs_off=p.cs_power_off,
+            cs_gain=p.cs_soc_gain,
+            cs_chg_max=p.cs_charge_max,
+            min_on=p.engine_min_on,
+            min_off=p.engine_min_off,
+            path_eff=p.path_eff,
+            p_e_min=p.engine_power_min,
+            p_e_max=p.engine_power_max,
+            w_e_top=p.engine_speed_pts[-1],
+            w_fire=p.engine_speed_fire,
+            fade_lo=p.regen_fade_low,
+            fade_hi=p.regen_fade_high,
+            fb_max=p.brake_force_max,
+            fric_c0=p.engine_friction_c0,
+            fric_c1=p.engine_friction_c1,
         )
 
 
@@ -162,8 +187,8 @@ def ems_step(
     p_wheel = f_dem * v if f_dem > 0.0 else 0.0
     p_cs = cs_charge_power(soc, c) if cs else 0.0
     if on:
-        want_off = v < c.v_ev_off and f_dem < c.off_frac * f_ev and (
-            not cs or p_wheel + p_cs < c.cs_off
+        want_off = (
+            v < c.v_ev_off and f_dem < c.off_frac * f_ev and (not cs or p_wheel + p_cs < c.cs_off)
         )
         if want_off and t_mode >= c.min_on:
             on, t_mode = False, 0.0

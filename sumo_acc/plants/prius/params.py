@@ -129,8 +129,17 @@ class PriusParams:
                 raise UserInputError(f"{name}.{f.name} must be > 0, got {value!r}")
         if self.aux_power < 0:
             raise UserInputError(f"{name}.aux_power must be >= 0, got {self.aux_power!r}")
-        for f in ("final_drive_eff", "mg1_eff", "mg2_eff", "converter_eff", "engine_eta_ind",
-                  "engine_ool_load", "path_eff", "ev_on_frac", "ev_off_frac"):
+        for f in (
+            "final_drive_eff",
+            "mg1_eff",
+            "mg2_eff",
+            "converter_eff",
+            "engine_eta_ind",
+            "engine_ool_load",
+            "path_eff",
+            "ev_on_frac",
+            "ev_off_frac",
+        ):
             if getattr(self, f) > 1.0:
                 raise UserInputError(f"{name}.{f} must lie in (0, 1], got {getattr(self, f)!r}")
         if not 0.0 < self.soc_min < self.soc_cs < self.soc_max < 1.0:

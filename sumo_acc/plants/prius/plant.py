@@ -35,8 +35,17 @@ from sumo_acc.plants.prius.vehicle import aero_coefficient, rk4_motion, rolling_
 DEFAULT_DELAY = 0.2  # actuation delay of the paper's HFM (PAPER.md section 4.4) [s]
 
 _ENERGY_KEYS = (
-    "fuel", "battery", "road_load", "brake", "kinetic", "engine_loss", "motor_loss",
-    "converter_loss", "battery_loss", "driveline_loss", "aux",
+    "fuel",
+    "battery",
+    "road_load",
+    "brake",
+    "kinetic",
+    "engine_loss",
+    "motor_loss",
+    "converter_loss",
+    "battery_loss",
+    "driveline_loss",
+    "aux",
 )
 
 
@@ -115,8 +124,23 @@ class PriusPlant:
         f_dem = llc_force(self._a0, self._a0, self._z, f_ff, self._m_eff, p.llc_kp, p.llc_ki)
         for _ in range(3):
             out = ems_step(
-                f_dem, self._v, self._soc, self._cs, self._on, self._t_mode, self._w_e, self._t_e,
-                self._t2, self._fb, self._c, p, self._ool, 0.0, 0.0, 0.0, 0.0,
+                f_dem,
+                self._v,
+                self._soc,
+                self._cs,
+                self._on,
+                self._t_mode,
+                self._w_e,
+                self._t_e,
+                self._t2,
+                self._fb,
+                self._c,
+                p,
+                self._ool,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             )
             self._on, _, self._w_e, self._t_e, self._t2, self._fb, f_trac, _, self._firing = out
         self._t_mode = 1e9
@@ -156,7 +180,10 @@ class PriusPlant:
         e = self._e
         e_fuel, e_batt, e_road, e_brake = e["fuel"], e["battery"], e["road_load"], e["brake"]
         l_eng, l_mg, l_conv, l_batt, l_drv = (
-            e["engine_loss"], e["motor_loss"], e["converter_loss"], e["battery_loss"],
+            e["engine_loss"],
+            e["motor_loss"],
+            e["converter_loss"],
+            e["battery_loss"],
             e["driveline_loss"],
         )
         e_regen, starts = self._e_regen, self._starts

@@ -60,9 +60,7 @@ class Trace:
     dt: float  # [s]
 
 
-def drive_cycle(
-    plant: PriusPlant, t: np.ndarray, v_ref: np.ndarray, kv: float = 1.0
-) -> Trace:
+def drive_cycle(plant: PriusPlant, t: np.ndarray, v_ref: np.ndarray, kv: float = 1.0) -> Trace:
     """Drive ``plant`` through a speed trace with a tracking driver (feedforward + P on speed).
 
     u_k = clip(dv_ref/dt (t_k + delay) + kv (v_ref(t_k + delay) - v_k), u_min, u_max): the driver
