@@ -33,7 +33,7 @@ import torch as th
 
 from sumo_acc.params import ACCParams
 from sumo_acc.rl import TrainConfig
-from sumo_acc.rl.train import build_model, make_env
+from sumo_acc.rl.train import build_model, make_env, row_cost
 from sumo_acc.threads import single_threaded_blas
 
 PAPER_STEPS_PER_S = 1_000_000 / (37 * 60)  # PAPER.md section 3 [steps/s], reference only
@@ -98,13 +98,13 @@ def time_to_target(run: Path, ipo_cache: Path) -> dict[str, object]:
         rows = list(csv.DictReader(fh))
     out: dict[str, object] = {"run": str(run), "ipo_val_cost": ipo, "evaluations": len(rows)}
     if rows:
-        best = min(rows, key=lambda r: float(r["val_cost"]))
-        out["best_val_vs_ipo_pct"] = 100 * (float(best["val_cost"]) / ipo - 1)
+        best = min(rows, key=row_cost)
+        out["best_val_vs_ipo_pct"] = 100 * (row_cost(best) / ipo - 1)
         out["best_at_steps"] = int(best["steps"])
         out["last_steps"] = int(rows[-1]["steps"])
         out["last_wall_s"] = float(rows[-1]["wall_s"])
     for pct in (5.8, 3.0):
-        hit = next((r for r in rows if float(r["val_cost"]) <= ipo * (1 + pct / 100)), None)
+        hit = next((r for r in rows if row_cost(r) <= ipo * (1 + pct / 100)), None)
         out[f"wall_s_to_{pct}pct"] = None if hit is None else float(hit["wall_s"])
         out[f"steps_to_{pct}pct"] = None if hit is None else int(hit["steps"])
     return out

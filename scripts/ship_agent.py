@@ -36,6 +36,7 @@ from sumo_acc.paths import data_dir  # noqa: E402
 from sumo_acc.provenance import provenance  # noqa: E402
 from sumo_acc.rl.evaluation import VALIDATION_SEED, validation_states  # noqa: E402
 from sumo_acc.rl.reference import increase_pct, ipo_costs  # noqa: E402
+from sumo_acc.rl.train import row_cost  # noqa: E402
 from sumo_acc.threads import single_threaded_blas  # noqa: E402
 
 
@@ -47,12 +48,12 @@ def _eval_rows(run: Path) -> list[dict[str, str]]:
 def summarise_run(run: Path) -> dict[str, object]:
     """Best validation cost of a run, with the step and wall time it was reached at."""
     rows = _eval_rows(run)
-    best = min(rows, key=lambda r: float(r["val_cost"]))
+    best = min(rows, key=row_cost)
     info = json.loads((run / "run.json").read_text())
     return {
         "run": str(run),
         "seed": info["seed"],
-        "best_val_cost": float(best["val_cost"]),
+        "best_val_cost": row_cost(best),
         "best_step": int(best["steps"]),
         "wall_s_at_best": float(best["wall_s"]),
         "steps_trained": info["steps"],

@@ -79,6 +79,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--eval-every", type=int, default=d["eval_every"])
     p.add_argument("--n-val", type=int, default=d["n_val"], help="validation initial states")
     p.add_argument("--threads", type=int, default=d["threads"], help="torch threads")
+    p.add_argument(
+        "--policy-avg",
+        type=float,
+        default=d["policy_avg"],
+        help="EMA decay per transition of an averaged actor validated beside the live one "
+        "(0 = off; 0.9998 averages over about 5,000 transitions)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-tensorboard", action="store_true", help="CSV logs only")
     p.set_defaults(run=run)
@@ -110,6 +117,7 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
         eval_every=args.eval_every,
         n_val=args.n_val,
         threads=args.threads,
+        policy_avg=args.policy_avg,
     )
 
 

@@ -21,6 +21,10 @@ class TrainConfig:
     batched policy call per step), ``train_freq`` (env steps between update bursts), ``threads``
     (torch intra-op threads; 1 is fastest for these tiny nets), ``fused_adam``.
     ``gradient_steps=-1`` means one gradient step per collected transition.
+
+    ``policy_avg`` keeps an exponential moving average of the actor's parameters (Polyak
+    averaging of the iterates, window about ``1 / (1 - policy_avg)`` transitions). It never feeds
+    back into training; it is validated beside the live actor and can be the kept model.
     """
 
     algo: str = "ddpg"
@@ -45,6 +49,7 @@ class TrainConfig:
     n_val: int = 20  # validation initial states [-]
     threads: int = 1  # torch threads [-]
     fused_adam: bool = True  # one fused kernel per Adam step (same update, faster)
+    policy_avg: float = 0.0  # EMA decay per transition of the averaged actor; 0 = off [-]
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -95,6 +100,10 @@ class TrainConfig:
         ):
             raise UserInputError(
                 f"TrainConfig.obs_scale must be 3 positive numbers, got {self.obs_scale!r}"
+            )
+        if not (math.isfinite(self.policy_avg) and 0 <= self.policy_avg < 1):
+            raise UserInputError(
+                f"TrainConfig.policy_avg must be in [0, 1), got {self.policy_avg!r}"
             )
         if self.algo == "sac" and self.batch_norm:
             raise UserInputError(

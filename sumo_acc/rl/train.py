@@ -8,7 +8,9 @@ and keeps the best model. Output folder::
 
     best_model.zip     lowest mean validation cost so far (the agent to ship)
     checkpoint.zip     latest model, + checkpoint_replay_buffer.pkl (resume / Ctrl-C)
-    eval.csv           steps, wall_s, val_cost (mean unclipped episode cost), best_val_cost
+                       and checkpoint_policy_avg.pt (the averaged actor, if any)
+    eval.csv           steps, wall_s, val_cost (mean unclipped episode cost of the live actor),
+                       val_cost_avg (the averaged actor, blank if off), best_val_cost
     train.monitor.csv  SB3 Monitor: per training episode reward r (undiscounted, clipped), length
     progress.csv       SB3 logger, also as TensorBoard events under tb/
     run.json           config, seed, steps, wall time, best validation cost, provenance
@@ -18,7 +20,10 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -33,6 +38,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv
+from torch import nn
 
 from sumo_acc.envs.com_env import CarFollowingEnv
 from sumo_acc.errors import UserInputError
@@ -46,6 +52,7 @@ ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"ddpg": DDPG, "td3": TD3, "sac":
 BEST = "best_model.zip"
 CHECKPOINT = "checkpoint.zip"
 REPLAY = "checkpoint_replay_buffer.pkl"
+AVG = "checkpoint_policy_avg.pt"
 EVAL_CSV = "eval.csv"
 RUN_JSON = "run.json"
 
@@ -119,6 +126,58 @@ def load_algorithm(path: Path, algo: str, env: DummyVecEnv | None = None) -> Bas
     return ALGO_CLASSES[algo].load(str(path), env=env, device="cpu")
 
 
+def row_cost(row: dict[str, str]) -> float:
+    """The better of the live and the averaged actor's validation cost in an ``eval.csv`` row."""
+    avg = row.get("val_cost_avg") or "inf"
+    return min(float(row["val_cost"]), float(avg))
+
+
+class ActorAverage:
+    """Exponential moving average of an actor's parameters and float buffers (Polyak averaging).
+
+    The live actor keeps training undisturbed; :meth:`swapped_in` puts the average into it for
+    the duration of a validation or a save, then restores the live weights.
+    """
+
+    def __init__(self, actor: nn.Module, decay: float) -> None:
+        self.decay = float(decay)
+        buffers = [b for b in actor.buffers() if b.is_floating_point()]
+        self._live = list(actor.parameters()) + buffers
+        self.avg = [t.detach().clone() for t in self._live]
+
+    @th.no_grad()
+    def update(self, transitions: int = 1) -> None:
+        """Blend in the live weights once per ``transitions`` collected."""
+        th._foreach_lerp_(self.avg, [t.detach() for t in self._live], 1.0 - self.decay**transitions)
+
+    @contextmanager
+    def swapped_in(self) -> Iterator[None]:
+        """The averaged weights in the actor inside the block, the live ones after it."""
+        with th.no_grad():
+            saved = [t.detach().clone() for t in self._live]
+            for live, avg in zip(self._live, self.avg, strict=True):
+                live.copy_(avg)
+        try:
+            yield
+        finally:
+            with th.no_grad():
+                for live, keep in zip(self._live, saved, strict=True):
+                    live.copy_(keep)
+
+    def save(self, path: Path) -> None:
+        """Write the averaged tensors (for resume)."""
+        th.save(self.avg, path)
+
+    def load(self, path: Path) -> None:
+        """Read tensors written by :meth:`save` for the same architecture."""
+        saved = th.load(path, map_location="cpu")
+        if len(saved) != len(self.avg) or any(
+            a.shape != b.shape for a, b in zip(saved, self.avg, strict=True)
+        ):
+            raise UserInputError(f"{path} does not match this actor's architecture")
+        self.avg = [t.clone() for t in saved]
+
+
 class ValidationCallback(BaseCallback):
     """Every ``eval_every`` transitions: validate, log, keep the best model, write a checkpoint."""
 
@@ -131,8 +190,11 @@ class ValidationCallback(BaseCallback):
         t_start: float,
         wall_before: float = 0.0,
         best: float = float("inf"),
+        avg_decay: float = 0.0,
     ) -> None:
         super().__init__(verbose=0)
+        self.avg_decay = avg_decay
+        self.average: ActorAverage | None = None
         self.out_dir = out_dir
         self.states = states
         self.eval_every = eval_every
@@ -145,14 +207,31 @@ class ValidationCallback(BaseCallback):
 
     def _on_training_start(self) -> None:
         self._last = self.num_timesteps
+        if self.avg_decay > 0 and self.average is None:
+            self.average = ActorAverage(self.model.actor, self.avg_decay)  # type: ignore[attr-defined]
+            if (self.out_dir / AVG).is_file():  # resumed run
+                self.average.load(self.out_dir / AVG)
 
     def wall(self) -> float:
         """Training wall time so far, including earlier segments of a resumed run [s]."""
         return self.wall_before + time.perf_counter() - self.t_start
 
+    def _cost(self) -> float:
+        return float(np.mean(episode_costs(sb3_batch_policy(self.model), self.states, self.params)))
+
     def validate(self) -> float:
-        """Evaluate now, append to ``eval.csv``, save the best model; return the mean cost."""
-        cost = float(np.mean(episode_costs(sb3_batch_policy(self.model), self.states, self.params)))
+        """Evaluate now, append to ``eval.csv``, save the best model; return the mean cost.
+
+        With an averaged actor both are validated and the better one is the candidate.
+        """
+        cost = self._cost()
+        avg_cost = math.nan
+        if self.average is not None:
+            with self.average.swapped_in():
+                avg_cost = self._cost()
+                if avg_cost < min(cost, self.best):
+                    self.best, self.best_step = avg_cost, self.num_timesteps
+                    self.model.save(self.out_dir / BEST)
         if cost < self.best:
             self.best, self.best_step = cost, self.num_timesteps
             self.model.save(self.out_dir / BEST)
@@ -161,20 +240,32 @@ class ValidationCallback(BaseCallback):
         with path.open("a", newline="") as fh:
             writer = csv.writer(fh)
             if new:
-                writer.writerow(["steps", "wall_s", "val_cost", "best_val_cost"])
+                writer.writerow(["steps", "wall_s", "val_cost", "val_cost_avg", "best_val_cost"])
             writer.writerow(
-                [self.num_timesteps, f"{self.wall():.2f}", f"{cost:.6f}", f"{self.best:.6f}"]
+                [
+                    self.num_timesteps,
+                    f"{self.wall():.2f}",
+                    f"{cost:.6f}",
+                    "" if math.isnan(avg_cost) else f"{avg_cost:.6f}",
+                    f"{self.best:.6f}",
+                ]
             )
         self.logger.record("eval/val_cost", cost)
+        if not math.isnan(avg_cost):
+            self.logger.record("eval/val_cost_avg", avg_cost)
         self.logger.record("eval/best_val_cost", self.best)
-        return cost
+        return min(cost, avg_cost) if not math.isnan(avg_cost) else cost
 
     def checkpoint(self) -> None:
         """Save the model and its replay buffer so training can resume."""
         self.model.save(self.out_dir / CHECKPOINT)
         self.model.save_replay_buffer(self.out_dir / REPLAY)  # type: ignore[attr-defined]
+        if self.average is not None:
+            self.average.save(self.out_dir / AVG)
 
     def _on_step(self) -> bool:
+        if self.average is not None:
+            self.average.update(self.training_env.num_envs)
         if self.num_timesteps - self._last >= self.eval_every:
             self._last = self.num_timesteps
             self.validate()
@@ -281,6 +372,7 @@ def train(
         time.perf_counter(),
         wall_before=float(prior.get("wall_s", 0.0)),
         best=float(prior.get("best_val_cost", float("inf"))),
+        avg_decay=config.policy_avg,
     )
     best_step = int(prior.get("best_step", -1))
     remaining = config.total_steps - model.num_timesteps

@@ -31,6 +31,8 @@ def test_round_trip():
         ({"gradient_steps": 0}, "gradient_steps"),
         ({"seed": -1}, "seed"),
         ({"algo": "sac", "batch_norm": True}, "batch norm"),
+        ({"policy_avg": 1.0}, "policy_avg"),
+        ({"policy_avg": -0.1}, "policy_avg"),
     ],
 )
 def test_bad_config(kw, match):

@@ -178,3 +178,74 @@ def test_ctrl_c_leaves_a_usable_checkpoint(tmp_path):
     assert model.num_timesteps == report["steps"]
     assert json.loads((out / RUN_JSON).read_text())["interrupted"] is True
     assert os.path.getsize(out / REPLAY) > 0
+
+
+def test_actor_average_is_the_closed_form_ema():
+    from torch import nn
+
+    from sumo_acc.rl.train import ActorAverage
+
+    net = nn.Sequential(nn.Linear(3, 4), nn.BatchNorm1d(4))
+    start = [t.detach().clone() for t in net.state_dict().values() if t.is_floating_point()]
+    avg = ActorAverage(net, decay=0.9)
+    with th.no_grad():
+        for p in net.parameters():
+            p.add_(1.0)
+    avg.update(3)  # three transitions since the last blend: weight 1 - 0.9**3
+    live = [t.detach().clone() for t in net.state_dict().values() if t.is_floating_point()]
+    for a, s, v in zip(avg.avg, start, live, strict=True):
+        th.testing.assert_close(a, v + (s - v) * 0.9**3)
+    with avg.swapped_in():
+        inside = [t.detach().clone() for t in net.state_dict().values() if t.is_floating_point()]
+    after = [t.detach().clone() for t in net.state_dict().values() if t.is_floating_point()]
+    assert all(th.equal(a, b) for a, b in zip(inside, avg.avg, strict=True))
+    assert all(th.equal(a, b) for a, b in zip(after, live, strict=True))
+
+
+def test_actor_average_save_load(tmp_path):
+    from torch import nn
+
+    from sumo_acc.rl.train import ActorAverage
+
+    avg = ActorAverage(nn.Linear(3, 4), decay=0.5)
+    avg.avg = [t + 1.0 for t in avg.avg]
+    avg.save(tmp_path / "a.pt")
+    other = ActorAverage(nn.Linear(3, 4), decay=0.5)
+    other.load(tmp_path / "a.pt")
+    assert all(th.equal(a, b) for a, b in zip(avg.avg, other.avg, strict=True))
+    with pytest.raises(UserInputError, match="does not match"):
+        ActorAverage(nn.Linear(3, 5), decay=0.5).load(tmp_path / "a.pt")
+
+
+def test_averaged_actor_is_validated_and_can_be_the_best(tiny_config, tmp_path):
+    from sumo_acc.rl.train import AVG, row_cost
+
+    out = tmp_path / "avg"
+    cfg = dict(total_steps=1_500, learning_starts=300, eval_every=300, batch_norm=False, seed=3)
+    train(tiny_config(policy_avg=0.99, **cfg), out, progress_bar=False, tensorboard=False)
+    rows = _rows(out / EVAL_CSV)
+    live = [float(r["val_cost"]) for r in rows]
+    avg = [float(r["val_cost_avg"]) for r in rows]
+    assert all(np.isfinite(live + avg)) and live != avg
+    run = json.loads((out / RUN_JSON).read_text())
+    assert run["best_val_cost"] == pytest.approx(min(live + avg))
+    assert float(rows[-1]["best_val_cost"]) == pytest.approx(min(map(row_cost, rows)))
+    # best_model.zip holds whichever actor scored best
+    best = DDPG.load(out / BEST, device="cpu")
+    cost = episode_costs(sb3_batch_policy(best), validation_states(2)).mean()
+    assert cost == pytest.approx(run["best_val_cost"], rel=1e-9)
+    # a resumed run restores the average and keeps updating it
+    saved = th.load(out / AVG)
+    res = train(
+        tiny_config(policy_avg=0.99, **{**cfg, "total_steps": 1_800}),
+        out,
+        resume=True,
+        progress_bar=False,
+        tensorboard=False,
+    )
+    assert res.steps == 1_800
+    assert not all(th.equal(a, b) for a, b in zip(saved, th.load(out / AVG), strict=True))
+    # off by default: the column is blank and nothing extra is written
+    train(tiny_config(total_steps=600, batch_norm=False), tmp_path / "off", progress_bar=False)
+    assert all(r["val_cost_avg"] == "" for r in _rows(tmp_path / "off" / EVAL_CSV))
+    assert not (tmp_path / "off" / AVG).exists()
