@@ -470,7 +470,9 @@ def sec45(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
                 "cost": r.cost,
                 "e min/mean/max [m]": f"{r.e_min:.1f} / {r.e_mean:.1f} / {r.e_max:.1f}",
                 "paper e": " / ".join(f"{v:.1f}" for v in p["e"]) if p else "-",
-                "jerk min/mean/max [m/s^3]": f"{r.jerk_min:.1f} / {r.jerk_mean:.1f} / {r.jerk_max:.1f}",
+                "jerk min/mean/max [m/s^3]": (
+                    f"{r.jerk_min:.1f} / {r.jerk_mean:.1f} / {r.jerk_max:.1f}"
+                ),
                 "paper jerk": " / ".join(f"{v:.1f}" for v in p["jerk"]) if p else "-",
                 "vs DRL [%]": pct(r.cost, ref) if r.controller != "drl" else None,
                 "paper MPC vs DRL [%]": p.get("vs_drl_pct") if p else None,
