@@ -47,6 +47,21 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="Gaussian exploration noise on u [m/s^2] (ddpg/td3)",
     )
     p.add_argument(
+        "--noise-type",
+        choices=("normal", "ou"),
+        default=d["noise_type"],
+        help="white Gaussian or Ornstein-Uhlenbeck (temporally correlated) exploration noise",
+    )
+    p.add_argument(
+        "--noise-corr",
+        type=positive_float,
+        default=d["noise_corr_s"],
+        help="OU noise correlation time [s]",
+    )
+    p.add_argument(
+        "--n-step", type=int, default=d["n_step"], help="n-step returns for the critic target"
+    )
+    p.add_argument(
         "--hidden",
         type=int,
         nargs="+",
@@ -107,6 +122,9 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
         buffer_size=args.buffer_size,
         batch_size=args.batch_size,
         noise_std=args.noise_std,
+        noise_type=args.noise_type,
+        noise_corr_s=args.noise_corr,
+        n_step=args.n_step,
         hidden=tuple(args.hidden),
         batch_norm=args.batch_norm,
         obs_scale=tuple(args.obs_scale),

@@ -10,6 +10,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.rl.policies import DEFAULT_OBS_SCALE
 
 ALGOS = ("ddpg", "td3", "sac")
+NOISE_TYPES = ("normal", "ou")
 
 
 @dataclass(frozen=True)
@@ -21,6 +22,11 @@ class TrainConfig:
     batched policy call per step), ``train_freq`` (env steps between update bursts), ``threads``
     (torch intra-op threads; 1 is fastest for these tiny nets), ``fused_adam``.
     ``gradient_steps=-1`` means one gradient step per collected transition.
+
+    ``noise_type="ou"`` makes the exploration noise temporally correlated (correlation time
+    ``noise_corr_s``, the same stationary std), which moves the state away from the policy's own
+    trajectory far more than white noise of the same size. ``n_step > 1`` uses SB3's n-step
+    returns for the critic target.
 
     ``policy_avg`` keeps an exponential moving average of the actor's parameters (Polyak
     averaging of the iterates, window about ``1 / (1 - policy_avg)`` transitions). It never feeds
@@ -37,7 +43,10 @@ class TrainConfig:
     gamma: float = 0.99  # discount [-]
     buffer_size: int = 500_000  # replay memory [transitions]
     batch_size: int = 64  # mini-batch [transitions]
-    noise_std: float = 0.02  # Gaussian exploration noise on u [m/s^2] (ddpg/td3)
+    noise_std: float = 0.02  # exploration noise on u, stationary std [m/s^2] (ddpg/td3)
+    noise_type: str = "normal"  # "normal": white Gaussian; "ou": Ornstein-Uhlenbeck
+    noise_corr_s: float = 1.0  # OU correlation time [s]
+    n_step: int = 1  # n-step returns in the critic target (SB3 NStepReplayBuffer) [-]
     hidden: tuple[int, ...] = (64, 64)  # ReLU units per hidden layer, actor and critic
     batch_norm: bool | None = None  # None = on for ddpg/td3; SAC has no BN option
     obs_scale: tuple[float, float, float] = DEFAULT_OBS_SCALE  # [m, m/s, m/s^2]
@@ -63,6 +72,7 @@ class TrainConfig:
             "eval_every",
             "n_val",
             "threads",
+            "n_step",
         )
         for name in ints:
             value = getattr(self, name)
@@ -100,6 +110,14 @@ class TrainConfig:
         ):
             raise UserInputError(
                 f"TrainConfig.obs_scale must be 3 positive numbers, got {self.obs_scale!r}"
+            )
+        if self.noise_type not in NOISE_TYPES:
+            raise UserInputError(
+                f"noise_type must be one of {', '.join(NOISE_TYPES)}, got {self.noise_type!r}"
+            )
+        if not (math.isfinite(self.noise_corr_s) and self.noise_corr_s > 0):
+            raise UserInputError(
+                f"TrainConfig.noise_corr_s must be > 0 s, got {self.noise_corr_s!r}"
             )
         if not (math.isfinite(self.policy_avg) and 0 <= self.policy_avg < 1):
             raise UserInputError(

@@ -35,7 +35,11 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
-from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.noise import (
+    ActionNoise,
+    NormalActionNoise,
+    OrnsteinUhlenbeckActionNoise,
+)
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv
 from torch import nn
@@ -102,6 +106,7 @@ def build_model(
         "gamma": config.gamma,
         "train_freq": (config.train_freq, "step"),
         "gradient_steps": config.gradient_steps,
+        "n_steps": config.n_step,
         "seed": config.seed,
         "device": "cpu",
         "verbose": 0,
@@ -114,11 +119,32 @@ def build_model(
     policy_kwargs.update(
         batch_norm=config.use_batch_norm, actor_lr_scale=config.actor_lr / config.critic_lr
     )
-    noise = None
-    if sigma > 0:
-        noise = NormalActionNoise(mean=np.zeros(n_act), sigma=np.full(n_act, sigma))
+    noise = exploration_noise(config, sigma, n_act, params.dt)
     algo = ALGO_CLASSES[config.algo]
     return algo(BNTD3Policy, env, action_noise=noise, policy_kwargs=policy_kwargs, **common)
+
+
+def exploration_noise(
+    config: TrainConfig, sigma: float, n_act: int, dt: float
+) -> ActionNoise | None:
+    """SB3 action noise with stationary std ``sigma`` [action units]; ``dt`` is the step [s].
+
+    SB3's OU process is the AR(1) ``x+ = (1 - theta dt) x + sigma_ou sqrt(dt) N(0, 1)``, whose
+    stationary variance is ``sigma_ou^2 dt / (1 - (1 - theta dt)^2)``; ``sigma_ou`` is chosen so
+    that this equals ``sigma^2``, with ``theta = 1 / noise_corr_s``.
+    """
+    if sigma <= 0:
+        return None
+    mean = np.zeros(n_act)
+    if config.noise_type == "ou":
+        theta = 1.0 / config.noise_corr_s
+        if theta * dt >= 1.0:
+            raise UserInputError(
+                f"noise_corr_s must exceed the control step {dt} s, got {config.noise_corr_s}"
+            )
+        sigma_ou = sigma * np.sqrt((1.0 - (1.0 - theta * dt) ** 2) / dt)
+        return OrnsteinUhlenbeckActionNoise(mean, np.full(n_act, sigma_ou), theta=theta, dt=dt)
+    return NormalActionNoise(mean=mean, sigma=np.full(n_act, sigma))
 
 
 def load_algorithm(path: Path, algo: str, env: DummyVecEnv | None = None) -> BaseAlgorithm:

@@ -127,3 +127,26 @@ def test_lr_decay_follows_sb3_schedule(tiny_config):
     critic_lr = model.policy.critic.optimizer.param_groups[0]["lr"]
     assert 0.0 <= critic_lr < 1e-5
     assert model.policy.actor.optimizer.lr_scale == pytest.approx(cfg.actor_lr / cfg.critic_lr)
+
+
+def test_ou_noise_has_the_configured_stationary_std_and_correlation(tiny_config):
+    from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
+
+    model, cfg = _model(tiny_config, noise_type="ou", noise_std=0.25, noise_corr_s=0.5)
+    noise = model.action_noise
+    assert isinstance(noise, OrnsteinUhlenbeckActionNoise)
+    np.random.seed(0)  # SB3's OU draws from numpy's global generator
+    x = np.array([noise()[0] for _ in range(100_000)])
+    sigma = 0.25 * 2 / 5  # [action units]
+    rho = 1 - 0.1 / 0.5  # AR(1) coefficient 1 - theta dt
+    assert x[1000:].std() == pytest.approx(sigma, rel=0.05)
+    assert np.corrcoef(x[1000:-1], x[1001:])[0, 1] == pytest.approx(rho, abs=0.02)
+
+
+def test_n_step_returns_use_sb3_n_step_buffer(tiny_config):
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    model, _ = _model(tiny_config, n_step=3)
+    assert isinstance(model.replay_buffer, NStepReplayBuffer) and model.replay_buffer.n_steps == 3
+    model.learn(300)
+    assert model.num_timesteps == 300
