@@ -31,13 +31,14 @@ def read_monitor(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return np.cumsum(data[:, 1]), data[:, 0]
 
 
-def read_eval(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    """Steps and validation cost of each evaluation."""
+def read_eval(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Steps and validation cost of each evaluation: live actor, averaged actor (NaN if off)."""
     with path.open() as fh:
         rows = list(csv.DictReader(fh))
-    return np.array([float(r["steps"]) for r in rows]), np.array(
-        [float(r["val_cost"]) for r in rows]
-    )
+    steps = np.array([float(r["steps"]) for r in rows])
+    live = np.array([float(r["val_cost"]) for r in rows])
+    avg = np.array([float(r.get("val_cost_avg") or "nan") for r in rows])
+    return steps, live, avg
 
 
 def ipo_validation_cost(run: Path, cache: Path) -> float:
@@ -72,8 +73,10 @@ def main(argv: list[str] | None = None) -> None:
                 lw=1.5,
                 label=label,
             )
-        es, cost = read_eval(run / "eval.csv")
+        es, cost, avg = read_eval(run / "eval.csv")
         ax_c.plot(es, cost, "o-", ms=3, color=line.get_color(), label=label)
+        if np.isfinite(avg).any():
+            ax_c.plot(es, avg, "--", lw=1, color=line.get_color(), label=f"{label} (averaged)")
         if args.ipo_cache is not None and ipo is None:
             ipo = ipo_validation_cost(run, args.ipo_cache)
     if ipo is not None:
