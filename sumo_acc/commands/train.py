@@ -75,6 +75,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="batch norm between hidden layers (default: on for ddpg/td3)",
     )
     p.add_argument(
+        "--pin-equilibrium",
+        action="store_true",
+        help="actor gives exactly u = 0 at x = 0 (needs --no-batch-norm)",
+    )
+    p.add_argument(
         "--obs-scale",
         type=positive_float,
         nargs=3,
@@ -128,6 +133,7 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
         hidden=tuple(args.hidden),
         batch_norm=args.batch_norm,
         obs_scale=tuple(args.obs_scale),
+        pin_equilibrium=args.pin_equilibrium,
         learning_starts=args.learning_starts,
         train_freq=args.train_freq,
         gradient_steps=args.gradient_steps,

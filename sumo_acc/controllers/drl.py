@@ -71,6 +71,8 @@ class NumpyActor:
 def _module_layers(actor: nn.Module) -> list[nn.Module]:
     if hasattr(actor, "latent_pi"):  # SAC: latent_pi, mu, then tanh squashing
         return [*actor.latent_pi, actor.mu, nn.Tanh()]
+    if hasattr(actor.mu, "inner"):  # PinnedMLP: offset folded in by numpy_actor
+        return list(actor.mu.inner)
     return list(actor.mu)  # DDPG/TD3 (SB3 Actor or BNTD3Policy)
 
 
@@ -108,6 +110,11 @@ def numpy_actor(policy: nn.Module) -> NumpyActor:
             acts[-1] = "relu" if isinstance(layer, nn.ReLU) else "tanh"
         else:
             raise UserInputError(f"agent actor has an unsupported layer {layer!r}")
+    if hasattr(actor.mu, "inner"):
+        # tanh(h(x) - h(0) + offset): h(0) and the offset are constants of the last bias
+        h0 = NumpyActor(tuple(weights), tuple(biases), tuple(acts))(np.zeros((1, OBS_DIM)))[0]
+        biases[-1] = biases[-1] - h0 + float(actor.mu.offset)
+        acts[-1] = "tanh"
     return NumpyActor(tuple(weights), tuple(biases), tuple(acts))
 
 

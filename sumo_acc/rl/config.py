@@ -28,6 +28,9 @@ class TrainConfig:
     trajectory far more than white noise of the same size. ``n_step > 1`` uses SB3's n-step
     returns for the critic target.
 
+    ``pin_equilibrium`` builds the actor so that its output at x = 0 is exactly u = 0 (see
+    :class:`sumo_acc.rl.policies.PinnedMLP`).
+
     ``policy_avg`` keeps an exponential moving average of the actor's parameters (Polyak
     averaging of the iterates, window about ``1 / (1 - policy_avg)`` transitions). It never feeds
     back into training; it is validated beside the live actor and can be the kept model.
@@ -58,6 +61,7 @@ class TrainConfig:
     n_val: int = 20  # validation initial states [-]
     threads: int = 1  # torch threads [-]
     fused_adam: bool = True  # one fused kernel per Adam step (same update, faster)
+    pin_equilibrium: bool = False  # actor gives exactly u = 0 at x = 0 (no batch norm)
     policy_avg: float = 0.0  # EMA decay per transition of the averaged actor; 0 = off [-]
 
     def __post_init__(self) -> None:
@@ -122,6 +126,10 @@ class TrainConfig:
         if not (math.isfinite(self.policy_avg) and 0 <= self.policy_avg < 1):
             raise UserInputError(
                 f"TrainConfig.policy_avg must be in [0, 1), got {self.policy_avg!r}"
+            )
+        if self.pin_equilibrium and (self.algo == "sac" or self.use_batch_norm):
+            raise UserInputError(
+                "pin_equilibrium needs ddpg or td3 without batch norm (add --no-batch-norm)"
             )
         if self.algo == "sac" and self.batch_norm:
             raise UserInputError(

@@ -15,6 +15,11 @@ Everything here plugs into stable-baselines3 through its documented extension po
   SB3 already copies BN running statistics into the target networks (TD3.train) and switches the
   policy between train mode (updates) and eval mode (rollouts, prediction), and ``save``/``load``
   keep the running statistics, which live in the modules' state dicts.
+* ``pin_action`` (off by default) makes the actor ``tanh(h(x) - h(0) + atanh(a_eq))``
+  (:class:`PinnedMLP`): its action at the equilibrium x = 0 is exactly ``a_eq``, the action
+  for u = 0. With the lead at constant speed x = 0, u = 0 is the equilibrium of the optimal
+  closed loop (PAPER.md section 1), so this removes the steady-state gap error a plain MLP
+  leaves wherever its output happens to cross u = 0. Everything else is learned as before.
 """
 
 from __future__ import annotations
@@ -92,6 +97,22 @@ def mlp(
     return nn.Sequential(*layers)
 
 
+class PinnedMLP(nn.Module):
+    """``tanh(h(x) - h(0) + atanh(a_eq))`` for an MLP ``h`` without output squashing."""
+
+    def __init__(self, inner: nn.Sequential, a_eq: float) -> None:
+        super().__init__()
+        if not -1.0 < a_eq < 1.0:
+            raise ValueError(f"pinned action must lie in (-1, 1), got {a_eq}")
+        self.inner = inner
+        self.register_buffer("offset", th.tensor(float(np.arctanh(a_eq)), dtype=th.float32))
+
+    def forward(self, x: th.Tensor) -> th.Tensor:
+        """Actions for a batch of (scaled) observations."""
+        h = self.inner(th.cat([x, th.zeros_like(x[:1])], dim=0))
+        return th.tanh(h[:-1] - h[-1:] + self.offset)
+
+
 class BNTD3Policy(TD3Policy):
     """SB3 ``TD3Policy`` with optional batch norm between hidden layers and a separate actor lr.
 
@@ -99,26 +120,35 @@ class BNTD3Policy(TD3Policy):
         *args: As for ``TD3Policy``.
         batch_norm: Insert ``BatchNorm1d`` after each hidden layer of actor and critic.
         actor_lr_scale: Actor learning rate = ``actor_lr_scale * learning_rate``.
+        pin_action: If set, the actor's action at observation 0 (see :class:`PinnedMLP`).
         **kwargs: As for ``TD3Policy``.
     """
 
     def __init__(
-        self, *args: Any, batch_norm: bool = True, actor_lr_scale: float = 1.0, **kwargs: Any
+        self,
+        *args: Any,
+        batch_norm: bool = True,
+        actor_lr_scale: float = 1.0,
+        pin_action: float | None = None,
+        **kwargs: Any,
     ):
         self.batch_norm = bool(batch_norm)
         self.actor_lr_scale = float(actor_lr_scale)
+        self.pin_action = None if pin_action is None else float(pin_action)
+        if self.pin_action is not None and self.batch_norm:
+            raise ValueError("a pinned actor has no batch norm (h(0) would depend on the batch)")
         super().__init__(*args, **kwargs)
 
     def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> Actor:
         """SB3's actor with its ``mu`` network rebuilt with optional batch norm."""
         actor = super().make_actor(features_extractor)
-        actor.mu = mlp(
-            actor.features_dim,
-            int(np.prod(self.action_space.shape)),
-            actor.net_arch,
-            self.batch_norm,
-            squash=True,
-        ).to(self.device)
+        n_act = int(np.prod(self.action_space.shape))
+        if self.pin_action is None:
+            mu: nn.Module = mlp(actor.features_dim, n_act, actor.net_arch, self.batch_norm, True)
+        else:
+            inner = mlp(actor.features_dim, n_act, actor.net_arch, False, squash=False)
+            mu = PinnedMLP(inner, self.pin_action)
+        actor.mu = mu.to(self.device)
         return actor
 
     def make_critic(
@@ -145,5 +175,9 @@ class BNTD3Policy(TD3Policy):
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
-        data.update(batch_norm=self.batch_norm, actor_lr_scale=self.actor_lr_scale)
+        data.update(
+            batch_norm=self.batch_norm,
+            actor_lr_scale=self.actor_lr_scale,
+            pin_action=self.pin_action,
+        )
         return data

@@ -119,6 +119,8 @@ def build_model(
     policy_kwargs.update(
         batch_norm=config.use_batch_norm, actor_lr_scale=config.actor_lr / config.critic_lr
     )
+    if config.pin_equilibrium:
+        policy_kwargs["pin_action"] = params.u_to_action(0.0)
     noise = exploration_noise(config, sigma, n_act, params.dt)
     algo = ALGO_CLASSES[config.algo]
     return algo(BNTD3Policy, env, action_noise=noise, policy_kwargs=policy_kwargs, **common)

@@ -32,6 +32,7 @@ def test_round_trip():
         ({"seed": -1}, "seed"),
         ({"algo": "sac", "batch_norm": True}, "batch norm"),
         ({"policy_avg": 1.0}, "policy_avg"),
+        ({"pin_equilibrium": True}, "no-batch-norm"),
         ({"policy_avg": -0.1}, "policy_avg"),
     ],
 )

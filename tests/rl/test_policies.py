@@ -150,3 +150,23 @@ def test_n_step_returns_use_sb3_n_step_buffer(tiny_config):
     assert isinstance(model.replay_buffer, NStepReplayBuffer) and model.replay_buffer.n_steps == 3
     model.learn(300)
     assert model.num_timesteps == 300
+
+
+def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(tiny_config, tmp_path):
+    from sumo_acc.controllers import ControllerSpec, make_controller
+    from sumo_acc.rl.policies import PinnedMLP
+
+    params = ACCParams()
+    model, _ = _model(tiny_config, pin_equilibrium=True, batch_norm=False, total_steps=400)
+    assert isinstance(model.policy.actor.mu, PinnedMLP)
+    for _ in range(2):
+        action, _ = model.predict(np.zeros(3, dtype=np.float32), deterministic=True)
+        assert params.action_to_u(float(action[0])) == pytest.approx(0.0, abs=1e-6)
+        model.learn(400)
+    model.save(tmp_path / "pinned.zip")
+    ctrl = make_controller(ControllerSpec("drl", agent=tmp_path / "pinned.zip"))
+    assert ctrl.act(np.zeros(3)) == pytest.approx(0.0, abs=1e-6)
+    # the numpy actor (offset folded into the last bias) is the torch actor
+    obs = np.random.default_rng(0).uniform(-5, 5, (50, 3)).astype(np.float32)
+    torch_a, _ = DDPG.load(tmp_path / "pinned.zip", device="cpu").predict(obs, deterministic=True)
+    np.testing.assert_allclose(ctrl.actor(obs)[:, 0], torch_a[:, 0], atol=1e-5)
