@@ -2,7 +2,8 @@
 
 Every function here takes plain floats / numpy arrays *or* CasADi symbols and returns the same
 kind, so the numeric simulation and the MPC's symbolic model share one text (PAPER.md sections
-1-2). Nothing here knows about traffic, controllers or plants.
+1-2). :func:`cost_terms` also takes torch tensors (the DRL critic's known-reward
+part). Nothing here knows about traffic, controllers or plants.
 """
 
 from __future__ import annotations
@@ -23,7 +24,11 @@ def _is_symbolic(*values: Any) -> bool:
 
 
 def _sqrt(x: Any) -> Any:
-    return ca.sqrt(x) if _is_symbolic(x) else np.sqrt(x)
+    if _is_symbolic(x):
+        return ca.sqrt(x)
+    if hasattr(x, "sqrt") and not isinstance(x, np.ndarray):  # a torch tensor (RL critic)
+        return x.sqrt()
+    return np.sqrt(x)
 
 
 def _vec(parts: Sequence[Any]) -> Any:

@@ -80,6 +80,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="actor gives exactly u = 0 at x = 0 (needs --no-batch-norm)",
     )
     p.add_argument(
+        "--reward-critic",
+        action="store_true",
+        help="critic = known stage reward + learned remainder (ddpg/td3)",
+    )
+    p.add_argument(
         "--obs-scale",
         type=positive_float,
         nargs=3,
@@ -134,6 +139,7 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
         batch_norm=args.batch_norm,
         obs_scale=tuple(args.obs_scale),
         pin_equilibrium=args.pin_equilibrium,
+        reward_critic=args.reward_critic,
         learning_starts=args.learning_starts,
         train_freq=args.train_freq,
         gradient_steps=args.gradient_steps,

@@ -31,6 +31,9 @@ class TrainConfig:
     ``pin_equilibrium`` builds the actor so that its output at x = 0 is exactly u = 0 (see
     :class:`sumo_acc.rl.policies.PinnedMLP`).
 
+    ``reward_critic`` adds the known stage reward to the critic's output, so only the future is
+    learned (see :class:`sumo_acc.rl.policies.RewardCritic`).
+
     ``policy_avg`` keeps an exponential moving average of the actor's parameters (Polyak
     averaging of the iterates, window about ``1 / (1 - policy_avg)`` transitions). It never feeds
     back into training; it is validated beside the live actor and can be the kept model.
@@ -62,6 +65,7 @@ class TrainConfig:
     threads: int = 1  # torch threads [-]
     fused_adam: bool = True  # one fused kernel per Adam step (same update, faster)
     pin_equilibrium: bool = False  # actor gives exactly u = 0 at x = 0 (no batch norm)
+    reward_critic: bool = False  # Q = known stage reward + learned remainder (ddpg/td3)
     policy_avg: float = 0.0  # EMA decay per transition of the averaged actor; 0 = off [-]
 
     def __post_init__(self) -> None:
@@ -131,6 +135,8 @@ class TrainConfig:
             raise UserInputError(
                 "pin_equilibrium needs ddpg or td3 without batch norm (add --no-batch-norm)"
             )
+        if self.reward_critic and self.algo == "sac":
+            raise UserInputError("reward_critic is available for ddpg and td3 only")
         if self.algo == "sac" and self.batch_norm:
             raise UserInputError(
                 "batch norm is available for ddpg and td3 only; use --no-batch-norm with sac"

@@ -20,6 +20,11 @@ Everything here plugs into stable-baselines3 through its documented extension po
   for u = 0. With the lead at constant speed x = 0, u = 0 is the equilibrium of the optimal
   closed loop (PAPER.md section 1), so this removes the steady-state gap error a plain MLP
   leaves wherever its output happens to cross u = 0. Everything else is learned as before.
+* ``reward_params`` (off by default) makes the critic :class:`RewardCritic`:
+  Q(s, a) = r(s, a) + N(s, a), with the stage reward r of PAPER.md section 2 computed exactly
+  from the observation and the action and only the remainder (the discounted future) learned.
+  The L1-like kinks of the cost in u and in the jerk are then exact in Q, so the actor's
+  gradient sees them; the TD targets and the update rule are SB3's, unchanged.
 """
 
 from __future__ import annotations
@@ -34,6 +39,9 @@ from stable_baselines3.common.policies import ContinuousCritic
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.td3.policies import Actor, TD3Policy
 from torch import nn
+
+from sumo_acc.model import cost_terms
+from sumo_acc.params import ACCParams
 
 DEFAULT_OBS_SCALE = (15.0, 5.0, 3.0)  # [m, m/s, m/s^2]: e_nmax, training e_v range, |u_min|
 
@@ -113,6 +121,36 @@ class PinnedMLP(nn.Module):
         return th.tanh(h[:-1] - h[-1:] + self.offset)
 
 
+class RewardCritic(ContinuousCritic):
+    """SB3's critic plus the known stage reward: Q(s, a) = -min(c(s, u(a)), 1) + N(s, a).
+
+    Args:
+        *args: As for ``ContinuousCritic``.
+        reward_params: Problem parameters of the cost (and the action -> u map).
+        **kwargs: As for ``ContinuousCritic``.
+    """
+
+    def __init__(self, *args: Any, reward_params: ACCParams, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.reward_params = reward_params
+
+    def reward(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """The environment's reward for raw observations [e, e_v, a] and actions in [-1, 1]."""
+        p = self.reward_params
+        u = p.u_min + (actions[:, :1].clamp(-1.0, 1.0) + 1.0) * (0.5 * (p.u_max - p.u_min))
+        c_e, c_u, c_j = cost_terms(obs[:, :1], u, obs[:, 2:3], p)
+        return -(c_e + c_u + c_j).clamp(max=1.0)
+
+    def forward(self, obs: th.Tensor, actions: th.Tensor) -> tuple[th.Tensor, ...]:
+        """Q-values of every critic head."""
+        r = self.reward(obs, actions)
+        return tuple(q + r for q in super().forward(obs, actions))
+
+    def q1_forward(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """Q-value of the first head (the actor's objective)."""
+        return super().q1_forward(obs, actions) + self.reward(obs, actions)
+
+
 class BNTD3Policy(TD3Policy):
     """SB3 ``TD3Policy`` with optional batch norm between hidden layers and a separate actor lr.
 
@@ -121,6 +159,7 @@ class BNTD3Policy(TD3Policy):
         batch_norm: Insert ``BatchNorm1d`` after each hidden layer of actor and critic.
         actor_lr_scale: Actor learning rate = ``actor_lr_scale * learning_rate``.
         pin_action: If set, the actor's action at observation 0 (see :class:`PinnedMLP`).
+        reward_params: If set, the critic is a :class:`RewardCritic` for this cost.
         **kwargs: As for ``TD3Policy``.
     """
 
@@ -130,8 +169,10 @@ class BNTD3Policy(TD3Policy):
         batch_norm: bool = True,
         actor_lr_scale: float = 1.0,
         pin_action: float | None = None,
+        reward_params: ACCParams | None = None,
         **kwargs: Any,
     ):
+        self.reward_params = reward_params
         self.batch_norm = bool(batch_norm)
         self.actor_lr_scale = float(actor_lr_scale)
         self.pin_action = None if pin_action is None else float(pin_action)
@@ -154,8 +195,12 @@ class BNTD3Policy(TD3Policy):
     def make_critic(
         self, features_extractor: BaseFeaturesExtractor | None = None
     ) -> ContinuousCritic:
-        """SB3's critic with its Q networks rebuilt with optional batch norm."""
-        critic = super().make_critic(features_extractor)
+        """SB3's critic or a :class:`RewardCritic`; Q networks rebuilt with optional batch norm."""
+        if self.reward_params is None:
+            critic = super().make_critic(features_extractor)
+        else:
+            kwargs = self._update_features_extractor(self.critic_kwargs, features_extractor)
+            critic = RewardCritic(**kwargs, reward_params=self.reward_params).to(self.device)
         n_in = critic.q_networks[0][0].in_features  # features + action
         critic.q_networks = []
         for idx in range(critic.n_critics):
@@ -179,5 +224,6 @@ class BNTD3Policy(TD3Policy):
             batch_norm=self.batch_norm,
             actor_lr_scale=self.actor_lr_scale,
             pin_action=self.pin_action,
+            reward_params=self.reward_params,
         )
         return data

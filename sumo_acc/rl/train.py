@@ -121,6 +121,8 @@ def build_model(
     )
     if config.pin_equilibrium:
         policy_kwargs["pin_action"] = params.u_to_action(0.0)
+    if config.reward_critic:
+        policy_kwargs["reward_params"] = params
     noise = exploration_noise(config, sigma, n_act, params.dt)
     algo = ALGO_CLASSES[config.algo]
     return algo(BNTD3Policy, env, action_noise=noise, policy_kwargs=policy_kwargs, **common)

@@ -170,3 +170,42 @@ def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(tiny
     obs = np.random.default_rng(0).uniform(-5, 5, (50, 3)).astype(np.float32)
     torch_a, _ = DDPG.load(tmp_path / "pinned.zip", device="cpu").predict(obs, deterministic=True)
     np.testing.assert_allclose(ctrl.actor(obs)[:, 0], torch_a[:, 0], atol=1e-5)
+
+
+def test_reward_critic_adds_the_env_reward_exactly(tiny_config):
+    from sumo_acc.envs.com_env import CarFollowingEnv
+    from sumo_acc.rl.policies import RewardCritic
+
+    model, _ = _model(tiny_config, reward_critic=True, batch_norm=False)
+    critic = model.policy.critic
+    assert isinstance(critic, RewardCritic) and isinstance(model.policy.critic_target, RewardCritic)
+    env = CarFollowingEnv()
+    rng = np.random.default_rng(1)
+    obs_l, act_l, rew_l = [], [], []
+    obs, _ = env.reset(seed=1)
+    for _ in range(300):
+        action = rng.uniform(-1.2, 1.2, size=1).astype(np.float32)  # also outside [-1, 1]
+        nxt, reward, _, truncated, _ = env.step(action)
+        obs_l.append(obs), act_l.append(action), rew_l.append(reward)
+        obs = env.reset()[0] if truncated else nxt
+    with th.no_grad():
+        r = critic.reward(th.as_tensor(np.array(obs_l)), th.as_tensor(np.array(act_l)))
+    np.testing.assert_allclose(r.numpy()[:, 0], rew_l, rtol=1e-5, atol=1e-6)
+    # Q = r + the learned head, for both the full forward and the actor's q1_forward
+    o, a = th.as_tensor(np.array(obs_l[:5])), th.as_tensor(np.array(act_l[:5]))
+    with th.no_grad():
+        head = super(RewardCritic, critic).q1_forward(o, a)
+        np.testing.assert_allclose(critic.q1_forward(o, a), head + critic.reward(o, a), rtol=1e-6)
+        np.testing.assert_allclose(critic(o, a)[0], head + critic.reward(o, a), rtol=1e-6)
+    model.learn(400)  # trains through SB3's own update
+
+
+def test_cost_terms_agree_between_numpy_and_torch():
+    from sumo_acc.model import cost_terms
+
+    p = ACCParams()
+    e, u, a = np.array([3.0, -1.0]), np.array([0.5, -2.5]), np.array([-0.3, 1.0])
+    ref = cost_terms(e, u, a, p)
+    got = cost_terms(th.tensor(e), th.tensor(u), th.tensor(a), p)
+    for x, y in zip(ref, got, strict=True):
+        np.testing.assert_allclose(y.numpy(), x, rtol=1e-12)
