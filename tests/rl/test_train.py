@@ -107,11 +107,21 @@ def _actor_params(path):
     return [p.detach().clone() for p in DDPG.load(path, device="cpu").policy.actor.parameters()]
 
 
-def test_same_seed_same_agent(tiny_config, tmp_path):
+SHIPPED_OPTIONS = {
+    "batch_norm": False,
+    "pin_equilibrium": True,
+    "reward_critic": True,
+    "policy_avg": 0.99,
+    "noise_std": 0.2,
+}
+
+
+@pytest.mark.parametrize("extra", [{}, SHIPPED_OPTIONS], ids=["paper", "engineered"])
+def test_same_seed_same_agent(tiny_config, tmp_path, extra):
     runs = {}
     for name, seed in (("a", 5), ("b", 5), ("c", 6)):
         train(
-            tiny_config(total_steps=700, learning_starts=300, seed=seed),
+            tiny_config(total_steps=700, learning_starts=300, seed=seed, **extra),
             tmp_path / name,
             progress_bar=False,
             tensorboard=False,
