@@ -32,6 +32,7 @@ import numpy as np
 import torch as th
 
 from sumo_acc.params import ACCParams
+from sumo_acc.paths import data_dir
 from sumo_acc.rl import TrainConfig
 from sumo_acc.rl.train import build_model, make_env, row_cost
 from sumo_acc.threads import single_threaded_blas
@@ -121,6 +122,8 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     print(f"bare env: {env_rate():.0f} steps/s")
     paper = TrainConfig(learning_starts=200)
+    shipped = json.loads((data_dir("agents") / "ddpg_com.json").read_text())["hyper_parameters"]
+    shipped_cfg = TrainConfig.from_dict({**shipped, "learning_starts": 200})
     settings = [
         ("SB3 DDPG defaults (400x300, batch 256, tau 0.005), torch threads=2", None, 2),
         ("SB3 DDPG defaults, torch threads=1", None, 1),
@@ -147,6 +150,7 @@ def main() -> None:
             TrainConfig(learning_starts=200, batch_size=256, train_freq=4, gradient_steps=1),
             1,
         ),
+        ("the shipped agent's settings (agents/ddpg_com.json)", shipped_cfg, 1),
     ]
     if not args.skip_training:
         print(

@@ -15,13 +15,21 @@
   ``benchmarks/train_speed.py``): one torch thread (``threads=1``; more threads are slower for
   these tiny nets and fight other processes), fused Adam, and optionally ``train_freq`` /
   ``n_envs`` (same one-gradient-step-per-transition ratio).
-* **Settings that do change learning**, used for the shipped agent because they learned far
-  more per CPU second here (see ``agents/ddpg_com.json`` for the exact configuration and the
-  README for the command): no batch norm (with BN the DDPG runs here diverged: validation cost
-  45 -> 466 between 20k and 70k steps, while the same run without BN reached 9.0 at 30k), one
-  gradient step with a batch of 256 per 4 transitions (about 3x the transitions per CPU second
-  of the 1:1 ratio), tau 0.005, actor lr 3e-4, and a linear decay of both learning rates to 0
-  (``--lr-decay``, SB3's schedule).
+* **Settings that do change learning**, used for the shipped agent (``agents/ddpg_com.json``
+  has the exact configuration, the README the command). Each answers a failure measured here:
+
+  - no batch norm (with BN the runs diverged: validation cost 45 -> 466 between 20k and 70k
+    steps); one gradient step with a batch of 256 per 4 transitions (about 3x the transitions
+    per CPU second of the 1:1 ratio), tau 0.005, actor lr 3e-4, linear decay of both rates;
+  - exploration noise std 0.2 m/s^2 instead of 0.02: with the paper's noise the critic hardly
+    sees what an action does away from the policy's own path, and snapshots kept dead zones
+    (steady gap errors of about +-3.5 m with u = 0);
+  - ``pin_equilibrium`` (:class:`PinnedMLP`): the actor gives exactly u = 0 at x = 0, so it
+    leaves no steady-state gap error (a plain MLP settled at e = 0.034 m, about 2 % of the
+    episode cost);
+  - ``policy_avg``: a Polyak average of the actor is validated beside the live one;
+  - ``reward_critic`` (:class:`RewardCritic`, optional): Q = the known stage reward + a learned
+    remainder, so the kinks of the smoothed-L1 cost are exact in the actor's gradient.
 """
 
 from sumo_acc.rl.config import ALGOS, TrainConfig
