@@ -80,6 +80,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="actor gives exactly u = 0 at x = 0 (needs --no-batch-norm)",
     )
     p.add_argument(
+        "--dead-zone",
+        type=float,
+        default=d["dead_zone"],
+        help="soft-threshold half-width of the pinned actor, pre-tanh units (0 = off)",
+    )
+    p.add_argument(
         "--reward-critic",
         action="store_true",
         help="critic = known stage reward + learned remainder (ddpg/td3)",
@@ -140,6 +146,7 @@ def config_from_args(args: argparse.Namespace):  # noqa: ANN201
         obs_scale=tuple(args.obs_scale),
         pin_equilibrium=args.pin_equilibrium,
         reward_critic=args.reward_critic,
+        dead_zone=args.dead_zone,
         learning_starts=args.learning_starts,
         train_freq=args.train_freq,
         gradient_steps=args.gradient_steps,

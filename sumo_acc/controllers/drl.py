@@ -44,6 +44,16 @@ class NumpyActor:
     weights: tuple[np.ndarray, ...]
     biases: tuple[np.ndarray, ...]
     activations: tuple[str, ...]  # after each affine layer: "relu", "tanh" or "none"
+    # a pinned actor's output stage tanh(D(z) + offset): (dead_zone, leak, offset), or None
+    output: tuple[float, float, float] | None = None
+
+    def _output(self, x: np.ndarray) -> np.ndarray:
+        if self.output is None:
+            return x
+        dead_zone, leak, offset = self.output
+        if dead_zone > 0:
+            x = x - (1.0 - leak) * np.clip(x, -dead_zone, dead_zone)
+        return np.tanh(x + offset)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """Actions for a batch (or one) of observations."""
@@ -54,7 +64,7 @@ class NumpyActor:
                 x = np.maximum(x, 0.0)
             elif act == "tanh":
                 x = np.tanh(x)
-        return x
+        return self._output(x)
 
     def single(self, state: np.ndarray) -> float:
         """Action for one observation (matrix-vector products, no batch axis)."""
@@ -65,7 +75,7 @@ class NumpyActor:
                 np.maximum(x, 0.0, out=x)
             elif act == "tanh":
                 np.tanh(x, out=x)
-        return float(x[0])
+        return float(self._output(x)[0])
 
 
 def _module_layers(actor: nn.Module) -> list[nn.Module]:
@@ -111,10 +121,12 @@ def numpy_actor(policy: nn.Module) -> NumpyActor:
         else:
             raise UserInputError(f"agent actor has an unsupported layer {layer!r}")
     if hasattr(actor.mu, "inner"):
-        # tanh(h(x) - h(0) + offset): h(0) and the offset are constants of the last bias
+        # tanh(D(h(x) - h(0)) + offset): h(0) is a constant of the last bias
         h0 = NumpyActor(tuple(weights), tuple(biases), tuple(acts))(np.zeros((1, OBS_DIM)))[0]
-        biases[-1] = biases[-1] - h0 + float(actor.mu.offset)
-        acts[-1] = "tanh"
+        biases[-1] = biases[-1] - h0
+        mu = actor.mu
+        output = (float(mu.dead_zone), float(mu.leak), float(mu.offset))
+        return NumpyActor(tuple(weights), tuple(biases), tuple(acts), output)
     return NumpyActor(tuple(weights), tuple(biases), tuple(acts))
 
 

@@ -29,7 +29,7 @@ class TrainConfig:
     returns for the critic target.
 
     ``pin_equilibrium`` builds the actor so that its output at x = 0 is exactly u = 0 (see
-    :class:`sumo_acc.rl.policies.PinnedMLP`).
+    :class:`sumo_acc.rl.policies.PinnedMLP`); ``dead_zone > 0`` adds its leaky soft threshold.
 
     ``reward_critic`` adds the known stage reward to the critic's output, so only the future is
     learned (see :class:`sumo_acc.rl.policies.RewardCritic`).
@@ -65,6 +65,7 @@ class TrainConfig:
     threads: int = 1  # torch threads [-]
     fused_adam: bool = True  # one fused kernel per Adam step (same update, faster)
     pin_equilibrium: bool = False  # actor gives exactly u = 0 at x = 0 (no batch norm)
+    dead_zone: float = 0.0  # pinned actor's soft-threshold half-width (pre-tanh units) [-]
     reward_critic: bool = False  # Q = known stage reward + learned remainder (ddpg/td3)
     policy_avg: float = 0.0  # EMA decay per transition of the averaged actor; 0 = off [-]
 
@@ -135,6 +136,10 @@ class TrainConfig:
             raise UserInputError(
                 "pin_equilibrium needs ddpg or td3 without batch norm (add --no-batch-norm)"
             )
+        if not (math.isfinite(self.dead_zone) and self.dead_zone >= 0):
+            raise UserInputError(f"TrainConfig.dead_zone must be >= 0, got {self.dead_zone!r}")
+        if self.dead_zone > 0 and not self.pin_equilibrium:
+            raise UserInputError("dead_zone needs pin_equilibrium (--pin-equilibrium)")
         if self.reward_critic and self.algo == "sac":
             raise UserInputError("reward_critic is available for ddpg and td3 only")
         if self.algo == "sac" and self.batch_norm:

@@ -106,19 +106,34 @@ def mlp(
 
 
 class PinnedMLP(nn.Module):
-    """``tanh(h(x) - h(0) + atanh(a_eq))`` for an MLP ``h`` without output squashing."""
+    """``tanh(z + atanh(a_eq))`` with ``z = D(h(x) - h(0))`` for an MLP ``h`` without squashing.
 
-    def __init__(self, inner: nn.Sequential, a_eq: float) -> None:
+    ``D`` is the identity, or with ``dead_zone`` > 0 a leaky soft threshold: slope ``leak`` for
+    ``|z| <= dead_zone`` and 1 outside (continuous). It lets the actor hold u close to 0 over a
+    region of states, the coasting arcs of the L1-like cost's optimum, without having to make
+    ``h`` flat there.
+    """
+
+    def __init__(
+        self, inner: nn.Sequential, a_eq: float, dead_zone: float = 0.0, leak: float = 0.05
+    ) -> None:
         super().__init__()
         if not -1.0 < a_eq < 1.0:
             raise ValueError(f"pinned action must lie in (-1, 1), got {a_eq}")
+        if not (dead_zone >= 0 and 0 < leak <= 1):
+            raise ValueError(f"need dead_zone >= 0 and 0 < leak <= 1, got {dead_zone}, {leak}")
         self.inner = inner
+        self.dead_zone = float(dead_zone)
+        self.leak = float(leak)
         self.register_buffer("offset", th.tensor(float(np.arctanh(a_eq)), dtype=th.float32))
 
     def forward(self, x: th.Tensor) -> th.Tensor:
         """Actions for a batch of (scaled) observations."""
         h = self.inner(th.cat([x, th.zeros_like(x[:1])], dim=0))
-        return th.tanh(h[:-1] - h[-1:] + self.offset)
+        z = h[:-1] - h[-1:]
+        if self.dead_zone > 0:
+            z = z - (1.0 - self.leak) * z.clamp(-self.dead_zone, self.dead_zone)
+        return th.tanh(z + self.offset)
 
 
 class RewardCritic(ContinuousCritic):
@@ -159,6 +174,7 @@ class BNTD3Policy(TD3Policy):
         batch_norm: Insert ``BatchNorm1d`` after each hidden layer of actor and critic.
         actor_lr_scale: Actor learning rate = ``actor_lr_scale * learning_rate``.
         pin_action: If set, the actor's action at observation 0 (see :class:`PinnedMLP`).
+        dead_zone: Soft-threshold half-width of a pinned actor (pre-activation units).
         reward_params: If set, the critic is a :class:`RewardCritic` for this cost.
         **kwargs: As for ``TD3Policy``.
     """
@@ -169,6 +185,7 @@ class BNTD3Policy(TD3Policy):
         batch_norm: bool = True,
         actor_lr_scale: float = 1.0,
         pin_action: float | None = None,
+        dead_zone: float = 0.0,
         reward_params: ACCParams | None = None,
         **kwargs: Any,
     ):
@@ -176,6 +193,7 @@ class BNTD3Policy(TD3Policy):
         self.batch_norm = bool(batch_norm)
         self.actor_lr_scale = float(actor_lr_scale)
         self.pin_action = None if pin_action is None else float(pin_action)
+        self.dead_zone = float(dead_zone)
         if self.pin_action is not None and self.batch_norm:
             raise ValueError("a pinned actor has no batch norm (h(0) would depend on the batch)")
         super().__init__(*args, **kwargs)
@@ -188,7 +206,7 @@ class BNTD3Policy(TD3Policy):
             mu: nn.Module = mlp(actor.features_dim, n_act, actor.net_arch, self.batch_norm, True)
         else:
             inner = mlp(actor.features_dim, n_act, actor.net_arch, False, squash=False)
-            mu = PinnedMLP(inner, self.pin_action)
+            mu = PinnedMLP(inner, self.pin_action, dead_zone=self.dead_zone)
         actor.mu = mu.to(self.device)
         return actor
 
@@ -224,6 +242,7 @@ class BNTD3Policy(TD3Policy):
             batch_norm=self.batch_norm,
             actor_lr_scale=self.actor_lr_scale,
             pin_action=self.pin_action,
+            dead_zone=self.dead_zone,
             reward_params=self.reward_params,
         )
         return data

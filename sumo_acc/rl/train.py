@@ -121,6 +121,7 @@ def build_model(
     )
     if config.pin_equilibrium:
         policy_kwargs["pin_action"] = params.u_to_action(0.0)
+        policy_kwargs["dead_zone"] = config.dead_zone
     if config.reward_critic:
         policy_kwargs["reward_params"] = params
     noise = exploration_noise(config, sigma, n_act, params.dt)

@@ -33,6 +33,7 @@ def test_round_trip():
         ({"algo": "sac", "batch_norm": True}, "batch norm"),
         ({"policy_avg": 1.0}, "policy_avg"),
         ({"pin_equilibrium": True}, "no-batch-norm"),
+        ({"dead_zone": 0.1}, "pin_equilibrium"),
         ({"algo": "sac", "reward_critic": True, "batch_norm": False}, "reward_critic"),
         ({"policy_avg": -0.1}, "policy_avg"),
     ],

@@ -152,12 +152,17 @@ def test_n_step_returns_use_sb3_n_step_buffer(tiny_config):
     assert model.num_timesteps == 300
 
 
-def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(tiny_config, tmp_path):
+@pytest.mark.parametrize("dead_zone", [0.0, 0.3])
+def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(
+    tiny_config, tmp_path, dead_zone
+):
     from sumo_acc.controllers import ControllerSpec, make_controller
     from sumo_acc.rl.policies import PinnedMLP
 
     params = ACCParams()
-    model, _ = _model(tiny_config, pin_equilibrium=True, batch_norm=False, total_steps=400)
+    model, _ = _model(
+        tiny_config, pin_equilibrium=True, batch_norm=False, total_steps=400, dead_zone=dead_zone
+    )
     assert isinstance(model.policy.actor.mu, PinnedMLP)
     for _ in range(2):
         action, _ = model.predict(np.zeros(3, dtype=np.float32), deterministic=True)
@@ -209,3 +214,15 @@ def test_cost_terms_agree_between_numpy_and_torch():
     got = cost_terms(th.tensor(e), th.tensor(u), th.tensor(a), p)
     for x, y in zip(ref, got, strict=True):
         np.testing.assert_allclose(y.numpy(), x, rtol=1e-12)
+
+
+def test_dead_zone_is_a_continuous_leaky_soft_threshold():
+    from sumo_acc.rl.policies import PinnedMLP
+
+    inner = nn.Sequential(nn.Linear(1, 1, bias=False))
+    with th.no_grad():
+        inner[0].weight.fill_(1.0)  # h(x) = x, h(0) = 0
+    mu = PinnedMLP(inner, a_eq=0.2, dead_zone=0.5, leak=0.1)
+    x = th.tensor([[-2.0], [-0.5], [0.25], [0.5], [1.5]])
+    z = th.tensor([[-1.55], [-0.05], [0.025], [0.05], [1.05]])  # slope 0.1 inside, 1 outside
+    th.testing.assert_close(mu(x), th.tanh(z + np.arctanh(0.2)))
