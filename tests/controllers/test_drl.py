@@ -34,9 +34,17 @@ def test_registered_and_protocol(agent):
     assert isinstance(ctrl, Controller) and ctrl.name == "drl"
 
 
-@pytest.mark.parametrize("batch_norm", [True, False])
-def test_numpy_actor_matches_sb3(tmp_path, batch_norm):
-    model, path = _agent(tmp_path, batch_norm=batch_norm)
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"batch_norm": True},
+        {"batch_norm": False},
+        {"batch_norm": False, "pin_equilibrium": True, "dead_zone": 0.1, "reward_critic": True},
+    ],
+    ids=["bn", "plain", "pinned-dead-zone"],
+)
+def test_numpy_actor_matches_sb3(tmp_path, kw):
+    model, path = _agent(tmp_path, **kw)
     ctrl = DRLController(path)
     obs = np.random.default_rng(0).uniform([-20, -5, -3], [5, 5, 2], (200, 3)).astype(np.float32)
     expected, _ = model.predict(obs, deterministic=True)
