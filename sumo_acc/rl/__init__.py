@@ -19,8 +19,8 @@
   has the exact configuration, the README the command). Each answers a failure measured here:
 
   - no batch norm (with BN the runs diverged: validation cost 45 -> 466 between 20k and 70k
-    steps); one gradient step with a batch of 256 per 4 transitions (about 3x the transitions
-    per CPU second of the 1:1 ratio), tau 0.005, actor lr 3e-4, linear decay of both rates;
+    steps); batch 256 (one gradient step per transition, in bursts of 4), tau 0.005, actor lr
+    3e-4, linear decay of both rates;
   - exploration noise std 0.2 m/s^2 instead of 0.02: with the paper's noise the critic hardly
     sees what an action does away from the policy's own path, and snapshots kept dead zones
     (steady gap errors of about +-3.5 m with u = 0);
