@@ -116,6 +116,15 @@ class Results:
         path = self.root / BATCHES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
         return pd.read_parquet(path) if path.is_file() else None
 
+    def trajectories(self, sec: str, episodes: pd.DataFrame) -> dict[str, pd.DataFrame]:
+        """The stored per-step logs of ``episodes``, keyed by controller."""
+        out = {}
+        for r in episodes.itertuples():
+            t = self.trajectory(sec, r.episode_id)
+            if t is not None:
+                out[r.controller] = t
+        return out
+
 
 def _save(fig: Any, out: Path, name: str) -> str:
     path = out / "figures" / f"{name}.png"
@@ -420,11 +429,7 @@ def sec44(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
     ax.legend()
     links = [("HFM cost vs speed", _save(fig, out, "sec4_4_cost_vs_speed"))]
     fast = df[df["v0"] == df["v0"].max()]
-    trajs = {}
-    for r in fast.itertuples():
-        t = res.trajectory("4.4", r.episode_id)
-        if t is not None:
-            trajs[r.controller] = t
+    trajs = res.trajectories("4.4", fast)
     if trajs:
         links.append(
             (
@@ -480,11 +485,7 @@ def sec45(res: Results, out: Path) -> tuple[str, dict[str, Any]]:
                 "steps": r.steps,
             }
             rows.append(row)
-        trajs = {}
-        for r in g.itertuples():
-            t = res.trajectory("4.5", r.episode_id)
-            if t is not None:
-                trajs[r.controller] = t
+        trajs = res.trajectories("4.5", g)
         if trajs:
             links.append(
                 (

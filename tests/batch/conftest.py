@@ -5,6 +5,7 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 SMALL = """
@@ -28,6 +29,31 @@ horizon = [0.5, 1.0]
 kind = "com"
 delay = [0.0, 0.2]
 """
+
+
+# Columns that differ between two runs of the same episode (timings, process, clock).
+VOLATILE = {
+    "wall_s",
+    "episode_wall_s",
+    "build_s",
+    "started_utc",
+    "pid",
+    "host",
+    "solve_s_median",
+    "solve_s_p99",
+    "solve_s_max",
+    "solve_s_total",
+}
+
+
+def _stable(df: pd.DataFrame) -> pd.DataFrame:
+    return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
+
+
+@pytest.fixture
+def stable():
+    """stable(df) -> the episode table without its run-dependent columns."""
+    return _stable
 
 
 def _write(tmp_path: Path, text: str, name: str = "batch.toml") -> Path:

@@ -11,25 +11,8 @@ from dask import distributed
 from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.errors import UserInputError
 
-VOLATILE = {
-    "wall_s",
-    "episode_wall_s",
-    "build_s",
-    "started_utc",
-    "pid",
-    "host",
-    "solve_s_median",
-    "solve_s_p99",
-    "solve_s_max",
-    "solve_s_total",
-}
 
-
-def stable(df: pd.DataFrame) -> pd.DataFrame:
-    return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
-
-
-def test_dask_local_cluster_equals_serial(small_batch: Path, tmp_path: Path) -> None:
+def test_dask_local_cluster_equals_serial(small_batch: Path, tmp_path: Path, stable) -> None:
     spec = load_batch(small_batch)
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None

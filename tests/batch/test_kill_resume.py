@@ -14,19 +14,6 @@ import pandas as pd
 from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.batch.store import PARTS
 
-VOLATILE = {
-    "wall_s",
-    "episode_wall_s",
-    "build_s",
-    "started_utc",
-    "pid",
-    "host",
-    "solve_s_median",
-    "solve_s_p99",
-    "solve_s_max",
-    "solve_s_total",
-}
-
 KILL_BATCH = """
 [batch]
 name = "killme"
@@ -55,14 +42,9 @@ def n_parts(parts: Path) -> int:
     return sum(1 for p in parts.glob("*.parquet") if not p.name.startswith("."))
 
 
-def stable(df: pd.DataFrame) -> pd.DataFrame:
-    return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
-
-
-def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> None:
-    path = write(KILL_BATCH)
-    out = tmp_path / "killed"
-    cmd = [
+def batch_cmd(path: Path, out: Path) -> list[str]:
+    """The ``sumo-acc batch`` command line both tests interrupt and then run again."""
+    return [
         sys.executable,
         "-m",
         "sumo_acc.cli",
@@ -75,6 +57,12 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> N
         str(out),
         "--no-progress",
     ]
+
+
+def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path, stable) -> None:
+    path = write(KILL_BATCH)
+    out = tmp_path / "killed"
+    cmd = batch_cmd(path, out)
     proc = subprocess.Popen(
         cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
     )
@@ -108,19 +96,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path) -> N
 def test_ctrl_c_stops_cleanly_and_resumes(write, tmp_path: Path) -> None:
     path = write(KILL_BATCH)
     out = tmp_path / "interrupted"
-    cmd = [
-        sys.executable,
-        "-m",
-        "sumo_acc.cli",
-        "batch",
-        str(path),
-        "--quick",
-        "--workers",
-        "2",
-        "--out",
-        str(out),
-        "--no-progress",
-    ]
+    cmd = batch_cmd(path, out)
     proc = subprocess.Popen(
         cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
     )

@@ -17,24 +17,6 @@ from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.plants import PlantSpec
 
-# Columns that differ between two runs of the same episode (timings, process, clock).
-VOLATILE = {
-    "wall_s",
-    "episode_wall_s",
-    "build_s",
-    "started_utc",
-    "pid",
-    "host",
-    "solve_s_median",
-    "solve_s_p99",
-    "solve_s_max",
-    "solve_s_total",
-}
-
-
-def stable(df: pd.DataFrame) -> pd.DataFrame:
-    return df[[c for c in df.columns if c not in VOLATILE]].reset_index(drop=True)
-
 
 def test_serial_run_matches_single_episodes(small_batch: Path, tmp_path: Path) -> None:
     spec = load_batch(small_batch)
@@ -93,7 +75,9 @@ def test_failing_episode_is_recorded_and_the_rest_finish(write, tmp_path: Path, 
     assert manifest["wall_s_all_runs"] == pytest.approx(sum(r["wall_s"] for r in manifest["runs"]))
 
 
-def test_resume_skips_done_episodes_without_duplicates(small_batch: Path, tmp_path: Path) -> None:
+def test_resume_skips_done_episodes_without_duplicates(
+    small_batch: Path, tmp_path: Path, stable
+) -> None:
     spec = load_batch(small_batch)
     full = run_batch(spec, tmp_path / "full", workers=0, progress=False).table
     seen = []
@@ -114,7 +98,7 @@ def test_resume_skips_done_episodes_without_duplicates(small_batch: Path, tmp_pa
     pd.testing.assert_frame_equal(stable(rep.table), stable(full))
 
 
-def test_process_pool_equals_serial(small_batch: Path, tmp_path: Path) -> None:
+def test_process_pool_equals_serial(small_batch: Path, tmp_path: Path, stable) -> None:
     spec = load_batch(small_batch)
     serial = run_batch(spec, tmp_path / "a", workers=0, progress=False).table
     pooled = run_batch(spec, tmp_path / "b", workers=2, progress=False).table
