@@ -173,19 +173,20 @@ class ActorAverage:
     def __init__(self, actor: nn.Module, decay: float) -> None:
         self.decay = float(decay)
         buffers = [b for b in actor.buffers() if b.is_floating_point()]
-        self._live = list(actor.parameters()) + buffers
-        self.avg = [t.detach().clone() for t in self._live]
+        # detached views share the live storage: read each step, written only by swapped_in
+        self._live = [t.detach() for t in [*actor.parameters(), *buffers]]
+        self.avg = [t.clone() for t in self._live]
 
     @th.no_grad()
     def update(self, transitions: int = 1) -> None:
         """Blend in the live weights once per ``transitions`` collected."""
-        th._foreach_lerp_(self.avg, [t.detach() for t in self._live], 1.0 - self.decay**transitions)
+        th._foreach_lerp_(self.avg, self._live, 1.0 - self.decay**transitions)
 
     @contextmanager
     def swapped_in(self) -> Iterator[None]:
         """The averaged weights in the actor inside the block, the live ones after it."""
         with th.no_grad():
-            saved = [t.detach().clone() for t in self._live]
+            saved = [t.clone() for t in self._live]
             for live, avg in zip(self._live, self.avg, strict=True):
                 live.copy_(avg)
         try:
