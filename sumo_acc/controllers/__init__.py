@@ -1,114 +1,84 @@
-"""Controllers behind one protocol, and the names users give them (CLI, batch files).
+"""Controllers behind one protocol, registered by name (CLI flags, batch files).
 
-Adding a controller: one module implementing :class:`Controller`, plus one entry in
-:data:`CONTROLLERS` mapping its name to a factory. The factories import their controller's
-module when called, so naming the controllers (argument parsers, batch-file checks) imports no
-solver, CasADi, SciPy or torch.
+Adding a controller: one module implementing :class:`Controller` with a frozen config dataclass
+(light to import) and a factory ``factory(params, config)``, plus one entry in
+:data:`CONTROLLERS` (see :mod:`sumo_acc.registry`). The registry imports a config's module when a
+config is parsed and the factory's when a controller is built, so naming the controllers
+(argument parsers, batch-file checks) imports no solver, CasADi, SciPy or torch.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from sumo_acc._lazy import lazy_attributes
 from sumo_acc.controllers.base import Controller, NonFiniteActionError
-from sumo_acc.errors import UserInputError
+from sumo_acc.controllers.mpc_config import check_horizon
 from sumo_acc.params import ACCParams
+from sumo_acc.registry import Component, Registry
+
+CONTROLLERS = Registry(
+    "controller",
+    {
+        "mpc": Component(
+            "sumo_acc.controllers.mpc_config:MPCConfig", "sumo_acc.controllers.mpc_config:build"
+        ),
+        "ipo": Component(
+            "sumo_acc.controllers.ipo_config:IPOConfig", "sumo_acc.controllers.ipo_config:build"
+        ),
+        "drl": Component("sumo_acc.controllers.drl:DRLConfig", "sumo_acc.controllers.drl:build"),
+        "linear": Component(
+            "sumo_acc.controllers.linear:LinearACCConfig", "sumo_acc.controllers.linear:LinearACC"
+        ),
+        "sumo-acc": Component(
+            "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
+            "sumo_acc.controllers.sumo_builtin:build",
+        ),
+    },
+)
 
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """A controller as a user names it."""
+    """Compatibility constructor: a kind plus the fields of the old flat spec.
+
+    Kept for the commands still written against it; :meth:`config` turns it into the kind's
+    own config (only the fields that kind declares). New code uses the config classes.
+    """
 
     kind: str
-    horizon: float = 5.0  # MPC prediction horizon [s]
-    agent: Path | None = None  # trained DRL agent (zip); None = the shipped one
-    n_steps: int | None = None  # IPO plan length [steps]; None = the episode length
-    solver: str = "newton"  # MPC/IPO solver: "newton" (tailored) or "ipopt"
-    replan_tol: float | None = None  # IPO: re-solve when the state leaves the plan by this much
+    horizon: float = 5.0
+    agent: Path | None = None
+    n_steps: int | None = None
+    solver: str = "newton"
+    replan_tol: float | None = None
+
+    def config(self) -> Any:
+        """The registered config of this kind, built from the fields it declares."""
+        cls = CONTROLLERS.config_class(self.kind)
+        names = {f.name for f in dataclasses.fields(cls)}
+        mine = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        return cls(**{k: v for k, v in mine.items() if k in names})
 
 
-def check_horizon(horizon: float, params: ACCParams, what: str = "MPC horizon") -> int:
-    """Return the horizon in control steps, or raise a one-line error saying what is allowed.
-
-    The horizon must be a positive multiple of ``dt`` and at most the episode
-    (``params.episode_s``): a longer prediction than the run it controls buys nothing, and the
-    solvers' memory grows with the square of the horizon's steps (a 1000 s horizon asks for
-    gigabytes before the first step).
-    """
-    if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
-        raise UserInputError(f"{what} must be a positive number of seconds, got {horizon!r}")
-    if horizon > params.episode_s * (1 + 1e-9):
-        raise UserInputError(
-            f"{what} ({horizon:g} s) must be at most the episode length ({params.episode_s:g} s)"
-        )
-    return params.steps(horizon, what)
+def as_config(spec: Any) -> Any:
+    """A registered config, from itself or from a :class:`ControllerSpec`."""
+    return spec.config() if isinstance(spec, ControllerSpec) else spec
 
 
-def check_spec(spec: ControllerSpec, params: ACCParams) -> None:
-    """Validate ``spec`` against ``params`` without building anything (one-line errors)."""
-    if spec.kind not in CONTROLLERS:
-        raise UserInputError(
-            f"unknown controller {spec.kind!r}; choose one of {', '.join(sorted(CONTROLLERS))}"
-        )
-    if spec.kind == "mpc":
-        check_horizon(spec.horizon, params)
-    if spec.kind == "drl" and spec.agent is not None and not Path(spec.agent).is_file():
-        raise UserInputError(f"agent file {spec.agent} not found")
+def check_spec(spec: Any, params: ACCParams) -> None:
+    """Validate a controller config (or spec) against ``params`` without building anything."""
+    config = as_config(spec)
+    CONTROLLERS.check(config, params)
 
 
-def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
-    from sumo_acc.controllers.mpc import MPC
-
-    check_horizon(spec.horizon, params)
-    return MPC(params, horizon=spec.horizon, solver=spec.solver)
-
-
-def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
-    from sumo_acc.controllers.ipo import IPO
-
-    return IPO(params, n_steps=spec.n_steps, solver=spec.solver, replan_tol=spec.replan_tol)
-
-
-def _make_drl(spec: ControllerSpec, params: ACCParams) -> Controller:
-    from sumo_acc.controllers.drl import DRLController
-
-    return DRLController(spec.agent, params)
-
-
-def _make_linear(spec: ControllerSpec, params: ACCParams) -> Controller:
-    from sumo_acc.controllers.linear import LinearACC  # gains: LinearACCConfig defaults for now
-
-    return LinearACC(params)
-
-
-def _make_sumo_acc(spec: ControllerSpec, params: ACCParams) -> Controller:
-    from sumo_acc.controllers.sumo_builtin import SumoBuiltinACC
-
-    return SumoBuiltinACC(params)
-
-
-CONTROLLERS: dict[str, Callable[[ControllerSpec, ACCParams], Controller]] = {
-    "mpc": _make_mpc,
-    "ipo": _make_ipo,
-    "drl": _make_drl,
-    "linear": _make_linear,
-    "sumo-acc": _make_sumo_acc,
-}
-
-
-def make_controller(spec: ControllerSpec, params: ACCParams | None = None) -> Controller:
-    """Build the controller ``spec`` names, or raise a one-line error listing the known ones."""
-    try:
-        factory = CONTROLLERS[spec.kind]
-    except KeyError:
-        raise UserInputError(
-            f"unknown controller {spec.kind!r}; choose one of {', '.join(sorted(CONTROLLERS))}"
-        ) from None
-    return factory(spec, params or ACCParams())
+def make_controller(spec: Any, params: ACCParams | None = None) -> Controller:
+    """Build the controller a config (or a :class:`ControllerSpec`) names."""
+    controller: Controller = CONTROLLERS.build(as_config(spec), params or ACCParams())
+    return controller
 
 
 _LAZY = {
@@ -129,6 +99,7 @@ __all__ = [
     "ControllerSpec",
     "NonFiniteActionError",
     "SumoBuiltinACC",
+    "as_config",
     "check_horizon",
     "check_spec",
     "make_controller",

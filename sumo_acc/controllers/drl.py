@@ -19,7 +19,7 @@ from __future__ import annotations
 import hashlib
 import json
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -245,6 +245,25 @@ def load_policy(path: Path) -> Any:
         raise UserInputError(f"agent file {path} does not match its policy class ({exc})") from None
     policy.set_training_mode(False)
     return policy
+
+
+@dataclass(frozen=True)
+class DRLConfig:
+    """The DRL controller's setting: which trained agent acts (docs/rl.md)."""
+
+    agent: Path | None = field(
+        default=None, metadata={"help": "trained agent (zip); none = the shipped one"}
+    )
+
+    def check(self, params: ACCParams) -> None:
+        """The agent file exists (it is read only when the controller is built)."""
+        if self.agent is not None and not Path(self.agent).is_file():
+            raise UserInputError(f"agent file {self.agent} not found")
+
+
+def build(params: ACCParams, config: DRLConfig) -> DRLController:
+    """The DRL controller of ``config`` (loads the agent)."""
+    return DRLController(config.agent, params)
 
 
 class DRLController:

@@ -9,7 +9,7 @@ so the controller keeps only counters between steps.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -28,9 +28,9 @@ class LinearACCConfig:
     k_e = lambda / t_g, k_v = 1 / t_g, k_a = 0. For another time gap use :meth:`rajamani`.
     """
 
-    k_e: float = 0.1  # gap-error gain [1/s^2]
-    k_v: float = 1.0  # relative-speed gain [1/s]
-    k_a: float = 0.0  # own-acceleration gain [-]
+    k_e: float = field(default=0.1, metadata={"help": "gap-error gain", "unit": "1/s^2"})
+    k_v: float = field(default=1.0, metadata={"help": "relative-speed gain", "unit": "1/s"})
+    k_a: float = field(default=0.0, metadata={"help": "own-acceleration gain", "unit": "-"})
 
     def __post_init__(self) -> None:
         for name in ("k_e", "k_v", "k_a"):

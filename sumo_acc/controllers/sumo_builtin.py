@@ -16,6 +16,7 @@ scene it fails with a one-line error.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -25,6 +26,16 @@ from sumo_acc.params import ACCParams
 
 # () -> (ego speed now [m/s], the car-following model's ego speed one step later [m/s])
 FollowSpeed = Callable[[], tuple[float, float]]
+
+
+@dataclass(frozen=True)
+class SumoACCConfig:
+    """SUMO's ACC model has no settings of its own here (SUMO's ``ACC`` defaults, see above)."""
+
+
+def build(params: ACCParams, config: SumoACCConfig) -> SumoBuiltinACC:
+    """The SUMO ACC controller."""
+    return SumoBuiltinACC(params)
 
 
 class SumoBuiltinACC:

@@ -1,88 +1,69 @@
-"""Plants: the COM (with optional delay) and the Prius HFM, behind one protocol.
+"""Plants behind one protocol, registered by name: the COM (with optional delay), the Prius HFM.
 
-The factories import their plant's module when called, so naming the plants (argument parsers,
-batch-file checks) imports neither CasADi (the COM's shared model) nor the HFM.
+As for controllers (:mod:`sumo_acc.registry`): each plant has a frozen config dataclass in a light
+module and a factory imported only to build, so naming the plants (argument parsers, batch-file
+checks) imports neither CasADi nor the HFM's compiled kernel.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
+import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
 from sumo_acc._lazy import lazy_attributes
-from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState, Plant
+from sumo_acc.registry import Component, Registry
+from sumo_acc.validation import check_delay_bound
+
+PLANTS = Registry(
+    "plant",
+    {
+        "com": Component("sumo_acc.plants.com:COMConfig", "sumo_acc.plants.com:build"),
+        "hfm": Component(
+            "sumo_acc.plants.prius.params:HFMConfig", "sumo_acc.plants.prius.params:build"
+        ),
+    },
+)
 
 
 @dataclass(frozen=True)
 class PlantSpec:
-    """What a user names on the command line or in a batch file."""
+    """Compatibility constructor: a kind and a delay (None = the plant's default).
+
+    Kept for the commands still written against it; :meth:`config` turns it into the kind's
+    own config. New code uses the config classes (``COMConfig``, ``HFMConfig``).
+    """
 
     kind: str = "com"
-    delay: float | None = None  # actuation delay [s]; None = the plant's default
+    delay: float | None = None
+
+    def config(self) -> Any:
+        """The registered config of this kind (the delay, if given)."""
+        cls = PLANTS.config_class(self.kind)
+        names = {f.name for f in dataclasses.fields(cls)}
+        given = {"delay": self.delay} if self.delay is not None else {}
+        return cls(**{k: v for k, v in given.items() if k in names})
 
 
-def check_delay_bound(delay: float | None, params: ACCParams, what: str = "delay") -> None:
-    """Raise unless ``delay`` is None or a finite number of seconds in [0, episode length].
-
-    A command delayed by the whole episode never reaches the car, and the delay line holds
-    ``delay / dt`` commands, so the episode bounds its memory too.
-    """
-    if delay is None:
-        return
-    if isinstance(delay, bool) or not (isinstance(delay, (int, float)) and math.isfinite(delay)):
-        raise UserInputError(f"{what} must be a finite number of seconds, got {delay!r}")
-    if not 0 <= delay <= params.episode_s:
-        raise UserInputError(
-            f"{what} must be in [0, {params.episode_s:g}] s (at most the episode), got {delay:g}"
-        )
+def as_config(spec: Any) -> Any:
+    """A registered config, from itself or from a :class:`PlantSpec`."""
+    return spec.config() if isinstance(spec, PlantSpec) else spec
 
 
-def check_spec(spec: PlantSpec, params: ACCParams, what: str = "delay") -> None:
-    """Validate ``spec`` against ``params`` without building the plant (one-line errors)."""
-    if spec.kind not in PLANTS:
-        raise UserInputError(
-            f"unknown plant {spec.kind!r}; choose one of {', '.join(sorted(PLANTS))}"
-        )
-    check_delay_bound(spec.delay, params, what)
-    if spec.kind == "hfm" and spec.delay is not None:
-        from sumo_acc.plants.prius import check_delay  # light: the HFM's pure-Python modules
-
-        check_delay(spec.delay)
+def check_spec(spec: Any, params: ACCParams, what: str = "delay") -> None:
+    """Validate a plant config (or spec) against ``params`` without building the plant."""
+    if isinstance(spec, PlantSpec):
+        PLANTS.entry(spec.kind)
+        check_delay_bound(spec.delay, params, what)
+    PLANTS.check(as_config(spec), params)
 
 
-def _make_com(spec: PlantSpec, params: ACCParams) -> Plant:
-    from sumo_acc.plants.com import COMPlant
-
-    return COMPlant(params, delay=0.0 if spec.delay is None else spec.delay)
-
-
-def _make_hfm(spec: PlantSpec, params: ACCParams) -> Plant:
-    from sumo_acc.plants.prius import PriusPlant
-
-    # None = the HFM's 0.2 s (docs/experiments.md section 4.4)
-    return PriusPlant(params, delay=spec.delay)
-
-
-PLANTS: dict[str, Callable[[PlantSpec, ACCParams], Plant]] = {
-    "com": _make_com,
-    "hfm": _make_hfm,
-}
-
-
-def make_plant(spec: PlantSpec, params: ACCParams | None = None) -> Plant:
-    """Build the plant ``spec`` names, or raise a one-line error listing the known plants."""
-    try:
-        factory = PLANTS[spec.kind]
-    except KeyError:
-        raise UserInputError(
-            f"unknown plant {spec.kind!r}; choose one of {', '.join(sorted(PLANTS))}"
-        ) from None
-    params = params or ACCParams()
-    check_delay_bound(spec.delay, params)
-    return factory(spec, params)
+def make_plant(spec: Any, params: ACCParams | None = None) -> Plant:
+    """Build the plant a config (or a :class:`PlantSpec`) names."""
+    plant: Plant = PLANTS.build(as_config(spec), params or ACCParams())
+    return plant
 
 
 _LAZY = {"COMPlant": "sumo_acc.plants.com", "PriusPlant": "sumo_acc.plants.prius"}
@@ -98,6 +79,7 @@ __all__ = [
     "Plant",
     "PlantSpec",
     "PriusPlant",
+    "as_config",
     "check_delay_bound",
     "check_spec",
     "make_plant",

@@ -8,6 +8,7 @@ v = 0 and a = 0. Controllers' prediction models keep the plain COM.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,6 +16,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.model import AffineMap, affine_map, affine_step, ego_step
 from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState
+from sumo_acc.validation import check_delay_bound
 
 _STOP_BISECTIONS = 52  # halvings of the step to locate the stop time (to float resolution)
 
@@ -45,6 +47,26 @@ def standstill_step(x: np.ndarray, u: float, p: ACCParams, h: float) -> np.ndarr
             hi = mid
     stop = np.array([ego_step(x, u, p, h=lo)[0], 0.0, 0.0])
     return standstill_step(stop, u, p, h - lo) if u > 0.0 and h - lo > 0.0 else stop
+
+
+@dataclass(frozen=True)
+class COMConfig:
+    """The COM plant as a user sets it (docs/formulation.md section 1)."""
+
+    delay: float = field(default=0.0, metadata={"help": "actuation delay", "unit": "s"})
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.delay) and self.delay >= 0):
+            raise UserInputError(f"delay must be a finite number of seconds >= 0, got {self.delay!r}")
+
+    def check(self, params: ACCParams) -> None:
+        """The delay is at most the episode."""
+        check_delay_bound(self.delay, params)
+
+
+def build(params: ACCParams, config: COMConfig) -> COMPlant:
+    """The COM plant of ``config``."""
+    return COMPlant(params, delay=config.delay)
 
 
 class COMPlant:

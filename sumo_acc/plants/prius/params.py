@@ -17,12 +17,20 @@ Sources (abbreviations used in the comments):
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING
 
 from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams, is_multiple
+from sumo_acc.validation import check_delay_bound
+
+if TYPE_CHECKING:
+    from sumo_acc.plants.prius.plant import PriusPlant
 
 MODEL_DT = 0.01  # the HFM's integration step (100 Hz, docs/prius.md section 7) [s]
+DEFAULT_DELAY = 0.2  # actuation delay of the paper's HFM (docs/prius.md section 2) [s]
 RPM = math.pi / 30.0  # one revolution per minute [rad/s]
 
 
@@ -222,4 +230,77 @@ class PriusParams:
         return max(w * t for w, t in pts)
 
 
-__all__ = ["MODEL_DT", "PriusParams", "RPM"]
+def check_delay(delay: float) -> float:
+    """Return ``delay`` [s] if it is >= 0 and a multiple of the 10 ms model step, else raise."""
+    if not (isinstance(delay, (int, float)) and math.isfinite(delay) and delay >= 0):
+        raise UserInputError(f"HFM delay must be a finite number of seconds >= 0, got {delay!r}")
+    if not is_multiple(float(delay), MODEL_DT):
+        raise UserInputError(
+            f"HFM delay ({delay} s) must be a multiple of the model step {MODEL_DT} s (100 Hz)"
+        )
+    return float(delay)
+
+
+def _prius_field(name: str, help_text: str, unit: str) -> dataclasses.Field:  # type: ignore[type-arg]
+    """A field of :class:`HFMConfig` defaulting to the :class:`PriusParams` figure of ``name``."""
+    return field(default=getattr(PriusParams, name), metadata={"help": help_text, "unit": unit})
+
+
+@dataclass(frozen=True)
+class HFMConfig:
+    """The HFM plant as a user sets it: the delay and the Prius figures worth varying.
+
+    The figures default to :class:`PriusParams` (docs/prius.md section 2, with sources); the
+    others stay at their defaults. Checked as a whole by building the :class:`PriusParams`.
+    """
+
+    delay: float = field(
+        default=DEFAULT_DELAY,
+        metadata={"help": "actuation delay, a multiple of 10 ms", "unit": "s"},
+    )
+    mass: float = _prius_field("mass", "test mass", "kg")
+    cd: float = _prius_field("cd", "drag coefficient", "-")
+    frontal_area: float = _prius_field("frontal_area", "frontal area", "m^2")
+    crr: float = _prius_field("crr", "rolling resistance coefficient", "-")
+    soc0: float = _prius_field("soc0", "initial battery state of charge", "-")
+    battery_discharge_max: float = _prius_field(
+        "battery_discharge_max", "battery discharge power limit", "W"
+    )
+    llc_kp: float = _prius_field("llc_kp", "low-level controller proportional gain", "-")
+    llc_ki: float = _prius_field("llc_ki", "low-level controller integral gain", "1/s")
+
+    def __post_init__(self) -> None:
+        check_delay(self.delay)
+        self.prius()  # the figures checked together (SOC window, positivity, ...)
+
+    def prius(self) -> PriusParams:
+        """The full :class:`PriusParams` with this config's figures."""
+        values = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "delay"}
+        return dataclasses.replace(PriusParams(), **values)
+
+    def check(self, params: ACCParams) -> None:
+        """The delay is within the episode and the control step a multiple of 10 ms."""
+        check_delay_bound(self.delay, params)
+        if not is_multiple(params.dt, MODEL_DT):
+            raise UserInputError(
+                f"ACCParams.dt ({params.dt} s) must be a multiple of the HFM model step "
+                f"{MODEL_DT} s"
+            )
+
+
+def build(params: ACCParams, config: HFMConfig) -> PriusPlant:
+    """The HFM plant of ``config``."""
+    from sumo_acc.plants.prius.plant import PriusPlant
+
+    return PriusPlant(params, prius=config.prius(), delay=config.delay)
+
+
+__all__ = [
+    "DEFAULT_DELAY",
+    "MODEL_DT",
+    "RPM",
+    "HFMConfig",
+    "PriusParams",
+    "build",
+    "check_delay",
+]

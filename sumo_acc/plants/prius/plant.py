@@ -49,11 +49,9 @@ from sumo_acc.plants.prius.kernel import (
     store_state,
 )
 from sumo_acc.plants.prius.llc import llc_force
-from sumo_acc.plants.prius.params import MODEL_DT, PriusParams
+from sumo_acc.plants.prius.params import DEFAULT_DELAY, MODEL_DT, PriusParams, check_delay
 from sumo_acc.plants.prius.powertrain import sun_speed
 from sumo_acc.plants.prius.vehicle import acceleration, road_load
-
-DEFAULT_DELAY = 0.2  # actuation delay of the paper's HFM (docs/prius.md section 2) [s]
 
 _ENERGY_KEYS = (
     "fuel",
@@ -68,17 +66,6 @@ _ENERGY_KEYS = (
     "driveline_loss",
     "aux",
 )
-
-
-def check_delay(delay: float) -> float:
-    """Return ``delay`` [s] if it is >= 0 and a multiple of the 10 ms model step, else raise."""
-    if not (isinstance(delay, (int, float)) and math.isfinite(delay) and delay >= 0):
-        raise UserInputError(f"HFM delay must be a finite number of seconds >= 0, got {delay!r}")
-    if not is_multiple(float(delay), MODEL_DT):
-        raise UserInputError(
-            f"HFM delay ({delay} s) must be a multiple of the model step {MODEL_DT} s (100 Hz)"
-        )
-    return float(delay)
 
 
 class PriusPlant:
