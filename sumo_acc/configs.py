@@ -121,27 +121,55 @@ def help_text(f: dataclasses.Field[Any]) -> str:
     return f"{text} [{unit}]" if unit else text
 
 
-def add_flags(parser: argparse.ArgumentParser, cls: type, prefix: str = "") -> None:
-    """One ``--<prefix><field>`` flag per field of ``cls`` (values checked by :func:`from_flags`).
+def _base(tp: Any) -> Any:
+    """``X`` for ``X | None`` (the type a flag's text is read as), else ``tp``."""
+    args = [a for a in typing.get_args(tp) if a is not type(None)]
+    optional = typing.get_origin(tp) in (typing.Union, types.UnionType)
+    return args[0] if optional and len(args) == 1 else tp
 
-    Flags default to "not given", so only what the user typed overrides the dataclass defaults.
+
+def flag_name(name: str, prefix: str = "") -> str:
+    """The command-line flag of a field: ``--<prefix><name>`` with dashes."""
+    return "--" + (prefix + name).replace("_", "-")
+
+
+def add_field_flag(
+    parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+    f: dataclasses.Field[Any],
+    tp: Any,
+    prefix: str = "",
+    note: str = "",
+) -> None:
+    """The flag of one config field (its ``metadata["aliases"]`` as extra spellings).
+
+    The flag defaults to "not given" (None), so only what the user typed overrides a default.
     """
+    flags = [flag_name(f.name, prefix), *f.metadata.get("aliases", ())]
+    default = f.default if f.default is not dataclasses.MISSING else None
+    helptext = f"{help_text(f)} ({_describe(tp)}; default {default!r}){note}"
+    kw: dict[str, Any] = {"dest": prefix + f.name, "default": None, "help": helptext}
+    base = _base(tp)
+    if base is bool:
+        parser.add_argument(*flags, action=argparse.BooleanOptionalAction, **kw)
+    elif typing.get_origin(base) is tuple:
+        args = typing.get_args(base)
+        fixed = not (len(args) == 2 and args[1] is Ellipsis)
+        parser.add_argument(*flags, nargs=len(args) if fixed else "+", **kw)
+    elif typing.get_origin(base) is typing.Literal:
+        choices = ",".join(str(a) for a in typing.get_args(base))
+        parser.add_argument(*flags, metavar="{" + choices + "}", **kw)
+    else:
+        parser.add_argument(*flags, **kw)
+
+
+def add_flags(
+    parser: argparse.ArgumentParser | argparse._ArgumentGroup, cls: type, prefix: str = ""
+) -> None:
+    """One ``--<prefix><field>`` flag per field of ``cls`` (values checked by :func:`from_flags`)."""
+    kinds = field_types(cls)
     for f in dataclasses.fields(cls):
-        if not f.init:
-            continue
-        tp = field_types(cls)[f.name]
-        flag = "--" + (prefix + f.name).replace("_", "-")
-        dest = prefix + f.name
-        default = f.default if f.default is not dataclasses.MISSING else None
-        helptext = f"{help_text(f)} ({_describe(tp)}; default {default!r})"
-        if tp is bool:
-            parser.add_argument(
-                flag, dest=dest, action=argparse.BooleanOptionalAction, default=None, help=helptext
-            )
-        elif typing.get_origin(tp) is tuple:
-            parser.add_argument(flag, dest=dest, nargs="+", default=None, help=helptext)
-        else:
-            parser.add_argument(flag, dest=dest, default=None, help=helptext)
+        if f.init:
+            add_field_flag(parser, f, kinds[f.name], prefix)
 
 
 def _from_text(text: Any, tp: Any) -> Any:
@@ -164,22 +192,31 @@ def _from_text(text: Any, tp: Any) -> Any:
                 return float(text)
             except ValueError:
                 pass
+        if kind is bool and text.lower() in ("true", "false"):
+            return text.lower() == "true"
     return text
 
 
-def from_flags(cls: type[T], args: argparse.Namespace, prefix: str = "") -> T:
-    """Build ``cls`` from the flags :func:`add_flags` declared; unset flags keep the defaults.
-
-    Errors name the flag (``--horizon must be a number, got 'x'``).
-    """
+def flag_values(cls: type, args: argparse.Namespace, prefix: str = "") -> dict[str, Any]:
+    """The fields of ``cls`` whose flags were given, checked and converted (errors name the flag)."""
     values = {}
     for name, tp in field_types(cls).items():
         text = getattr(args, prefix + name, None)
         if text is not None:
-            flag = "--" + (prefix + name).replace("_", "-")
-            values[name] = convert(_from_text(text, tp), tp, flag)
+            values[name] = convert(_from_text(text, tp), tp, flag_name(name, prefix))
+    return values
+
+
+def from_flags(cls: type[T], args: argparse.Namespace, prefix: str = "", base: T | None = None) -> T:
+    """Build ``cls`` from the flags :func:`add_flags` declared; unset flags keep the defaults.
+
+    With ``base`` (e.g. a config read from a file), unset flags keep ``base``'s values instead.
+    Errors name the flag (``--horizon must be a number, got 'x'``).
+    """
+    values = flag_values(cls, args, prefix)
+    start = {} if base is None else {f.name: getattr(base, f.name) for f in dataclasses.fields(cls) if f.init}  # type: ignore[arg-type]
     try:
-        return cls(**values)
+        return cls(**{**start, **values})
     except UserInputError as exc:
         raise UserInputError(f"command line: {exc}") from None
 

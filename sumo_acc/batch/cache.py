@@ -5,24 +5,26 @@ from __future__ import annotations
 import collections
 import time
 
-from sumo_acc.controllers import Controller, ControllerSpec, make_controller
+from typing import Any
+
+from sumo_acc.controllers import Controller, as_config, make_controller
 from sumo_acc.params import ACCParams
 
 CACHE_SIZE = 16  # controllers kept per process (one solver each)
-_cache: collections.OrderedDict[tuple[ControllerSpec, ACCParams], Controller] = (
+_cache: collections.OrderedDict[tuple[Any, ACCParams], Controller] = (
     collections.OrderedDict()
 )
 
 
-def cached_controller(spec: ControllerSpec, params: ACCParams) -> tuple[Controller, float]:
-    """This process's controller for ``spec`` (built on first use) and its build time [s]."""
-    key = (spec, params)
+def cached_controller(spec: Any, params: ACCParams) -> tuple[Controller, float]:
+    """This process's controller for a config (built on first use) and its build time [s]."""
+    key = (as_config(spec), params)
     ctrl = _cache.get(key)
     if ctrl is not None:
         _cache.move_to_end(key)
         return ctrl, 0.0
     t0 = time.perf_counter()
-    ctrl = make_controller(spec, params)
+    ctrl = make_controller(key[0], params)
     build = time.perf_counter() - t0
     _cache[key] = ctrl
     while len(_cache) > CACHE_SIZE:

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import importlib.util
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -38,8 +37,9 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import GRIDS, MAX_SPEED, PARAM_RANGES, STATE_BOUND, ACCParams, validate_state
 from sumo_acc.paths import project_root
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant
 from sumo_acc.scene import PointLeadScene
+from sumo_acc.validation import number, numbers
 
 
 @dataclass(frozen=True)
@@ -57,26 +57,32 @@ class ScenarioCase:
     duration_s: float | None = None  # episode length [s]; None = the scene's or episode_s
 
     def config(self) -> dict[str, Any]:
-        """The case as plain values (for episode ids and result columns)."""
+        """The case as plain values (for episode ids and result columns); absent = None."""
         la = self.lead_accel
         return {
             "scenario": self.scenario,
             "scenario_kind": self.kind,
-            "grid": self.grid,
-            "route": self.route,
+            "grid": self.grid or None,
+            "route": self.route or None,
             "state_index": self.state_index,
             "e0": self.x0[0],
             "ev0": self.x0[1],
             "a0": self.x0[2],
             "v0": self.v0,
-            "lead_accel": ""
+            "lead_accel": None
             if la is None
             else (f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"),
-            "duration_s": math.nan if self.duration_s is None else self.duration_s,
+            "duration_s": self.duration_s,
         }
 
+    @staticmethod
+    def columns() -> tuple[str, ...]:
+        """The names :meth:`config` returns."""
+        return tuple(ScenarioCase("", "", (0.0, 0.0, 0.0), 0.0).config())
 
-EpisodeFn = Callable[[ScenarioCase, Controller, PlantSpec, ACCParams, int], EpisodeResult]
+
+# (case, controller, plant config, params, seed) -> result
+EpisodeFn = Callable[[ScenarioCase, Controller, Any, ACCParams, int], EpisodeResult]
 ExpandFn = Callable[[Mapping[str, Any], str, Path, ACCParams], list[ScenarioCase]]
 
 
@@ -86,35 +92,10 @@ class ScenarioKind:
 
     keys: frozenset[str]  # keys allowed in its [[scenarios]] table besides name and kind
     expand: ExpandFn  # table -> cases; raises UserInputError naming the key
-    available: Callable[[], str | None]  # None when usable, else why not
-    episode: EpisodeFn  # (case, controller, plant spec, params, seed) -> result
+    episode: EpisodeFn  # (case, controller, plant config, params, seed) -> result
 
 
 # ---------------------------------------------------------------- value parsing helpers
-
-
-def _number(
-    value: Any, where: str, key: str, minimum: float | None = None, maximum: float | None = None
-) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise UserInputError(f"{where}: {key} must be a finite number, got {value!r}")
-    if minimum is not None and value < minimum:
-        raise UserInputError(f"{where}: {key} must be >= {minimum:g}, got {value!r}")
-    if maximum is not None and value > maximum:
-        raise UserInputError(f"{where}: {key} must be <= {maximum:g}, got {value!r}")
-    return float(value)
-
-
-def _numbers(
-    value: Any, where: str, key: str, minimum: float | None = None, maximum: float | None = None
-) -> list[float]:
-    """One number or a non-empty list of numbers."""
-    if isinstance(value, list):
-        if not value:
-            raise UserInputError(f"{where}: {key} must not be an empty list")
-        return [_number(v, where, f"{key}[{i}]", minimum, maximum) for i, v in enumerate(value)]
-    return [_number(value, where, key, minimum, maximum)]
-
 
 def _states(value: Any, where: str) -> list[tuple[float, float, float]]:
     """``x0`` as one state [e, e_v, a] or a list of states."""
@@ -129,7 +110,7 @@ def _states(value: Any, where: str) -> list[tuple[float, float, float]]:
         key = "x0" if len(rows) == 1 else f"x0[{i}]"
         if len(row) != 3:
             raise UserInputError(f"{where}: {key} must have 3 values [e, e_v, a], got {row!r}")
-        e, ev, a = (_number(v, where, key) for v in row)
+        e, ev, a = (number(v, where, key) for v in row)
         validate_state((e, ev, a), f"{where}: {key}")  # magnitudes bounded (params.STATE_BOUND)
         out.append((e, ev, a))
     return out
@@ -169,14 +150,14 @@ def _expand_com(
         ]
     else:
         states = _states(table["x0"], where)
-    speeds = _numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
+    speeds = numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
     lead: float | tuple[float, ...] | None = None
     if "lead_accel" in table:
         la = table["lead_accel"]
         lead = (
-            tuple(_numbers(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2]))
+            tuple(numbers(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2]))
             if isinstance(la, list)
-            else _number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
+            else number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
         )
     if lead is None:
         dv_lead = 0.0
@@ -214,7 +195,7 @@ def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
 
 
 def com_episode_fn(
-    case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
+    case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
     """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
     scene = PointLeadScene(_lead_accel_fn(case.lead_accel))
@@ -224,26 +205,36 @@ def com_episode_fn(
 
 # ---------------------------------------------------------------- kind "sumo"
 
-SUMO_MODULE = "sumo_acc.traffic"  # the SUMO helper's package, imported only when needed
-
-
 def _traffic() -> Any:
-    """The SUMO traffic package, or None when it is not installed (yet)."""
+    """The SUMO traffic package (imported only when a SUMO scenario is parsed or run)."""
+    return importlib.import_module("sumo_acc.traffic")
+
+
+def _sumo_cases(
+    path: Path,
+    where: str,
+    states: list[tuple[float, float, float]] | None,
+    speeds: list[float] | None,
+    duration: float | None,
+    params: ACCParams,
+) -> list[tuple[tuple[float, float, float], int, float]]:
+    """(x0, state index, v0) of one route file, each checked against the route's start."""
+    traffic = _traffic()
     try:
-        spec = importlib.util.find_spec(SUMO_MODULE)
-    except (ImportError, ValueError):
-        spec = None
-    if spec is None:
-        return None
-    module = importlib.import_module(SUMO_MODULE)
-    needed = ("load_scenario", "sumo_episode", "initial_speed")
-    return module if all(hasattr(module, n) for n in needed) else None
-
-
-def _sumo_available() -> str | None:
-    if _traffic() is None:
-        return f"the SUMO scenarios ({SUMO_MODULE}.sumo_episode) are not installed yet"
-    return None
+        scenario = traffic.load_scenario(path)
+    except UserInputError as exc:
+        raise UserInputError(f"{where}: route {path.name}: {exc}") from None
+    short = duration is not None and duration < scenario.duration
+    run = dataclasses.replace(scenario, duration=duration) if short else scenario
+    out = []
+    for i, x0 in enumerate(states or [tuple(scenario.x0)]):
+        for v0 in speeds or [float(traffic.initial_speed(scenario, x0))]:
+            try:  # the route's start checks, before any episode runs
+                run.check(params, x0, v0)
+            except UserInputError as exc:
+                raise UserInputError(f"{where}: route {path.name}: {exc}") from None
+            out.append((x0, i, v0))
+    return out
 
 
 def _expand_sumo(
@@ -254,66 +245,36 @@ def _expand_sumo(
     ``x0`` and ``v0`` default to the route file's own (its ``x0`` param and the ego's
     ``departSpeed``, or with a lead cycle the cycle's first speed minus e_v0).
     """
-    name = table["name"]
     if "route" not in table:
         raise UserInputError(f"{where}: route (a .rou.xml file) is required for kind 'sumo'")
     routes = table["route"] if isinstance(table["route"], list) else [table["route"]]
     if not routes:
         raise UserInputError(f"{where}: route must not be an empty list")
     paths = [resolve_path(r, where, "route", base) for r in routes]
-    given_states = _states(table["x0"], where) if "x0" in table else None
-    given_speeds = (
-        _numbers(table["v0"], where, "v0", minimum=0.0, maximum=MAX_SPEED)
-        if "v0" in table
-        else None
+    states = _states(table["x0"], where) if "x0" in table else None
+    speeds = (
+        numbers(table["v0"], where, "v0", minimum=0.0, maximum=MAX_SPEED) if "v0" in table else None
     )
     duration = None
     if "duration_s" in table:
         longest = PARAM_RANGES["episode_s"][1]
-        duration = _number(table["duration_s"], where, "duration_s", params.dt, longest)
+        duration = number(table["duration_s"], where, "duration_s", params.dt, longest)
         params.steps(duration, f"{where}: duration_s")
-    traffic = _traffic()
-    cases = []
-    for path in paths:
-        scenario = None
-        if traffic is not None:
-            try:
-                scenario = traffic.load_scenario(path)
-            except UserInputError as exc:
-                raise UserInputError(f"{where}: route {path.name}: {exc}") from None
-        states = given_states or [tuple(scenario.x0) if scenario else (0.0, 0.0, 0.0)]
-        for i, x0 in enumerate(states):
-            if given_speeds is not None:
-                speeds = given_speeds
-            elif scenario is not None:
-                speeds = [float(traffic.initial_speed(scenario, x0))]
-            else:
-                speeds = [0.0]
-            for v0 in speeds:
-                if scenario is not None:  # the route's start checks, before any episode runs
-                    short = duration is not None and duration < scenario.duration
-                    run = dataclasses.replace(scenario, duration=duration) if short else scenario
-                    try:
-                        run.check(params, x0, v0)
-                    except UserInputError as exc:
-                        raise UserInputError(f"{where}: route {path.name}: {exc}") from None
-            cases += [
-                ScenarioCase(name, "sumo", x0, v0, i, route=str(path), duration_s=duration)
-                for v0 in speeds
-            ]
-    return cases
+    return [
+        ScenarioCase(table["name"], "sumo", x0, v0, i, route=str(path), duration_s=duration)
+        for path in paths
+        for x0, i, v0 in _sumo_cases(path, where, states, speeds, duration, params)
+    ]
 
 
 def sumo_episode_fn(
-    case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
+    case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
     """A SUMO episode through the SUMO helper's ``sumo_episode`` (the common control loop).
 
     Length: the scenario's (a drive cycle sets its own), cut to ``duration_s`` if the case has one.
     """
     traffic = _traffic()
-    if traffic is None:
-        raise RuntimeError(_sumo_available())
     scenario = traffic.load_scenario(Path(case.route))
     if case.duration_s is not None and case.duration_s < scenario.duration:
         scenario = dataclasses.replace(scenario, duration=case.duration_s)
@@ -326,13 +287,11 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
         keys=frozenset({"grid", "x0", "v0", "lead_accel"}),
         expand=_expand_com,
-        available=lambda: None,
         episode=com_episode_fn,
     ),
     "sumo": ScenarioKind(
         keys=frozenset({"route", "x0", "v0", "duration_s"}),
         expand=_expand_sumo,
-        available=_sumo_available,
         episode=sumo_episode_fn,
     ),
 }

@@ -36,7 +36,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import TMP_PREFIX, atomic_write, atomic_write_text
 
 # Bump whenever the columns of a result row or of a trajectory change meaning or name.
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 SCHEMA = "schema.json"
 EPISODES = "episodes.parquet"
 PARTS = "parts"

@@ -1,8 +1,14 @@
-"""Helpers shared by the sub-commands: output formatting and common options (light imports)."""
+"""Helpers shared by the sub-commands: output formatting and common options (light imports).
+
+:func:`add_component_flags` and :func:`component_from_args` give every command the same flags for
+a registered component (docs/cli.md, "Component flags"): ``--controller KIND`` (or ``--plant``)
+and one flag per config field of the registered kinds, derived from the config classes.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -10,8 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from sumo_acc.configs import add_field_flag, field_types, flag_name, from_flags
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import MAX_SEED
+from sumo_acc.registry import Registry
 
 
 def _clean(value: Any) -> Any:
@@ -116,3 +124,59 @@ def bounded_int(lo: int, hi: int) -> Callable[[str], int]:
 
     parse.__name__ = f"integer in [{lo}, {hi}]"
     return parse
+
+
+def _owners(registry: Registry) -> dict[str, list[str]]:
+    """Each config field name of the registry's kinds -> the kinds that declare it."""
+    out: dict[str, list[str]] = {}
+    for kind in registry:
+        for name in field_types(registry.config_class(kind)):
+            out.setdefault(name, []).append(kind)
+    return out
+
+
+def add_component_flags(
+    parser: argparse.ArgumentParser, registry: Registry, default: str | None, prefix: str = ""
+) -> None:
+    """``--<role> KIND`` (the registered names) plus a flag per config field of every kind.
+
+    A field two kinds share (MPC's and IPO's ``--solver``) is one flag; its help names the
+    kinds it applies to. ``default=None`` makes ``--<role>`` required. Read the flags back with
+    :func:`component_from_args`.
+    """
+    role = registry.role
+    group = parser.add_argument_group(f"{role} (docs/batch.md, section Components)")
+    group.add_argument(
+        flag_name(role, prefix),
+        dest=prefix + role,
+        choices=sorted(registry),
+        default=default,
+        required=default is None,
+        help=f"the {role}" + (f" (default {default})" if default else ""),
+    )
+    owners = _owners(registry)
+    for name, kinds in owners.items():
+        cls = registry.config_class(kinds[0])
+        f = next(f for f in dataclasses.fields(cls) if f.name == name)
+        note = f" [{role} {' or '.join(kinds)}]"
+        add_field_flag(group, f, field_types(cls)[name], prefix, note)
+
+
+def component_from_args(
+    args: argparse.Namespace, registry: Registry, prefix: str = "", base: Any = None
+) -> Any:
+    """The config of the kind ``--<role>`` names, from its flags (others' flags are an error).
+
+    ``base`` (a config of that kind, e.g. read from a file) gives the values of unset flags.
+    """
+    role = registry.role
+    kind = getattr(args, prefix + role)
+    cls = registry.config_class(kind, flag_name(role, prefix))
+    mine = set(field_types(cls))
+    for name, kinds in _owners(registry).items():
+        if name not in mine and getattr(args, prefix + name, None) is not None:
+            raise UserInputError(
+                f"{flag_name(name, prefix)} applies to {flag_name(role, prefix)} "
+                f"{' or '.join(kinds)} only, not {kind}"
+            )
+    return from_flags(cls, args, prefix, base)

@@ -1,19 +1,24 @@
 """Training configuration: the paper's DDPG settings (docs/formulation.md section 3) as defaults.
 
-Light on purpose (no torch, no SB3): the ``train`` command's parser takes its defaults from here.
+Light on purpose (no torch, no SB3): the ``train`` command derives its flags from these fields
+(help, unit and extra spellings in each field's metadata; :mod:`sumo_acc.configs`) and reads
+``--config FILE.toml`` of them (docs/cli.md, "Training flags").
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
-from typing import Any
+import typing
+from dataclasses import asdict, dataclass, field
+from typing import Any, Literal
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import MAX_SEED
 
-ALGOS = ("ddpg", "td3", "sac")
-NOISE_TYPES = ("normal", "ou")
+Algo = Literal["ddpg", "td3", "sac"]
+NoiseType = Literal["normal", "ou"]
+ALGOS: tuple[str, ...] = typing.get_args(Algo)
+NOISE_TYPES: tuple[str, ...] = typing.get_args(NoiseType)
 DEFAULT_OBS_SCALE = (15.0, 5.0, 3.0)  # [m, m/s, m/s^2]: e_nmax, training e_v range, |u_min|
 
 
@@ -33,6 +38,17 @@ INT_MAX: dict[str, tuple[int, str]] = {
     "gradient_steps": (1_000_000, "gradient steps per update"),
     "seed": (MAX_SEED, "a seed of the simulators and generators"),
 }
+_COUNTS = (
+    "total_steps",
+    "buffer_size",
+    "batch_size",
+    "train_freq",
+    "n_envs",
+    "eval_every",
+    "n_val",
+    "threads",
+    "n_step",
+)
 MAX_LAYERS, MAX_WIDTH = 8, 4096  # hidden layers and units per layer
 FLOAT_MAX: dict[str, tuple[float, str]] = {
     "noise_std": (100.0, "m/s^2"),
@@ -41,7 +57,16 @@ FLOAT_MAX: dict[str, tuple[float, str]] = {
 }
 
 
+def _f(default: Any, help_text: str, unit: str = "", aliases: tuple[str, ...] = ()) -> Any:
+    """A field with its help, unit and extra flag spellings (read by :mod:`sumo_acc.configs`)."""
+    meta: dict[str, Any] = {"help": help_text, "aliases": aliases}
+    if unit:
+        meta["unit"] = unit
+    return field(default=default, metadata=meta)
+
+
 def _check_bounds(c: TrainConfig) -> None:
+    """Sizes below the limits of :data:`INT_MAX`, :data:`FLOAT_MAX` and the network's."""
     for name, (hi, why) in INT_MAX.items():
         if getattr(c, name) > hi:
             raise UserInputError(
@@ -87,51 +112,58 @@ class TrainConfig:
     back into training; it is validated beside the live actor and can be the kept model.
     """
 
-    algo: str = "ddpg"
-    total_steps: int = 1_000_000  # environment transitions [-]
-    seed: int = 0
-    critic_lr: float = 1e-3  # SB3 learning_rate (critic; SAC: all nets) [-]
-    lr_decay: bool = False  # decay both learning rates linearly to 0 over total_steps
-    actor_lr: float = 1e-4  # [-]
-    tau: float = 0.001  # target update rate [-]
-    gamma: float = 0.99  # discount [-]
-    buffer_size: int = 500_000  # replay memory [transitions]
-    batch_size: int = 64  # mini-batch [transitions]
-    noise_std: float = 0.02  # exploration noise on u, stationary std [m/s^2] (ddpg/td3)
-    noise_type: str = "normal"  # "normal": white Gaussian; "ou": Ornstein-Uhlenbeck
-    noise_corr_s: float = 1.0  # OU correlation time [s]
-    n_step: int = 1  # n-step returns in the critic target (SB3 NStepReplayBuffer) [-]
-    hidden: tuple[int, ...] = (64, 64)  # ReLU units per hidden layer, actor and critic
-    batch_norm: bool | None = None  # None = on for ddpg/td3; SAC has no BN option
-    obs_scale: tuple[float, float, float] = DEFAULT_OBS_SCALE  # [m, m/s, m/s^2]
-    learning_starts: int = 1_000  # random-action transitions before the first update [-]
-    train_freq: int = 1  # env steps (of all n_envs) between updates [-]
-    gradient_steps: int = -1  # -1: as many as transitions collected [-]
-    n_envs: int = 1  # lockstep training envs [-]
-    eval_every: int = 10_000  # transitions between validations [-]
-    n_val: int = 20  # validation initial states [-]
-    threads: int = 1  # torch threads [-]
-    fused_adam: bool = True  # one fused kernel per Adam step (same update, faster)
-    pin_equilibrium: bool = False  # actor gives exactly u = 0 at x = 0 (no batch norm)
-    dead_zone: float = 0.0  # pinned actor's soft-threshold half-width (pre-tanh units) [-]
-    reward_critic: bool = False  # Q = known stage reward + learned remainder (ddpg/td3)
-    policy_avg: float = 0.0  # EMA decay per transition of the averaged actor; 0 = off [-]
+    algo: Algo = _f("ddpg", "learning algorithm")
+    total_steps: int = _f(1_000_000, "environment transitions", "-", aliases=("--steps",))
+    seed: int = _f(0, "seed of the environments, networks and noise")
+    critic_lr: float = _f(1e-3, "critic learning rate (SAC: all nets)", "-")
+    lr_decay: bool = _f(False, "decay both learning rates linearly to 0 over total_steps")
+    actor_lr: float = _f(1e-4, "actor learning rate", "-")
+    tau: float = _f(0.001, "target update rate", "-")
+    gamma: float = _f(0.99, "discount", "-")
+    buffer_size: int = _f(500_000, "replay memory", "transitions")
+    batch_size: int = _f(64, "mini-batch", "transitions")
+    noise_std: float = _f(0.02, "exploration noise on u, stationary std (ddpg/td3)", "m/s^2")
+    noise_type: NoiseType = _f("normal", "white Gaussian or Ornstein-Uhlenbeck noise")
+    noise_corr_s: float = _f(1.0, "OU noise correlation time", "s", aliases=("--noise-corr",))
+    n_step: int = _f(1, "n-step returns in the critic target", "-")
+    hidden: tuple[int, ...] = _f((64, 64), "ReLU units per hidden layer, actor and critic")
+    batch_norm: bool | None = _f(None, "batch norm between hidden layers; none = on for ddpg/td3")
+    obs_scale: tuple[float, float, float] = _f(
+        DEFAULT_OBS_SCALE, "observation scales E EV A", "m, m/s, m/s^2"
+    )
+    learning_starts: int = _f(1_000, "random-action transitions before the first update", "-")
+    train_freq: int = _f(1, "env steps (of all n_envs) between updates", "-")
+    gradient_steps: int = _f(-1, "gradient steps per update; -1 = one per transition", "-")
+    n_envs: int = _f(1, "lockstep training envs", "-")
+    eval_every: int = _f(10_000, "transitions between validations", "-")
+    n_val: int = _f(20, "validation initial states", "-")
+    threads: int = _f(1, "torch threads", "-")
+    fused_adam: bool = _f(True, "one fused kernel per Adam step (same update, faster)")
+    pin_equilibrium: bool = _f(False, "actor gives exactly u = 0 at x = 0 (no batch norm)")
+    dead_zone: float = _f(0.0, "pinned actor's soft-threshold half-width, pre-tanh units", "-")
+    reward_critic: bool = _f(False, "Q = known stage reward + learned remainder (ddpg/td3)")
+    policy_avg: float = _f(0.0, "EMA decay per transition of an averaged actor; 0 = off", "-")
 
     def __post_init__(self) -> None:
+        self._check_choices()
+        self._check_counts()
+        self._check_rates()
+        self._check_shapes()
+        _check_bounds(self)
+        self._check_options()
+
+    def _check_choices(self) -> None:
+        """The algorithm and the noise type are known ones."""
         if self.algo not in ALGOS:
             raise UserInputError(f"algo must be one of {', '.join(ALGOS)}, got {self.algo!r}")
-        ints = (
-            "total_steps",
-            "buffer_size",
-            "batch_size",
-            "train_freq",
-            "n_envs",
-            "eval_every",
-            "n_val",
-            "threads",
-            "n_step",
-        )
-        for name in ints:
+        if self.noise_type not in NOISE_TYPES:
+            raise UserInputError(
+                f"noise_type must be one of {', '.join(NOISE_TYPES)}, got {self.noise_type!r}"
+            )
+
+    def _check_counts(self) -> None:
+        """Sizes and counts are integers >= 1 (learning_starts >= 0, gradient_steps -1 allowed)."""
+        for name in _COUNTS:
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 1):
                 raise UserInputError(f"TrainConfig.{name} must be an integer >= 1, got {value!r}")
@@ -139,17 +171,16 @@ class TrainConfig:
             raise UserInputError(
                 f"TrainConfig.learning_starts must be >= 0, got {self.learning_starts!r}"
             )
-        if not (
-            isinstance(self.gradient_steps, int)
-            and (self.gradient_steps >= 1 or self.gradient_steps == -1)
-        ):
-            raise UserInputError(
-                f"TrainConfig.gradient_steps must be >= 1 or -1, got {self.gradient_steps!r}"
-            )
+        g = self.gradient_steps
+        if not (isinstance(g, int) and (g >= 1 or g == -1)):
+            raise UserInputError(f"TrainConfig.gradient_steps must be >= 1 or -1, got {g!r}")
         if not (isinstance(self.seed, int) and self.seed >= 0):
             raise UserInputError(
                 f"TrainConfig.seed must be a non-negative integer, got {self.seed!r}"
             )
+
+    def _check_rates(self) -> None:
+        """Rates in (0, 1]; noise, correlation time, averaging and dead zone in range."""
         for name in ("critic_lr", "actor_lr", "tau", "gamma"):
             value = getattr(self, name)
             if not (math.isfinite(value) and 0 < value <= 1):
@@ -158,6 +189,19 @@ class TrainConfig:
             raise UserInputError(
                 f"TrainConfig.noise_std must be >= 0 m/s^2, got {self.noise_std!r}"
             )
+        if not (math.isfinite(self.noise_corr_s) and self.noise_corr_s > 0):
+            raise UserInputError(
+                f"TrainConfig.noise_corr_s must be > 0 s, got {self.noise_corr_s!r}"
+            )
+        if not (math.isfinite(self.policy_avg) and 0 <= self.policy_avg < 1):
+            raise UserInputError(
+                f"TrainConfig.policy_avg must be in [0, 1), got {self.policy_avg!r}"
+            )
+        if not (math.isfinite(self.dead_zone) and self.dead_zone >= 0):
+            raise UserInputError(f"TrainConfig.dead_zone must be >= 0, got {self.dead_zone!r}")
+
+    def _check_shapes(self) -> None:
+        """Hidden widths positive; three positive observation scales."""
         if not self.hidden or any(not (isinstance(h, int) and h >= 1) for h in self.hidden):
             raise UserInputError(
                 f"TrainConfig.hidden must be positive layer widths, got {self.hidden!r}"
@@ -168,25 +212,13 @@ class TrainConfig:
             raise UserInputError(
                 f"TrainConfig.obs_scale must be 3 positive numbers, got {self.obs_scale!r}"
             )
-        _check_bounds(self)
-        if self.noise_type not in NOISE_TYPES:
-            raise UserInputError(
-                f"noise_type must be one of {', '.join(NOISE_TYPES)}, got {self.noise_type!r}"
-            )
-        if not (math.isfinite(self.noise_corr_s) and self.noise_corr_s > 0):
-            raise UserInputError(
-                f"TrainConfig.noise_corr_s must be > 0 s, got {self.noise_corr_s!r}"
-            )
-        if not (math.isfinite(self.policy_avg) and 0 <= self.policy_avg < 1):
-            raise UserInputError(
-                f"TrainConfig.policy_avg must be in [0, 1), got {self.policy_avg!r}"
-            )
+
+    def _check_options(self) -> None:
+        """Options that need another: pinning, dead zone, reward critic, batch norm."""
         if self.pin_equilibrium and (self.algo == "sac" or self.use_batch_norm):
             raise UserInputError(
                 "pin_equilibrium needs ddpg or td3 without batch norm (add --no-batch-norm)"
             )
-        if not (math.isfinite(self.dead_zone) and self.dead_zone >= 0):
-            raise UserInputError(f"TrainConfig.dead_zone must be >= 0, got {self.dead_zone!r}")
         if self.dead_zone > 0 and not self.pin_equilibrium:
             raise UserInputError("dead_zone needs pin_equilibrium (--pin-equilibrium)")
         if self.reward_critic and self.algo == "sac":

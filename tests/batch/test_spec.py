@@ -6,12 +6,14 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acc.batch import load_batch, run_batch
+from sumo_acc.batch import load_batch
 from sumo_acc.batch.scenarios import resolve_path
 from sumo_acc.cli import main
+from sumo_acc.controllers import CONTROLLERS
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import GRIDS
 from sumo_acc.paths import project_root
+from sumo_acc.plants import PLANTS
 
 
 def test_cross_product_counts_and_labels(small_batch: Path) -> None:
@@ -153,7 +155,7 @@ BAD += [
     ),
     (
         "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='mpc'\nsolver='magic'\n",
-        "[[controllers]] #1: unknown MPC solver 'magic'",
+        "[[controllers]] #1: solver must be one of 'newton', 'ipopt', got 'magic'",
     ),
     (
         "[batch]\nname='x'\n" + SCEN + "[[controllers]]\nkind='ipo'\nn_steps=0\n",
@@ -201,35 +203,16 @@ def test_malformed_file_rejected_before_anything_runs(write, small_text, tmp_pat
     assert not out.exists()  # nothing ran, nothing was written
 
 
-def test_unregistered_kinds_are_listed_not_run(write, tmp_path) -> None:
-    spec = load_batch(
-        write(
-            "[batch]\nname='x'\n"
-            + SCEN
-            + CTRL
-            + "[[controllers]]\nkind='not-yet'\n[[plants]]\nkind='future'\n"
-        )
-    )
-    missing = spec.unavailable()
-    assert any("'not-yet' is not registered" in m for m in missing)
-    assert any("'future' is not registered" in m for m in missing)
-    assert spec.available_only() is None  # no registered plant left: nothing to run
-    spec = load_batch(
-        write(
-            "[batch]\nname='x'\n"
-            + SCEN
-            + CTRL
-            + "[[controllers]]\nkind='not-yet'\n[[plants]]\nkind='future'\n"
-            + "[[plants]]\nkind='com'\n",
-            "b.toml",
-        )
-    )
-    kept = spec.available_only()
-    assert kept is not None
-    assert [c.spec.kind for c in kept.controllers] == ["mpc"]
-    assert [p.spec.kind for p in kept.plants] == ["com"]
-    with pytest.raises(UserInputError, match="not registered"):
-        run_batch(spec, tmp_path / "out", workers=0, progress=False)
+@pytest.mark.parametrize("section", ["controllers", "plants"])
+def test_unknown_kind_fails_at_parse_naming_the_registered_ones(write, section: str) -> None:
+    extra = f"[[{section}]]\nkind='not-yet'\n"
+    text = "[batch]\nname='x'\n" + SCEN + CTRL + extra
+    with pytest.raises(UserInputError) as info:
+        load_batch(write(text))
+    msg = str(info.value)
+    assert f"[[{section}]] #" in msg and "'not-yet'" in msg and "\n" not in msg
+    registry = CONTROLLERS if section == "controllers" else PLANTS
+    assert all(kind in msg for kind in registry)
 
 
 def test_paths_resolve_beside_the_file_then_project(tmp_path) -> None:
@@ -243,16 +226,6 @@ def test_paths_resolve_beside_the_file_then_project(tmp_path) -> None:
     assert shipped == (project_root() / "routes" / "constant.rou.xml").resolve()
     with pytest.raises(UserInputError, match="route file 'routes/none.rou.xml' not found"):
         resolve_path("routes/none.rou.xml", "f", "route", tmp_path)
-
-
-def test_unbuildable_controller_fails_strict_or_is_set_aside(write) -> None:
-    text = "[batch]\nname='x'\n" + SCEN + CTRL + "[[controllers]]\nkind='mpc'\nsolver='magic'\n"
-    with pytest.raises(UserInputError, match="unknown MPC solver 'magic'"):
-        load_batch(write(text))
-    spec = load_batch(write(text, "b.toml"), strict=False)
-    assert any("cannot be built: unknown MPC solver" in m for m in spec.unavailable())
-    kept = spec.available_only()
-    assert kept is not None and [c.label for c in kept.controllers] == ["mpc h=1"]
 
 
 def test_bad_route_file_rejected_at_load(write, tmp_path) -> None:
