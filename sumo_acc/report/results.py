@@ -46,11 +46,14 @@ MPC5 = Method("mpc", 5.0)
 
 
 def method_of(row: Any) -> Method:
-    """The method of one result row (a namedtuple from ``itertuples`` or a Series)."""
-    kind = str(row.controller_kind)
+    """The method of one result row (a namedtuple from ``itertuples`` or a Series).
+
+    Read from the columns ``controller_kind`` and ``horizon`` (the config field of the
+    controllers that have one; null in the other rows, docs/batch.md "Columns").
+    """
     h = getattr(row, "horizon", None)
-    horizon = float(h) if kind == "mpc" and h is not None and not pd.isna(h) else None
-    return Method(kind, horizon)
+    horizon = None if h is None or pd.isna(h) else float(h)
+    return Method(str(row.controller_kind), horizon)
 
 
 def with_methods(df: pd.DataFrame) -> pd.DataFrame:

@@ -12,7 +12,6 @@ import pytest
 from sumo_acc.batch import load_batch
 from sumo_acc.cli import main
 from sumo_acc.commands.reproduce import EXPERIMENTS, run_experiments
-from sumo_acc.controllers import CONTROLLERS
 from sumo_acc.paths import data_dir, project_root
 
 SHIPPED = sorted(p.name for p in data_dir("experiments").glob("*.toml"))
@@ -24,9 +23,7 @@ def test_every_section_has_a_shipped_file() -> None:
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_shipped_batch_files_are_valid(name) -> None:
-    spec = load_batch(data_dir("experiments") / name, strict=False)
-    for why in spec.unavailable():  # only parts that have not landed yet may be missing
-        assert "not registered" in why or "agent" in why, why
+    spec = load_batch(data_dir("experiments") / name)
     assert spec.episodes()
     assert spec.reduced().episodes()
     assert len(spec.reduced().episodes()) <= len(spec.episodes())
@@ -35,9 +32,9 @@ def test_shipped_batch_files_are_valid(name) -> None:
 def test_grid_sections_hold_the_papers_rows() -> None:
     spec = load_batch(data_dir("experiments") / "sec4_2_grids.toml")
     eps = spec.episodes()
-    per = {(e.case.scenario, e.controller.label) for e in eps}
-    assert {("normal", "mpc h=5"), ("normal", "ipo"), ("cutin", "drl")} <= per
-    assert sum(e.case.scenario == "normal" and e.controller.label == "ipo" for e in eps) == 75
+    per = {(e.case.scenario, e.controller.kind, getattr(e.controller.config, "horizon", None)) for e in eps}
+    assert {("normal", "mpc", 5.0), ("normal", "ipo", None), ("cutin", "drl", None)} <= per
+    assert sum(e.case.scenario == "normal" and e.controller.kind == "ipo" for e in eps) == 75
     delay = load_batch(data_dir("experiments") / "sec4_3_delay.toml")
     assert {p.spec.delay for p in delay.plants} == {0.1, 0.2, 0.4}
     single = load_batch(data_dir("experiments") / "sec4_1_single.toml")
@@ -53,11 +50,9 @@ def test_grid_sections_hold_the_papers_rows() -> None:
 
 def test_reproduce_quick_41_and_report(tmp_path: Path, capsys) -> None:
     rows = run_experiments(tmp_path, quick=True, workers=0, only=["4.1"], progress=False)
-    out = capsys.readouterr().out
+    capsys.readouterr()
     assert [r["section"] for r in rows] == ["4.1"]
     assert rows[0]["failed"] == 0 and rows[0]["ran"] == rows[0]["episodes"] > 0
-    if "drl" not in CONTROLLERS:
-        assert "skipping controller 'drl'" in out and rows[0]["state"] == "partial"
     done = subprocess.run(
         [
             sys.executable,

@@ -8,7 +8,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from sumo_acc.batch import SCENARIO_KINDS, load_batch, run_batch
+from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.controllers import ControllerSpec, make_controller
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
@@ -32,7 +32,6 @@ horizon = 1.0
 
 
 def test_sumo_kind(write, tmp_path: Path) -> None:
-    assert SCENARIO_KINDS["sumo"].available() is None
     spec = load_batch(write(BATCH))
     rep = run_batch(spec, tmp_path, workers=0, progress=False)
     row = rep.table.iloc[0]

@@ -73,3 +73,38 @@ def test_jax_backend_bad_input_exits_2_before_importing_jax(tmp_path, capsys, ex
     assert message in err and "\n" not in err and "Traceback" not in err
     assert not out.exists()
     assert ("jax" in sys.modules) == jax_loaded
+
+
+def test_config_file_with_flags_on_top(tmp_path):
+    import argparse
+
+    from sumo_acc.commands.train import add_parser, config_from_args
+    from sumo_acc.rl.config import TrainConfig
+
+    path = tmp_path / "train.toml"
+    path.write_text('algo = "td3"\ntotal_steps = 500\nhidden = [16, 16]\nseed = 1\n')
+    parser = argparse.ArgumentParser()
+    add_parser(parser.add_subparsers())
+    args = parser.parse_args(["train", "--out", str(tmp_path / "o"), "--config", str(path)])
+    assert config_from_args(args) == TrainConfig(algo="td3", total_steps=500, hidden=(16, 16), seed=1)
+    args = parser.parse_args(
+        ["train", "--out", str(tmp_path / "o"), "--config", str(path), "--seed", "7", "--steps", "9"]
+    )
+    assert config_from_args(args) == TrainConfig(algo="td3", total_steps=9, hidden=(16, 16), seed=7)
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("algoo = 'td3'\n", "unknown key(s) algoo; allowed: actor_lr, algo"),
+        ("hidden = 'wide'\n", "hidden must be a list (an integer each), got 'wide'"),
+        ("algo = 'td4'\n", "algo must be one of 'ddpg', 'td3', 'sac', got 'td4'"),
+        ("algo = \n", "not valid TOML"),
+    ],
+)
+def test_bad_config_files_exit_2_naming_the_file(tmp_path, capsys, text, message):
+    path = tmp_path / "train.toml"
+    path.write_text(text)
+    assert main(["train", "--out", str(tmp_path / "run"), "--config", str(path), "--check"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and str(path) in err and "\n" not in err, err
