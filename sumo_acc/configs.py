@@ -165,7 +165,7 @@ def add_field_flag(
 def add_flags(
     parser: argparse.ArgumentParser | argparse._ArgumentGroup, cls: type, prefix: str = ""
 ) -> None:
-    """One ``--<prefix><field>`` flag per field of ``cls`` (values checked by :func:`from_flags`)."""
+    """One ``--<prefix><field>`` flag per field of ``cls`` (read back by :func:`from_flags`)."""
     kinds = field_types(cls)
     for f in dataclasses.fields(cls):
         if f.init:
@@ -198,7 +198,7 @@ def _from_text(text: Any, tp: Any) -> Any:
 
 
 def flag_values(cls: type, args: argparse.Namespace, prefix: str = "") -> dict[str, Any]:
-    """The fields of ``cls`` whose flags were given, checked and converted (errors name the flag)."""
+    """The fields of ``cls`` whose flags were given, checked and converted (errors name flags)."""
     values = {}
     for name, tp in field_types(cls).items():
         text = getattr(args, prefix + name, None)
@@ -207,14 +207,16 @@ def flag_values(cls: type, args: argparse.Namespace, prefix: str = "") -> dict[s
     return values
 
 
-def from_flags(cls: type[T], args: argparse.Namespace, prefix: str = "", base: T | None = None) -> T:
+def from_flags(
+    cls: type[T], args: argparse.Namespace, prefix: str = "", base: T | None = None
+) -> T:
     """Build ``cls`` from the flags :func:`add_flags` declared; unset flags keep the defaults.
 
     With ``base`` (e.g. a config read from a file), unset flags keep ``base``'s values instead.
     Errors name the flag (``--horizon must be a number, got 'x'``).
     """
     values = flag_values(cls, args, prefix)
-    start = {} if base is None else {f.name: getattr(base, f.name) for f in dataclasses.fields(cls) if f.init}  # type: ignore[arg-type]
+    start = {} if base is None else {name: getattr(base, name) for name in field_types(cls)}
     try:
         return cls(**{**start, **values})
     except UserInputError as exc:

@@ -67,7 +67,9 @@ def int_at_least(value: Any, where: str, key: str, minimum: int) -> int:
 
 def seed_list(value: Any, where: str, largest: int) -> tuple[int, ...]:
     """A non-empty list of distinct seeds in [0, largest] (SUMO's seed is a C int)."""
-    if not (isinstance(value, list) and value and all(is_int(s) and 0 <= s <= largest for s in value)):
+    if not (
+        isinstance(value, list) and value and all(is_int(s) and 0 <= s <= largest for s in value)
+    ):
         raise UserInputError(
             f"{where}: seeds must be a non-empty list of integers in [0, {largest}]"
             " (SUMO's seed is a C int)"

@@ -101,7 +101,9 @@ def test_column_names_are_disjoint_across_roles_and_one_type_per_name() -> None:
 
     here = sys.modules[__name__]
     here.A, here.B = A, B  # type: ignore[attr-defined]
-    clash = Registry("x", {"a": Component(f"{__name__}:A", ""), "b": Component(f"{__name__}:B", "")})
+    clash = Registry(
+        "x", {"a": Component(f"{__name__}:A", ""), "b": Component(f"{__name__}:B", "")}
+    )
     with pytest.raises(TypeError, match="field 'delay' has type"):
         clash.fields()
 

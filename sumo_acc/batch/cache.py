@@ -4,16 +4,13 @@ from __future__ import annotations
 
 import collections
 import time
-
 from typing import Any
 
 from sumo_acc.controllers import Controller, as_config, make_controller
 from sumo_acc.params import ACCParams
 
 CACHE_SIZE = 16  # controllers kept per process (one solver each)
-_cache: collections.OrderedDict[tuple[Any, ACCParams], Controller] = (
-    collections.OrderedDict()
-)
+_cache: collections.OrderedDict[tuple[Any, ACCParams], Controller] = collections.OrderedDict()
 
 
 def cached_controller(spec: Any, params: ACCParams) -> tuple[Controller, float]:

@@ -77,9 +77,7 @@ def _header(doc: Mapping[str, Any], src: str) -> tuple[str, str, tuple[int, ...]
     check_keys(batch, _BATCH_KEYS, where)
     name = batch.get("name")
     if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise UserInputError(
-            f"{where} name must be letters, digits, '.', '-' or '_', got {name!r}"
-        )
+        raise UserInputError(f"{where} name must be letters, digits, '.', '-' or '_', got {name!r}")
     description = batch.get("description", "")
     if not isinstance(description, str):
         raise UserInputError(f"{where} description must be a string")
@@ -155,14 +153,18 @@ def _entries(
         for k, v in values.items():
             if _is_path(types[k]) and v is not None:
                 values[k] = resolve_path(v, where, k, base)
-        config = config_from_mapping(registry.config_class(kind), values, where)
+        config: Any = config_from_mapping(registry.config_class(kind), values, where)
         registry.check(config, params, where)
         out.append(ComponentEntry(kind, config, label_of(label, config, given), given))
     return out
 
 
 def _components(
-    registry: Registry, tables: list[dict[str, Any]], section: str, src: str, ctx: tuple[Path, ACCParams]
+    registry: Registry,
+    tables: list[dict[str, Any]],
+    section: str,
+    src: str,
+    ctx: tuple[Path, ACCParams],
 ) -> tuple[ComponentEntry, ...]:
     """Every ``[[section]]`` table's entries; two entries may not share a label."""
     out: list[ComponentEntry] = []

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -96,6 +95,7 @@ class ScenarioKind:
 
 
 # ---------------------------------------------------------------- value parsing helpers
+
 
 def _states(value: Any, where: str) -> list[tuple[float, float, float]]:
     """``x0`` as one state [e, e_v, a] or a list of states."""
@@ -204,6 +204,7 @@ def com_episode_fn(
 
 
 # ---------------------------------------------------------------- kind "sumo"
+
 
 def _traffic() -> Any:
     """The SUMO traffic package (imported only when a SUMO scenario is parsed or run)."""

@@ -1,6 +1,8 @@
-"""Batch definitions, split into :mod:`.model` (what a batch is and its result columns),
-:mod:`.reduction` (the ``[quick]`` version) and :mod:`.parsing` (the TOML file); the names are
-re-exported here for the callers that import them from this module.
+"""Batch definitions: the names of :mod:`.model`, :mod:`.reduction` and :mod:`.parsing`.
+
+:mod:`.model` holds what a batch is and its result columns, :mod:`.reduction` the ``[quick]``
+version, :mod:`.parsing` the TOML file; the names are re-exported here for the callers that
+import them from this module.
 """
 
 from sumo_acc.batch.model import (

@@ -45,6 +45,4 @@ def build(params: ACCParams, config: IPOConfig) -> Controller:
     """The IPO controller of ``config``."""
     from sumo_acc.controllers.ipo import IPO
 
-    return IPO(
-        params, n_steps=config.n_steps, solver=config.solver, replan_tol=config.replan_tol
-    )
+    return IPO(params, n_steps=config.n_steps, solver=config.solver, replan_tol=config.replan_tol)

@@ -49,11 +49,13 @@ class MPCConfig:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):
-            raise UserInputError(f"horizon must be a positive number of seconds, got {self.horizon!r}")
+            raise UserInputError(
+                f"horizon must be a positive number of seconds, got {self.horizon!r}"
+            )
 
     def check(self, params: ACCParams) -> None:
         """The horizon is a multiple of ``dt`` and at most the episode."""
-        check_horizon(self.horizon, params, "horizon")
+        check_horizon(self.horizon, params)
 
 
 def build(params: ACCParams, config: MPCConfig) -> Controller:

@@ -57,7 +57,9 @@ class COMConfig:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.delay) and self.delay >= 0):
-            raise UserInputError(f"delay must be a finite number of seconds >= 0, got {self.delay!r}")
+            raise UserInputError(
+                f"delay must be a finite number of seconds >= 0, got {self.delay!r}"
+            )
 
     def check(self, params: ACCParams) -> None:
         """The delay is at most the episode."""

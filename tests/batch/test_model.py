@@ -99,7 +99,7 @@ def test_parsing_builds_no_controller_and_imports_no_solver(write) -> None:
 
 def test_a_linear_gain_sweep_runs_end_to_end(write, tmp_path: Path) -> None:
     """TOML sweep of the linear ACC's gains: each row equals the same episode run directly."""
-    text = f"""
+    text = """
     [batch]
     name = "gains"
     [params]

@@ -32,7 +32,10 @@ def test_shipped_batch_files_are_valid(name) -> None:
 def test_grid_sections_hold_the_papers_rows() -> None:
     spec = load_batch(data_dir("experiments") / "sec4_2_grids.toml")
     eps = spec.episodes()
-    per = {(e.case.scenario, e.controller.kind, getattr(e.controller.config, "horizon", None)) for e in eps}
+    per = {
+        (e.case.scenario, e.controller.kind, getattr(e.controller.config, "horizon", None))
+        for e in eps
+    }
     assert {("normal", "mpc", 5.0), ("normal", "ipo", None), ("cutin", "drl", None)} <= per
     assert sum(e.case.scenario == "normal" and e.controller.kind == "ipo" for e in eps) == 75
     delay = load_batch(data_dir("experiments") / "sec4_3_delay.toml")

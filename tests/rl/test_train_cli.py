@@ -86,9 +86,21 @@ def test_config_file_with_flags_on_top(tmp_path):
     parser = argparse.ArgumentParser()
     add_parser(parser.add_subparsers())
     args = parser.parse_args(["train", "--out", str(tmp_path / "o"), "--config", str(path)])
-    assert config_from_args(args) == TrainConfig(algo="td3", total_steps=500, hidden=(16, 16), seed=1)
+    assert config_from_args(args) == TrainConfig(
+        algo="td3", total_steps=500, hidden=(16, 16), seed=1
+    )
     args = parser.parse_args(
-        ["train", "--out", str(tmp_path / "o"), "--config", str(path), "--seed", "7", "--steps", "9"]
+        [
+            "train",
+            "--out",
+            str(tmp_path / "o"),
+            "--config",
+            str(path),
+            "--seed",
+            "7",
+            "--steps",
+            "9",
+        ]
     )
     assert config_from_args(args) == TrainConfig(algo="td3", total_steps=9, hidden=(16, 16), seed=7)
 

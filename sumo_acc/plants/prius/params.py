@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field, fields
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams, is_multiple
@@ -241,7 +241,7 @@ def check_delay(delay: float) -> float:
     return float(delay)
 
 
-def _prius_field(name: str, help_text: str, unit: str) -> dataclasses.Field:  # type: ignore[type-arg]
+def _prius_field(name: str, help_text: str, unit: str) -> Any:
     """A field of :class:`HFMConfig` defaulting to the :class:`PriusParams` figure of ``name``."""
     return field(default=getattr(PriusParams, name), metadata={"help": help_text, "unit": unit})
 

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.errors import UserInputError
+from sumo_acc.errors import SimulationError, UserInputError
 from sumo_acc.params import ACCParams, is_multiple
 from sumo_acc.plants.base import EgoState
 from sumo_acc.plants.prius import kernel
@@ -149,7 +149,7 @@ class PriusPlant:
     def step(self, u: float) -> EgoState:
         """Hold command ``u`` [m/s^2] for one control step (ten 10 ms model steps)."""
         if not math.isfinite(u):
-            raise UserInputError(f"HFM command must be finite, got {u!r}")
+            raise SimulationError(f"HFM command must be finite, got {u!r}")
         s, v, a = self._kernel(self._x, self._k, float(u))
         return EgoState(s, v, a)
 
