@@ -1,8 +1,8 @@
 """Batches of episodes: definitions (TOML), a resumable parallel runner, a Parquet results store.
 
 ``load_batch(path)`` validates a batch file; ``run_batch(spec, out)`` runs or resumes it on a
-local process pool or a Dask cluster. See :mod:`sumo_acc.batch.spec` for the file format and
-:mod:`sumo_acc.batch.store` for the results layout.
+local process pool or a Dask cluster. See :mod:`sumo_acc.batch.parsing` (docs/batch.md) for the
+file format and :mod:`sumo_acc.batch.store` for the results layout.
 """
 
 from sumo_acc.batch.runner import (

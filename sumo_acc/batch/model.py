@@ -27,7 +27,6 @@ from sumo_acc.controllers import CONTROLLERS
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import project_root
 from sumo_acc.plants import PLANTS
-from sumo_acc.registry import Registry
 
 FIXED_COLUMNS = (
     "batch",
@@ -62,6 +61,11 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _asdict(config: Any) -> dict[str, Any]:
+    """A config's fields by name (shallow: paths and tuples stay as they are)."""
+    return {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
+
+
 @functools.cache
 def config_columns() -> tuple[tuple[str, ...], tuple[str, ...]]:
     """The controller and plant field columns; raises if a name would hold two meanings."""
@@ -76,8 +80,9 @@ def config_columns() -> tuple[tuple[str, ...], tuple[str, ...]]:
     return ctrl, plant
 
 
-def _fields(registry: Registry, names: tuple[str, ...], config: Any) -> dict[str, Any]:
-    mine = {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
+def _fields(names: tuple[str, ...], config: Any) -> dict[str, Any]:
+    """``config``'s value of each column in ``names``; None for the fields it does not have."""
+    mine = _asdict(config)
     return {n: _plain(mine[n]) if n in mine else None for n in names}
 
 
@@ -122,10 +127,6 @@ ControllerEntry = ComponentEntry
 PlantEntry = ComponentEntry
 
 
-def _asdict(config: Any) -> dict[str, Any]:
-    return {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
-
-
 @dataclass(frozen=True)
 class Episode:
     """One episode of a batch: a case, a controller, a plant, a seed."""
@@ -166,10 +167,10 @@ class Episode:
             "route": portable(self.case.route),
             "controller": self.controller.label,
             "controller_kind": self.controller.kind,
-            **_fields(CONTROLLERS, ctrl_cols, self.controller.config),
+            **_fields(ctrl_cols, self.controller.config),
             "plant": self.plant.label,
             "plant_kind": self.plant.kind,
-            **_fields(PLANTS, plant_cols, self.plant.config),
+            **_fields(plant_cols, self.plant.config),
             "seed": self.seed,
             "episode_s": self.params.episode_s,
         }
