@@ -41,6 +41,7 @@ from sumo_acc.controllers._newton import NewtonSolver
 from sumo_acc.controllers._shooting import IpoptShooting, NewtonShooting, Solution
 from sumo_acc.experiment import com_episode
 from sumo_acc.model import com_step, stage_cost
+from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0, ACCParams
 from sumo_acc.plants import PlantSpec
 from sumo_acc.threads import single_threaded_blas
@@ -88,7 +89,7 @@ def mpc_episode(mpc: MPC, params: ACCParams) -> dict[str, float]:
     cost = 0.0
     for k in range(params.n_steps):
         t0 = time.perf_counter()
-        u = mpc.act(x)
+        u = mpc.act(Observation.exact(x))
         times[k] = time.perf_counter() - t0
         cost += stage_cost(x, u, params)
         x = com_step(x, u, params)
@@ -175,6 +176,7 @@ import time
 t0 = time.perf_counter()
 import numpy as np
 import sumo_acc.controllers as c
+from sumo_acc.observation import Observation
 import sys
 t1 = time.perf_counter()
 numba_at_import = "numba" in sys.modules
@@ -182,10 +184,10 @@ import sumo_acc.controllers._newton_kernels  # numba and the BLAS/LAPACK pointer
 t1b = time.perf_counter()
 mpc = c.MPC(horizon=5.0, newton_method={method!r}, compiled=True)
 t2 = time.perf_counter()
-mpc.act(np.array([5.0, 5.0, 0.0]))
+mpc.act(Observation.exact(np.array([5.0, 5.0, 0.0])))
 t3 = time.perf_counter()
 mpc.reset()  # the same cold solve again, now that everything is loaded
-mpc.act(np.array([5.0, 5.0, 0.0]))
+mpc.act(Observation.exact(np.array([5.0, 5.0, 0.0])))
 t4 = time.perf_counter()
 print(t1 - t0, t1b - t1, t2 - t1b, t3 - t2, t4 - t3, numba_at_import)
 """

@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 import torch as th
 
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
 from sumo_acc.rl import TrainConfig
@@ -203,7 +204,7 @@ def drl_episode_s(agent: Path | None) -> dict[str, float]:
     state = np.array([5.0, 5.0, 0.0])
     t0 = time.perf_counter()
     for _ in range(200):
-        ctrl.act(state)
+        ctrl.act(Observation.exact(state))
     return {"episode_s_median": float(np.median(walls)), "act_200_s": time.perf_counter() - t0}
 
 

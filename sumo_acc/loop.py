@@ -1,7 +1,9 @@
-"""The control loop, once: state read-out, controller, plant, traffic, episode log and summary.
+"""The control loop, once: state read-out, sensor, controller, plant, traffic, log and summary.
 
 Pure COM runs, SUMO runs and both gymnasium environments go through :class:`ControlLoop`; only
-the :class:`~sumo_acc.scene.Scene` and the :class:`~sumo_acc.plants.base.Plant` differ.
+the :class:`~sumo_acc.scene.Scene` and the :class:`~sumo_acc.plants.base.Plant` differ. What the
+controller sees is an :class:`~sumo_acc.observation.Observation` from the loop's one sensor stage
+(:meth:`ControlLoop.observe`, docs/observation.md); the cost always uses the true state.
 """
 
 from __future__ import annotations
@@ -16,10 +18,12 @@ import numpy as np
 
 from sumo_acc.controllers.base import Controller
 from sumo_acc.model import cost_terms, gap_error
+from sumo_acc.observation import EMPTY, Observation
 from sumo_acc.params import DEFAULT_V0, ACCParams, validate_state
 from sumo_acc.plants.base import EgoState, Plant
 from sumo_acc.safety import safety_metrics
 from sumo_acc.scene import LeadView, Scene, StepEvents
+from sumo_acc.sensor import PERFECT, Sensor, SensorConfig
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -28,6 +32,18 @@ if TYPE_CHECKING:
 def acc_state(lead: LeadView, ego: EgoState, p: ACCParams) -> np.ndarray:
     """The ACC state [e [m], e_v [m/s], a [m/s^2]] (docs/formulation.md section 1), formed once."""
     return np.array([gap_error(lead.gap, ego.v, p), lead.v - ego.v, ego.a])
+
+
+def commands_wanted(controller: Controller, plant: Plant) -> int:
+    """How many of the last commands the observation carries (docs/observation.md section 1).
+
+    As many as the controller asks for (its optional ``observation_commands``, default 0) or
+    the plant's delay holds unapplied (ceil(delay / dt) for a plant with a ``delay`` [s]),
+    whichever is more.
+    """
+    asked = int(getattr(controller, "observation_commands", 0))
+    delay = getattr(plant, "delay", 0.0) or 0.0
+    return max(asked, math.ceil(delay / plant.dt - 1e-9))
 
 
 @dataclass
@@ -40,26 +56,69 @@ class StepOutcome:
 
 
 class ControlLoop:
-    """One scene and one plant, stepped at ``params.dt``."""
+    """One scene and one plant, stepped at ``params.dt``, with the sensor stage ``sensor``.
 
-    def __init__(self, scene: Scene, plant: Plant, params: ACCParams | None = None) -> None:
+    ``state`` is the true ACC state; :meth:`observe` is what a controller sees of it.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        plant: Plant,
+        params: ACCParams | None = None,
+        sensor: SensorConfig = PERFECT,
+    ) -> None:
         self.scene = scene
         self.plant = plant
         self.params = params or ACCParams()
+        self.sensor_config = sensor
+        self.sensor = Sensor(sensor, self.params.dt)
         self.k = 0
         self.ego = EgoState(0.0, 0.0, 0.0)
         self.lead: LeadView | None = None
         self.state = np.zeros(3)
 
-    def reset(self, x0: Any, v0: float = DEFAULT_V0) -> np.ndarray:
-        """Start an episode from ACC state ``x0`` with ego speed ``v0`` [m/s]; return the state."""
+    def reset(
+        self, x0: Any, v0: float = DEFAULT_V0, seed: int = 0, n_commands: int = 0
+    ) -> np.ndarray:
+        """Start an episode from ACC state ``x0`` with ego speed ``v0`` [m/s]; return the state.
+
+        ``seed`` seeds the sensor stage; the observations carry the last ``n_commands``.
+        """
         x0 = validate_state(x0)
         ego = self.scene.reset(x0, float(v0), self.params)
         self.ego = self.plant.reset(ego)
         self.k = 0
         self.lead = self.scene.observe()
         self.state = acc_state(self.lead, self.ego, self.params)
+        self.restart_sensor(self.sensor_config, seed, n_commands)
         return self.state
+
+    def restart_sensor(
+        self, config: SensorConfig, seed: int | np.random.Generator, n_commands: int
+    ) -> None:
+        """Use sensor ``config`` from the current state on (a gymnasium environment's noise)."""
+        if config != self.sensor_config or n_commands != self.sensor.m:
+            self.sensor_config = config
+            self.sensor = Sensor(config, self.params.dt, 1, n_commands)
+        self.sensor.reset(self.state, seed)
+
+    def observe(self) -> Observation | None:
+        """What the controller sees now, or None when the sample is dropped (docs/observation.md).
+
+        The measurement is ``state`` itself under a perfect sensor.
+        """
+        lead = self.lead
+        assert lead is not None, "reset() first"
+        sensor = self.sensor
+        x = self.state
+        z, arrived = sensor.measure(x)
+        if not arrived[0]:
+            return None
+        v_lead = lead.v if z is x else lead.v + (z[1] - x[1])
+        t = self.k * self.params.dt
+        commands = sensor.commands[0].copy() if sensor.m else EMPTY  # a snapshot, not the buffer
+        return Observation(z, x, t, self.ego.v, v_lead, lead.a, commands)
 
     def step(self, u: float) -> StepOutcome:
         """Apply command ``u`` [m/s^2] for one step; log the stage cost c(x_k, u_k)."""
@@ -86,6 +145,7 @@ class ControlLoop:
             "gap": lead.gap,
         }
         self.ego = self.plant.step(u)
+        self.sensor.sent(u)
         row.update(self.plant.signals())
         events = self.scene.advance(self.ego)
         self.k += 1
@@ -175,9 +235,12 @@ def run_episode(
     x0: Any,
     v0: float = DEFAULT_V0,
     n_steps: int | None = None,
+    seed: int = 0,
 ) -> EpisodeResult:
     """Run ``controller`` on ``loop`` from ``x0`` for ``n_steps`` (default: the episode length).
 
+    The controller acts on :meth:`ControlLoop.observe`; on a dropped sample it is not called
+    and the last command is held (docs/observation.md section 2). ``seed`` seeds the sensor.
     The episode stops early on a collision or a non-finite command; the summary says which
     (``status`` is ``"ok"``, ``"collision"`` or ``"nonfinite_action"``). A non-finite command is
     reported and never applied.
@@ -185,15 +248,21 @@ def run_episode(
     n = loop.params.n_steps if n_steps is None else int(n_steps)
     t_start = time.perf_counter()
     controller.reset()
-    state = loop.reset(x0, v0)
+    state = loop.reset(x0, v0, seed, commands_wanted(controller, loop.plant))
     rows: list[dict[str, float]] = []
     solve = np.empty(n)
+    solved = 0
     status, detail = "ok", ""
     collision: StepEvents | None = None
     for k in range(n):
-        t0 = time.perf_counter()
-        u = float(controller.act(state))
-        solve[k] = time.perf_counter() - t0
+        obs = loop.observe()
+        if obs is None:
+            u = float(loop.sensor.last_u[0])
+        else:
+            t0 = time.perf_counter()
+            u = float(controller.act(obs))
+            solve[solved] = time.perf_counter() - t0
+            solved += 1
         if not math.isfinite(u):
             status, detail = (
                 "nonfinite_action",
@@ -207,7 +276,7 @@ def run_episode(
             status, collision = "collision", out.events
             break
     wall = time.perf_counter() - t_start
-    summary = summarize(rows, solve[: len(rows)], wall, n, loop.params.dt)
+    summary = summarize(rows, solve[: min(solved, len(rows))], wall, n, loop.params.dt)
     summary["status"] = status
     summary["collision"] = collision is not None
     summary["impact_speed"] = math.nan
@@ -218,6 +287,8 @@ def run_episode(
         detail = collision.detail
     if detail:
         summary["detail"] = detail
+    if not loop.sensor_config.perfect:  # the default's columns stay today's (batch schema)
+        summary["dropped_samples"] = int(loop.sensor.dropped[0])
     summary.update(loop.plant.summary())
     diag = controller.diagnostics()
     summary["solver_failures"] = int(diag.get("solver_failures", 0))

@@ -17,6 +17,7 @@ import numpy as np
 from sumo_acc.controllers.linear import LinearACC, LinearACCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.model import affine_map, ego_step, gap_error
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState
 from sumo_acc.plants.com import COMPlant
@@ -261,7 +262,7 @@ def simulate_platoon(
             s[i, k], v[i, k] = ego[i - 1].s, ego[i - 1].v
             e[i, k] = gap_error(s[i - 1, k] - s[i, k] - length, v[i, k], params)
             x = np.array([e[i, k], v[i - 1, k] - v[i, k], ego[i - 1].a])
-            u[i, k] = ctrl.act(x)
+            u[i, k] = ctrl.act(Observation.exact(x))
             ego[i - 1] = plant.step(u[i, k])
     return PlatoonRun(t, v, e, u, sum(c.saturated for c in cars))
 

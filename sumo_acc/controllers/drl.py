@@ -27,6 +27,7 @@ import numpy as np
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import atomic_write
+from sumo_acc.observation import Observation, ObservationBatch
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
 
@@ -264,13 +265,26 @@ class DRLController:
         """Stateless policy: only the counters are reset."""
         self._nonfinite = 0
 
-    def act(self, state: np.ndarray) -> float:
+    def act(self, obs: Observation) -> float:
         """Return u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1]."""
-        a = self.actor.single(state)
+        a = self.actor.single(obs.state)
         if not np.isfinite(a):
             self._nonfinite += 1
             return a
         return self.params.action_to_u(min(1.0, max(-1.0, a)))
+
+    def act_batch(self, batch: ObservationBatch) -> np.ndarray:
+        """The commands u [m/s^2] of N vehicles in one actor call, shape (N,).
+
+        Equal to :meth:`act` row by row to rounding (a matrix product instead of N
+        matrix-vector products); non-finite actions pass through unchanged and are counted.
+        """
+        a = self.actor(batch.state)[:, 0]
+        finite = np.isfinite(a)
+        self._nonfinite += int(a.size - np.count_nonzero(finite))
+        to_u = self.params.action_to_u
+        u = np.array([to_u(x) for x in np.clip(a, -1.0, 1.0).tolist()])
+        return np.where(finite, u, a)
 
     def diagnostics(self) -> dict[str, Any]:
         """The agent used and how many non-finite actions were produced."""

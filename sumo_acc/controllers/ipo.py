@@ -12,6 +12,7 @@ from sumo_acc.controllers._condensed import CondensedProblem
 from sumo_acc.controllers._newton import NewtonSolver
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
 from sumo_acc.errors import UserInputError
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 
@@ -116,9 +117,9 @@ class IPO:
     def _condensed(self, n: int) -> CondensedProblem:
         return self._condensed_cached(n, self.params)
 
-    def act(self, state: np.ndarray) -> float:
+    def act(self, obs: Observation) -> float:
         """Return the next input of the open-loop plan (solving it at the first call)."""
-        state = np.asarray(state, dtype=float)
+        state = np.asarray(obs.state, dtype=float)
         if self._k >= self.n:
             raise RuntimeError(f"IPO plan covers {self.n} steps; step {self._k} was asked for")
         if self.result is None:

@@ -16,6 +16,7 @@ import numpy as np
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.model import affine_map, com_step
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 
@@ -84,8 +85,9 @@ class LinearACC:
         self.steps = 0
         self.saturated = 0
 
-    def act(self, state: np.ndarray) -> float:
-        """Return u [m/s^2] for the state [e [m], e_v [m/s], a [m/s^2]]."""
+    def act(self, obs: Observation) -> float:
+        """Return u [m/s^2] for the measured state [e [m], e_v [m/s], a [m/s^2]]."""
+        state = obs.state
         k_e, k_v, k_a = self._k
         u = k_e * float(state[0]) + k_v * float(state[1]) + k_a * float(state[2])
         self.steps += 1

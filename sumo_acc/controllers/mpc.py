@@ -8,6 +8,7 @@ import numpy as np
 
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
 from sumo_acc.errors import UserInputError
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 
@@ -77,9 +78,9 @@ class MPC:
         self.iterations_total = 0
         self.last: Solution | None = None
 
-    def act(self, state: np.ndarray) -> float:
-        """Solve the horizon problem from ``state`` and return its first input [m/s^2]."""
-        x0 = np.asarray(state, dtype=float)
+    def act(self, obs: Observation) -> float:
+        """Solve the horizon problem from the measured state and return its first input [m/s^2]."""
+        x0 = np.asarray(obs.state, dtype=float)
         sol = self._primary.solve(x0, self._warm)
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)

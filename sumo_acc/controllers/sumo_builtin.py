@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from sumo_acc.errors import UserInputError
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 # () -> (ego speed now [m/s], the car-following model's ego speed one step later [m/s])
@@ -46,8 +47,11 @@ class SumoBuiltinACC:
         self.steps = 0
         self.clipped = 0
 
-    def act(self, state: np.ndarray) -> float:
-        """The command that makes the ego reach SUMO's ACC speed after one step [m/s^2]."""
+    def act(self, obs: Observation) -> float:
+        """The command that makes the ego reach SUMO's ACC speed after one step [m/s^2].
+
+        SUMO's model reads the traffic itself (the scene's callable), not ``obs``.
+        """
         if self._follow is None:
             raise UserInputError(
                 "controller 'sumo-acc' is SUMO's own ACC model and needs a SUMO scenario: "

@@ -14,6 +14,7 @@ from sumo_acc.envs.observation import OBS_BOUND, Observer
 from sumo_acc.envs.render import Frame, Window, draw
 from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop, StepOutcome
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 RENDER_MODES = ("human", "rgb_array")
@@ -115,8 +116,14 @@ class CarFollowingBase(gym.Env):
             self.render()
         if self._observer is None:
             return state.astype(np.float32)
-        assert self._loop.lead is not None
-        return self._observer.reset(state, self._loop.lead, self.np_random)
+        observer = self._observer
+        self._loop.restart_sensor(observer.sensor, self.np_random, observer.m)
+        return observer.reset(self._observation())
+
+    def _observation(self) -> Observation:
+        obs = self._loop.observe()
+        assert obs is not None  # the environments' sensor drops no sample
+        return obs
 
     def _after_step(
         self, result: tuple[np.ndarray, float, bool, bool, dict[str, Any]], state: np.ndarray
@@ -126,8 +133,7 @@ class CarFollowingBase(gym.Env):
         self._needs_reset = terminated or truncated
         self._u, self._reward = info["u"], reward
         if self._observer is not None:
-            assert self._loop.lead is not None
-            obs = self._observer.step(state, self._loop.lead, info["u"], self.np_random)
+            obs = self._observer.step(self._observation())
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info

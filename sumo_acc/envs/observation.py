@@ -1,7 +1,8 @@
 """The observation variants of both environments (``docs/environments.md`` section 3).
 
-Per control step the features are the ACC state [e, e_v, a] (with Gaussian noise on e and e_v
-when configured), optionally followed by the leader's speed and acceleration. The observation
+Per control step the features are the ACC state [e, e_v, a] as the loop's sensor stage measures
+it (with Gaussian noise on e and e_v when configured; docs/observation.md), optionally followed
+by the leader's speed (measured) and acceleration. The observation
 stacks the last ``obs_history`` of those (oldest first), then the last ``obs_commands`` commands
 u sent (oldest first). Before the first step the history repeats the initial observation and the
 commands equal the initial acceleration a0 (the plants' steady-state assumption). With
@@ -15,8 +16,9 @@ import numpy as np
 from gymnasium import spaces
 
 from sumo_acc.envs.config import EnvConfig
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
-from sumo_acc.scene import LeadView
+from sumo_acc.sensor import SensorConfig
 
 # Generous physical bounds [m, m/s, m/s^2]: no car-following state gets near them.
 OBS_BOUND = np.array([1e4, 100.0, 50.0], dtype=np.float32)
@@ -36,7 +38,11 @@ def feature_scales(params: ACCParams, lead: bool) -> np.ndarray:
 
 
 class Observer:
-    """Builds the configured observation from the true state, the leader and the commands."""
+    """Builds the configured observation from the loop's :class:`Observation` each step.
+
+    The noise is the loop's sensor stage's (:attr:`sensor`, docs/observation.md section 2),
+    drawn from the environment's generator; the commands are the observation's.
+    """
 
     def __init__(self, cfg: EnvConfig, params: ACCParams) -> None:
         self.k, self.m, self.lead = cfg.obs_history, cfg.obs_commands, cfg.obs_lead
@@ -52,37 +58,27 @@ class Observer:
             self.scale = np.ones(bound.size)
         hi = (bound / self.scale).astype(np.float32)
         self.space = spaces.Box(-hi, hi, dtype=np.float32)
-        self.noise_std = np.array([cfg.noise_e, cfg.noise_e_v])
-        self.noisy = cfg.noisy
+        self.sensor = SensorConfig(noise_gap=cfg.noise_e, noise_rel_speed=cfg.noise_e_v)
         self._hist = np.zeros((self.k, self.n_feat))
-        self._cmds = np.zeros(self.m)
 
-    def _features(self, state: np.ndarray, lead: LeadView, rng: np.random.Generator) -> np.ndarray:
+    def _features(self, obs: Observation) -> np.ndarray:
         f = np.empty(self.n_feat)
-        f[:3] = state
-        if self.noisy:
-            f[:2] += rng.normal(0.0, self.noise_std)
+        f[:3] = obs.state
         if self.lead:
-            f[3], f[4] = lead.v, lead.a
+            f[3], f[4] = obs.v_lead, obs.a_lead
         return f
 
-    def _pack(self) -> np.ndarray:
-        obs = np.concatenate([self._hist.reshape(-1), self._cmds]) / self.scale
+    def _pack(self, commands: np.ndarray) -> np.ndarray:
+        obs = np.concatenate([self._hist.reshape(-1), commands]) / self.scale
         return obs.astype(np.float32)
 
-    def reset(self, state: np.ndarray, lead: LeadView, rng: np.random.Generator) -> np.ndarray:
+    def reset(self, obs: Observation) -> np.ndarray:
         """The first observation of an episode."""
-        self._hist[:] = self._features(state, lead, rng)
-        self._cmds[:] = state[2]
-        return self._pack()
+        self._hist[:] = self._features(obs)
+        return self._pack(obs.commands)
 
-    def step(
-        self, state: np.ndarray, lead: LeadView, u: float, rng: np.random.Generator
-    ) -> np.ndarray:
-        """The observation after a step in which command ``u`` [m/s^2] was sent."""
+    def step(self, obs: Observation) -> np.ndarray:
+        """The observation after a step."""
         self._hist[:-1] = self._hist[1:]
-        self._hist[-1] = self._features(state, lead, rng)
-        if self.m:
-            self._cmds[:-1] = self._cmds[1:]
-            self._cmds[-1] = u
-        return self._pack()
+        self._hist[-1] = self._features(obs)
+        return self._pack(obs.commands)

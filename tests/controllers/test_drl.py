@@ -9,6 +9,7 @@ from sumo_acc.controllers import CONTROLLERS, Controller, ControllerSpec, make_c
 from sumo_acc.controllers.drl import DRLController, default_agent_path, numpy_actor
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
+from sumo_acc.observation import Observation
 from sumo_acc.params import GRIDS, ACCParams
 from sumo_acc.rl import TrainConfig
 from sumo_acc.rl.train import build_model, make_env
@@ -52,16 +53,16 @@ def test_numpy_actor_matches_sb3(tmp_path, kw):
     p = ACCParams()
     for x in obs[:5]:
         a = float(model.predict(x, deterministic=True)[0][0])
-        assert ctrl.act(x) == pytest.approx(p.action_to_u(a), abs=1e-5)
+        assert ctrl.act(Observation.exact(x)) == pytest.approx(p.action_to_u(a), abs=1e-5)
 
 
 def test_deterministic_and_in_bounds(agent):
     ctrl = DRLController(agent[1])
     p = ACCParams()
     states = GRIDS["cutin"].states()
-    u1 = [ctrl.act(s) for s in states]
+    u1 = [ctrl.act(Observation.exact(s)) for s in states]
     ctrl.reset()
-    u2 = [ctrl.act(s) for s in states]
+    u2 = [ctrl.act(Observation.exact(s)) for s in states]
     assert u1 == u2
     assert all(p.u_min <= u <= p.u_max for u in u1)
 
@@ -71,7 +72,9 @@ def test_save_load_round_trip_identical_actions(agent, tmp_path):
     model.save(tmp_path / "again.zip")
     a, b = DRLController(path), DRLController(tmp_path / "again.zip")
     states = GRIDS["normal"].states()
-    assert [a.act(s) for s in states] == [b.act(s) for s in states]
+    assert [a.act(Observation.exact(s)) for s in states] == [
+        b.act(Observation.exact(s)) for s in states
+    ]
 
 
 def test_episode_uses_controller_on_the_com(agent):

@@ -81,7 +81,8 @@ def test_loading_an_agent_with_its_npz_needs_no_torch(agent, tmp_path):
         path = tmp_path / path.name
     code = (
         "import sys; from sumo_acc.controllers.drl import DRLController; "
-        f"c = DRLController({str(path)!r}); c.act([1.0, 0.0, 0.0]); "
+        "from sumo_acc.observation import Observation; "
+        f"c = DRLController({str(path)!r}); c.act(Observation.exact([1.0, 0.0, 0.0])); "
         "print(sorted(m for m in ('torch', 'stable_baselines3') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

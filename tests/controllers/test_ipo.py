@@ -6,6 +6,7 @@ import pytest
 
 from sumo_acc.controllers import IPO
 from sumo_acc.controllers._shooting import shooting_cost_expr
+from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0
 
 
@@ -60,12 +61,12 @@ def test_no_feasible_perturbation_lowers_the_cost(solved, params):
 
 def test_replay_is_open_loop(params):
     ipo = IPO(params, n_steps=5)
-    first = ipo.act(np.array(SINGLE_X0))
+    first = ipo.act(Observation.exact(np.array(SINGLE_X0)))
     # Later states are ignored: the plan made at t = 0 is replayed.
-    rest = [ipo.act(np.array([100.0, -50.0, 1.0])) for _ in range(4)]
+    rest = [ipo.act(Observation.exact(np.array([100.0, -50.0, 1.0]))) for _ in range(4)]
     np.testing.assert_array_equal([first, *rest], ipo.result.u)
     with pytest.raises(RuntimeError, match="covers 5 steps"):
-        ipo.act(np.zeros(3))
+        ipo.act(Observation.exact(np.zeros(3)))
 
 
 def test_ipopt_agrees_on_a_short_episode(params):

@@ -12,6 +12,7 @@ from sumo_acc.controllers.linear import LinearACC, LinearACCConfig, closed_loop_
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.model import com_step
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 PRESETS = {
@@ -36,13 +37,13 @@ def test_unsaturated_command_is_the_linear_law(params, config):
     for x in rng.uniform(-1.0, 1.0, size=(20, 3)):
         u = config.k_e * x[0] + config.k_v * x[1] + config.k_a * x[2]
         if params.u_min < u < params.u_max:
-            assert ctrl.act(x) == pytest.approx(u, rel=1e-12, abs=1e-15)
+            assert ctrl.act(Observation.exact(x)) == pytest.approx(u, rel=1e-12, abs=1e-15)
 
 
 @pytest.mark.parametrize("sign", [1.0, -1.0])
 def test_saturation_clips_and_counts(params, sign):
     ctrl = LinearACC(params)
-    u = ctrl.act(np.array([sign * 1e3, 0.0, 0.0]))
+    u = ctrl.act(Observation.exact(np.array([sign * 1e3, 0.0, 0.0])))
     assert u == (params.u_max if sign > 0 else params.u_min)
     assert ctrl.diagnostics()["saturated"] == 1
     ctrl.reset()

@@ -6,6 +6,7 @@ import pytest
 from sumo_acc.controllers import CONTROLLERS, IPO, MPC, Controller, ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
+from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0
 
 
@@ -35,7 +36,7 @@ def test_newton_and_ipopt_mpc_give_the_same_episode(params):
 def test_ipopt_iteration_limit_falls_back_to_the_shifted_plan(params):
     mpc = MPC(params, 1.0, solver="ipopt", ipopt_max_iter=1)
     x = np.array([5.0, 5.0, 0.0])
-    us = [mpc.act(x) for _ in range(3)]
+    us = [mpc.act(Observation.exact(x)) for _ in range(3)]
     d = mpc.diagnostics()
     assert d["solver_failures"] == 3
     assert d["last_status"] == "Maximum_Iterations_Exceeded"
@@ -45,18 +46,18 @@ def test_ipopt_iteration_limit_falls_back_to_the_shifted_plan(params):
 def test_fallback_applies_the_previous_plan(params):
     good = MPC(params, 1.0, solver="ipopt")
     x = np.array([5.0, 5.0, 0.0])
-    good.act(x)
+    good.act(Observation.exact(x))
     plan = good.last.u.copy()
     bad = MPC(params, 1.0, solver="ipopt", ipopt_max_iter=1)
     bad._warm = good._warm  # the state a successful solve would leave behind
-    us = [bad.act(x) for _ in range(3)]
+    us = [bad.act(Observation.exact(x)) for _ in range(3)]
     np.testing.assert_allclose(us, plan[1:4])
     assert bad.diagnostics()["solver_failures"] == 3
 
 
 def test_reset_clears_warm_start_and_counters(params):
     mpc = MPC(params, 1.0)
-    mpc.act(np.array([5.0, 5.0, 0.0]))
+    mpc.act(Observation.exact(np.array([5.0, 5.0, 0.0])))
     mpc.reset()
     assert mpc.diagnostics()["solves"] == 0 and mpc._warm is None
 

@@ -14,6 +14,7 @@ from sumo_acc.controllers._condensed import CondensedProblem, discrete_matrices
 from sumo_acc.controllers._newton import NewtonSolver
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
+from sumo_acc.observation import Observation
 from sumo_acc.plants import PlantSpec
 
 STATES = [[5, 5, 0], [-5, -5, -3], [-20, 2.5, 2], [2.5, -5, 2]]
@@ -149,7 +150,7 @@ def test_compiled_controllers_pickle(params, method):
     x = np.array([5.0, 5.0, 0.0])
     mpc = MPC(params, 1.0, newton_method=method)
     copy = pickle.loads(pickle.dumps(mpc))
-    assert copy.act(x) == mpc.act(x)
+    assert copy.act(Observation.exact(x)) == mpc.act(Observation.exact(x))
 
 
 def test_unknown_newton_method(params):

@@ -4,6 +4,7 @@ import torch as th
 from stable_baselines3 import DDPG
 from torch import nn
 
+from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 from sumo_acc.rl.policies import ScaledAdam, ScaledObs
 from sumo_acc.rl.train import build_model, make_env
@@ -170,7 +171,7 @@ def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(
         model.learn(400)
     model.save(tmp_path / "pinned.zip")
     ctrl = make_controller(ControllerSpec("drl", agent=tmp_path / "pinned.zip"))
-    assert ctrl.act(np.zeros(3)) == pytest.approx(0.0, abs=1e-6)
+    assert ctrl.act(Observation.exact(np.zeros(3))) == pytest.approx(0.0, abs=1e-6)
     # the numpy actor (offset folded into the last bias) is the torch actor
     obs = np.random.default_rng(0).uniform(-5, 5, (50, 3)).astype(np.float32)
     torch_a, _ = DDPG.load(tmp_path / "pinned.zip", device="cpu").predict(obs, deterministic=True)

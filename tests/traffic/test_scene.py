@@ -76,7 +76,7 @@ def test_lead_replays_its_cycle_exactly_and_the_cycle_completes(name: str) -> No
         assert n == len(speeds) - 1 == round(sc.lead_cycle.duration / p.dt)
         err_v = err_s = 0.0
         for k in range(n):
-            out = loop.step(ctrl.act(loop.state))
+            out = loop.step(ctrl.act(loop.observe()))
             assert not out.events.collision, out.events.detail
             s, v, _ = loop.scene.sumo_vehicle("lead")
             err_v = max(err_v, abs(v - speeds[k + 1]))
@@ -282,7 +282,7 @@ def test_stop_and_go_never_reverses_in_the_plant_or_in_sumo(
         held = 0
         for _ in range(sc.n_steps(p.dt)):
             before = loop.ego
-            out = loop.step(ctrl.act(loop.state))
+            out = loop.step(ctrl.act(loop.observe()))
             assert not out.events.collision, out.events.detail
             ego = loop.ego
             assert ego.v >= 0.0 and ego.s >= before.s
