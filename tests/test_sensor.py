@@ -9,13 +9,13 @@ from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.observation import V2VMessage
 from sumo_acc.plants.com import COMPlant
 from sumo_acc.scene import PointLeadScene
-from sumo_acc.sensor import Sensor, SensorConfig, V2VChannel
+from sumo_acc.sensor import PERFECT, Sensor, SensorConfig, V2VChannel
 from tests.test_observation import Recorder
 
 X0 = [3.0, -1.0, 0.5]
 
 
-def _episode(params, ctrl, sensor=SensorConfig(), seed=0, n=None):
+def _episode(params, ctrl, sensor=PERFECT, seed=0, n=None):
     lead = np.sin(0.3 * np.arange(params.n_steps))
     with ControlLoop(PointLeadScene(lead), COMPlant(params), params, sensor) as loop:
         return run_episode(ctrl, loop, X0, v0=15.0, n_steps=n, seed=seed)
