@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -201,25 +202,40 @@ def summarize(
     steps_planned: int,
     dt: float = 0.1,
 ) -> dict[str, Any]:
-    """Episode cost, gap-error and jerk statistics, safety metrics, solve-time statistics.
-
-    ``completed`` is True when all ``steps_planned`` steps ran; the cost of an episode that
-    stopped early (a collision) sums fewer steps and is not comparable with a complete one's.
-    """
+    """:func:`summarize_columns` of a per-step log kept as rows."""
 
     def column(key: str) -> np.ndarray:
         return np.array([r[key] for r in rows], dtype=float)
 
-    out: dict[str, Any] = {"cost": float(column("cost").sum()) if rows else 0.0}
-    out.update(_stats(column("e"), "e"))
-    out.update(_stats(column("jerk"), "jerk"))
-    if rows:
-        gap, v_ego, v_lead, a = (column(c) for c in ("gap", "v_ego", "v_lead", "a"))
+    keys = ("cost", "e", "jerk", "gap", "v_ego", "v_lead", "a")
+    return summarize_columns({k: column(k) for k in keys}, solve_s, wall_s, steps_planned, dt)
+
+
+def summarize_columns(
+    columns: Mapping[str, np.ndarray],
+    solve_s: np.ndarray,
+    wall_s: float,
+    steps_planned: int,
+    dt: float = 0.1,
+) -> dict[str, Any]:
+    """Episode cost, gap-error and jerk statistics, safety metrics, solve-time statistics.
+
+    ``columns`` holds one vehicle's per-step ``cost``, ``e``, ``jerk``, ``gap``, ``v_ego``,
+    ``v_lead`` and ``a`` (shape (T,)). ``completed`` is True when all ``steps_planned`` steps
+    ran; the cost of an episode that stopped early (a collision) sums fewer steps and is not
+    comparable with a complete one's.
+    """
+    steps = len(columns["cost"])
+    out: dict[str, Any] = {"cost": float(columns["cost"].sum()) if steps else 0.0}
+    out.update(_stats(columns["e"], "e"))
+    out.update(_stats(columns["jerk"], "jerk"))
+    if steps:
+        gap, v_ego, v_lead, a = (columns[c] for c in ("gap", "v_ego", "v_lead", "a"))
         out.update(safety_metrics(gap, v_ego, v_lead, a, dt))
-    out["steps"] = len(rows)
+    out["steps"] = steps
     out["steps_planned"] = steps_planned
     # cost sums the steps run: only episodes that completed compare (docs/traffic.md)
-    out["completed"] = len(rows) == steps_planned
+    out["completed"] = steps == steps_planned
     out["wall_s"] = wall_s
     if solve_s.size:
         out["solve_s_median"] = float(np.median(solve_s))

@@ -68,6 +68,50 @@ class Scene(Protocol):
 LeadAccel = Callable[[float], float] | Sequence[float] | np.ndarray | None
 
 
+class PointLead:
+    """A lead point's motion: a scripted acceleration a(t), integrated exactly over each step.
+
+    ``profile`` is either a function of time [s] -> [m/s^2] or one value per control step (held
+    over the step; zero after its end). Shared by the one-ego and the platoon scenes.
+    """
+
+    def __init__(self, profile: LeadAccel = None) -> None:
+        if profile is not None and not callable(profile):
+            arr = np.asarray(profile, dtype=float).reshape(-1)
+            if not np.all(np.isfinite(arr)):
+                raise UserInputError("lead acceleration profile must be finite")
+            profile = arr
+        self._profile = profile
+        self.dt = 0.1
+        self.k = 0
+        self.s = 0.0  # rear bumper position [m]
+        self.v = 0.0  # speed [m/s]
+
+    def accel(self, k: int) -> float:
+        """The acceleration held over step ``k`` [m/s^2]."""
+        prof = self._profile
+        if prof is None:
+            return 0.0
+        if callable(prof):
+            return float(prof(k * self.dt))
+        return float(prof[k]) if k < len(prof) else 0.0
+
+    def reset(self, s0: float, v0: float, dt: float) -> None:
+        """Place the lead at ``s0`` [m] with speed ``v0`` [m/s]; steps of ``dt`` [s]."""
+        self.dt = dt
+        self.k = 0
+        self.s = s0
+        self.v = v0
+
+    def step(self) -> None:
+        """Move one step with this step's acceleration held."""
+        a = self.accel(self.k)
+        dt = self.dt
+        self.s += self.v * dt + 0.5 * a * dt * dt
+        self.v += a * dt
+        self.k += 1
+
+
 class PointLeadScene:
     """A lead point on an empty road: constant speed, or a scripted acceleration a_{i-1}(t).
 
@@ -78,50 +122,28 @@ class PointLeadScene:
     """
 
     def __init__(self, lead_accel: LeadAccel = None, detect_collisions: bool = False) -> None:
-        if lead_accel is not None and not callable(lead_accel):
-            arr = np.asarray(lead_accel, dtype=float).reshape(-1)
-            if not np.all(np.isfinite(arr)):
-                raise UserInputError("lead acceleration profile must be finite")
-            lead_accel = arr
-        self._profile = lead_accel
+        self.lead = PointLead(lead_accel)
         self.detect_collisions = detect_collisions
-        self._dt = 0.1
-        self._k = 0
-        self._s_lead = 0.0
-        self._v_lead = 0.0
         self._ego = EgoState(0.0, 0.0, 0.0)
-
-    def _a_lead(self, k: int) -> float:
-        prof = self._profile
-        if prof is None:
-            return 0.0
-        if callable(prof):
-            return float(prof(k * self._dt))
-        return float(prof[k]) if k < len(prof) else 0.0
 
     def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> EgoState:
         """Ego at s = 0 with speed ``v0``; lead where the gap error is ``x0[0]``."""
-        self._dt = params.dt
-        self._k = 0
         e0, ev0, a0 = (float(v) for v in x0)
         self._ego = EgoState(0.0, float(v0), a0)
-        self._s_lead = e0 + params.d0 + params.t_g * v0  # lead rear bumper = gap from s = 0
-        self._v_lead = v0 + ev0
+        # lead rear bumper = gap from s = 0
+        self.lead.reset(e0 + params.d0 + params.t_g * v0, v0 + ev0, params.dt)
         return self._ego
 
     def observe(self) -> LeadView:
         """The lead's gap, speed and (this step's) acceleration."""
-        return LeadView(gap=self._s_lead - self._ego.s, v=self._v_lead, a=self._a_lead(self._k))
+        lead = self.lead
+        return LeadView(gap=lead.s - self._ego.s, v=lead.v, a=lead.accel(lead.k))
 
     def advance(self, ego: EgoState) -> StepEvents:
         """Move the lead one step with its acceleration held; record the ego."""
-        a = self._a_lead(self._k)
-        dt = self._dt
-        self._s_lead += self._v_lead * dt + 0.5 * a * dt * dt
-        self._v_lead += a * dt
-        self._k += 1
+        self.lead.step()
         self._ego = ego
-        gap = self._s_lead - ego.s
+        gap = self.lead.s - ego.s
         if self.detect_collisions and gap <= 0.0:
             return StepEvents(True, ("ego", "lead"), f"gap {gap:.3f} m")
         return NO_EVENTS

@@ -8,7 +8,7 @@ import numpy as np
 
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
 from sumo_acc.errors import UserInputError
-from sumo_acc.observation import Observation
+from sumo_acc.observation import EMPTY, Observation
 from sumo_acc.params import ACCParams
 
 
@@ -100,6 +100,10 @@ class MPC:
         u = float(self._warm.u[0])
         self._warm = self._primary.shifted(self._warm)
         return u
+
+    def planned_inputs(self) -> np.ndarray:
+        """The commands of the last solve from its step on [m/s^2] (V2V, docs/observation.md 3)."""
+        return self.last.u.copy() if self.last is not None else EMPTY
 
     def diagnostics(self) -> dict[str, Any]:
         """Solves, IPOPT fallbacks, failures (shifted plan applied), last status, iterations."""
