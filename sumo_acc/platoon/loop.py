@@ -131,7 +131,8 @@ class PlatoonLoop:
             live = idx if self.sensor_config.perfect else idx[arrived[idx]]
             t0 = time.perf_counter()
             if live.size > 1:  # one call for all (the group was checked to have act_batch)
-                u[live] = ctrl.act_batch(batch.take(live))  # type: ignore[attr-defined]
+                sub = batch if live.size == self.n else batch.take(live)
+                u[live] = ctrl.act_batch(sub)  # type: ignore[attr-defined]
             elif live.size == 1:  # act, not act_batch: N = 1 is the one-ego loop to the bit
                 u[live[0]] = float(ctrl.act(batch.row(int(live[0]))))
             if live.size:
@@ -147,7 +148,8 @@ class PlatoonLoop:
             plan = self._plans[i]
             messages.append(V2VMessage(t, a, ui) if plan is None else V2VMessage(t, a, ui, plan()))
         self.channel.send(messages)
-        self.motion = _motion([plant.step(ui) for plant, ui in zip(self.plants, u.tolist())])
+        plants = self.plants
+        self.motion = _motion([p.step(ui) for p, ui in zip(plants, u.tolist(), strict=True)])
         events = self.scene.advance(self.motion)
         self.k += 1
         self._observe()
