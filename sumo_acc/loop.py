@@ -146,7 +146,8 @@ class ControlLoop:
             "gap": lead.gap,
         }
         self.ego = self.plant.step(u)
-        self.sensor.sent(u)
+        if self.sensor.m:  # the commands the observation carries (none: skip, the env's path)
+            self.sensor.sent(u)
         row.update(self.plant.signals())
         events = self.scene.advance(self.ego)
         self.k += 1
@@ -270,11 +271,10 @@ def run_episode(
     solved = 0
     status, detail = "ok", ""
     collision: StepEvents | None = None
+    u = float(state[2])  # held on a dropped sample: the steady state's command before t = 0
     for k in range(n):
         obs = loop.observe()
-        if obs is None:
-            u = float(loop.sensor.last_u[0])
-        else:
+        if obs is not None:
             t0 = time.perf_counter()
             u = float(controller.act(obs))
             solve[solved] = time.perf_counter() - t0
