@@ -294,13 +294,8 @@ def run_episode(
     wall = time.perf_counter() - t_start
     summary = summarize(rows, solve[: min(solved, len(rows))], wall, n, loop.params.dt)
     summary["status"] = status
-    summary["collision"] = collision is not None
-    summary["impact_speed"] = math.nan
-    if collision is not None:
-        summary["collision_time"] = len(rows) * loop.params.dt
-        summary["impact_speed"] = max(0.0, -float(state[1]))  # closing speed after the step
-        summary["collision_vehicles"] = list(collision.vehicles)
-        detail = collision.detail
+    summary.update(_collision_fields(collision, len(rows) * loop.params.dt, state))
+    detail = collision.detail if collision is not None else detail
     if detail:
         summary["detail"] = detail
     if not loop.sensor_config.perfect:  # the default's columns stay today's (batch schema)
@@ -309,3 +304,15 @@ def run_episode(
     diag = controller.diagnostics()
     summary["solver_failures"] = int(diag.get("solver_failures", 0))
     return EpisodeResult(rows, summary, diag)
+
+
+def _collision_fields(events: StepEvents | None, t: float, state: np.ndarray) -> dict[str, Any]:
+    """``collision``, ``impact_speed`` and, after one, its time [s] and vehicles."""
+    if events is None:
+        return {"collision": False, "impact_speed": math.nan}
+    return {
+        "collision": True,
+        "impact_speed": max(0.0, -float(state[1])),  # closing speed after the step [m/s]
+        "collision_time": t,
+        "collision_vehicles": list(events.vehicles),
+    }

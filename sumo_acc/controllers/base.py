@@ -14,11 +14,12 @@ acceleration, the last commands sent, a V2V message). Two optional members exten
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-import numpy as np
+if TYPE_CHECKING:  # annotations only: naming the controllers (CLI parsers) builds nothing
+    import numpy as np
 
-from sumo_acc.observation import Observation, ObservationBatch
+    from sumo_acc.observation import Observation, ObservationBatch
 
 
 @runtime_checkable
