@@ -8,6 +8,7 @@ import numpy as np
 
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
 from sumo_acc.errors import UserInputError
+from sumo_acc.observation import EMPTY, Observation
 from sumo_acc.params import ACCParams
 
 
@@ -77,9 +78,9 @@ class MPC:
         self.iterations_total = 0
         self.last: Solution | None = None
 
-    def act(self, state: np.ndarray) -> float:
-        """Solve the horizon problem from ``state`` and return its first input [m/s^2]."""
-        x0 = np.asarray(state, dtype=float)
+    def act(self, obs: Observation) -> float:
+        """Solve the horizon problem from the measured state and return its first input [m/s^2]."""
+        x0 = np.asarray(obs.state, dtype=float)
         sol = self._primary.solve(x0, self._warm)
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
@@ -99,6 +100,10 @@ class MPC:
         u = float(self._warm.u[0])
         self._warm = self._primary.shifted(self._warm)
         return u
+
+    def planned_inputs(self) -> np.ndarray:
+        """The commands of the last solve from its step on [m/s^2] (V2V, docs/observation.md 3)."""
+        return self.last.u.copy() if self.last is not None else EMPTY
 
     def diagnostics(self) -> dict[str, Any]:
         """Solves, IPOPT fallbacks, failures (shifted plan applied), last status, iterations."""
