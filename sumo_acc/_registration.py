@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-# Both default to a 20 s episode: ACCParams().n_steps (the SUMO default route lasts 20 s too).
+# All default to a 20 s episode: ACCParams().n_steps (the SUMO default route lasts 20 s too).
 EPISODE_STEPS = 200
 
 _ENVS = {
     "sumo_acc/CarFollowing-v0": "sumo_acc.envs.com_env:CarFollowingEnv",
     "sumo_acc/SumoCarFollowing-v0": "sumo_acc.envs.sumo_env:SumoCarFollowingEnv",
+    "sumo_acc/HighwayCarFollowing-v0": "sumo_acc.highway.env:HighwayCarFollowingEnv",
 }
 
 

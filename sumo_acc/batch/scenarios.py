@@ -17,6 +17,10 @@ a check that what it needs is installed, and the episode function. Kinds:
     other episode. The episode lasts as long as the scenario says (a drive cycle sets its own
     length), or ``duration_s`` [s] if that is shorter.
 
+``highway``
+    A highway-env scene (docs/highway.md): ``x0``, ``v0`` as above, plus lanes, traffic and the
+    lead's profile; its functions live in ``sumo_acc.highway.kind`` (imported when first used).
+
 Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
 """
 
@@ -322,6 +326,10 @@ def sumo_episode_fn(
     )
 
 
+def _highway_kind() -> Any:
+    return importlib.import_module("sumo_acc.highway.kind")  # it imports this module
+
+
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
         keys=frozenset({"grid", "x0", "v0", "lead_accel"}),
@@ -334,5 +342,14 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
         expand=_expand_sumo,
         available=_sumo_available,
         episode=sumo_episode_fn,
+    ),
+    "highway": ScenarioKind(
+        keys=frozenset(
+            {"x0", "v0", "lanes", "ego_lane", "vehicles", "density", "duration_s", "lead_model"}
+            | {"lead_accel", "lead_cycle", "speed_limit", "sensor_range", "simulation_frequency"}
+        ),
+        expand=lambda *args: _highway_kind().expand(*args),
+        available=lambda: _highway_kind().available(),
+        episode=lambda *args: _highway_kind().episode(*args),
     ),
 }

@@ -87,6 +87,8 @@ class PlantVehicle(Vehicle):
 class ScriptedVehicle(Vehicle):
     """A lead replaying an acceleration profile exactly (constant over each control step)."""
 
+    speed: float  # [m/s] (highway-env's attribute, untyped there)
+
     def __init__(self, road: Road, position: Any, speed: float) -> None:
         super().__init__(road, position, 0.0, speed)
         self.target_speed = speed
