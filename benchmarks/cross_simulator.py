@@ -92,7 +92,7 @@ def highway(spec: ControllerSpec, prof: dict[str, Any], plant: PlantSpec) -> Epi
 
 
 def compare(ref: EpisodeResult, other: EpisodeResult) -> tuple[float, float, int]:
-    """Relative cost difference, largest gap difference [m] and the step where it is largest."""
+    """Relative cost difference, largest gap difference [m] and its step."""
     rel = abs(other.summary["cost"] - ref.summary["cost"]) / abs(ref.summary["cost"])
     n = min(len(ref.rows), len(other.rows))
     d = np.abs(np.array([r["gap"] for r in ref.rows[:n]]) - [r["gap"] for r in other.rows[:n]])
@@ -104,11 +104,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=60.0, help="HWFET window [s]")
     ap.add_argument("--plant", default="com", choices=("com", "hfm"))
+    ap.add_argument("--seeds", type=int, default=3, help="dense-traffic seeds")
     args = ap.parse_args()
     plant = PlantSpec(args.plant)
     print(f"load average {os.getloadavg()[0]:.2f} (1 min); plant {args.plant}")
     head = f"{'profile':10} {'controller':10} {'COM':>14} {'SUMO':>14} {'highway':>14}"
-    head += f" {'SUMO rel':>9} {'hw rel':>9} {'SUMO gap m':>10} {'hw gap m':>9} {'wall COM/SUMO/hw s':>20}"
+    head += f" {'SUMO rel':>9} {'hw rel':>9} {'SUMO gap m':>10} {'hw gap m':>9}"
+    head += f" {'wall COM/SUMO/hw s':>20}"
     print(head)
     worst = {"SUMO": 0.0, "highway": 0.0}
     for prof in profiles(args.duration):
@@ -118,7 +120,7 @@ def main() -> None:
                 t0 = time.perf_counter()
                 res.append(fn(spec, prof, plant))
                 walls.append(time.perf_counter() - t0)
-            (rs, gs, ks), (rh, gh, kh) = compare(res[0], res[1]), compare(res[0], res[2])
+            (rs, gs, _), (rh, gh, _) = compare(res[0], res[1]), compare(res[0], res[2])
             worst["SUMO"], worst["highway"] = max(worst["SUMO"], rs), max(worst["highway"], rh)
             costs = " ".join(f"{r.summary['cost']:14.6f}" for r in res)
             print(
@@ -128,6 +130,31 @@ def main() -> None:
     for name, rel in worst.items():
         verdict = "within" if rel <= TARGET else "ABOVE"
         print(f"{name} vs COM: largest relative cost difference {rel:.1e} ({verdict} {TARGET:g})")
+    frequency_table(plant, args.seeds)
+
+
+def frequency_table(plant: PlantSpec, seeds: int) -> None:
+    """Dense traffic: highway-env's own vehicles integrate at 1/f, so f changes the traffic.
+
+    The named cause of any difference between highway-env runs at different
+    ``simulation_frequency``: IDM/MOBIL vehicles are stepped by highway-env's explicit Euler
+    kinematics at 1/f (ego and scripted lead are exact at every f). Baseline: 10 Hz, same run.
+    """
+    print("\ndense traffic (3 lanes, 20 vehicles, density 1.5, 20 s), linear controller:")
+    print(f"{'seed':>4} {'10 Hz':>10} {'20 Hz':>10} {'30 Hz':>10} {'20 vs 10':>9} {'30 vs 10':>9}")
+    p = ACCParams()
+    for seed in range(seeds):
+        costs = []
+        for f in (10, 20, 30):
+            sc = HighwayScenario(vehicles=20, density=1.5, simulation_frequency=f)
+            ctrl = make_controller(ControllerSpec("linear"), p)
+            res = highway_episode(ctrl, sc, plant, (5.0, 0.0, 0.0), 20.0, p, seed=seed)
+            costs.append(res.summary["cost"])
+        rel = [abs(c - costs[0]) / costs[0] for c in costs[1:]]
+        print(
+            f"{seed:4d} {costs[0]:10.4f} {costs[1]:10.4f} {costs[2]:10.4f} "
+            f"{rel[0]:9.1e} {rel[1]:9.1e}"
+        )
 
 
 if __name__ == "__main__":

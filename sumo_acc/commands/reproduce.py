@@ -43,6 +43,7 @@ EXPERIMENTS = (
     Experiment("4.3", "COM control-delay sweep", "sec4_3_delay.toml"),
     Experiment("4.4", "HFM constant-speed lead at six speeds", "sec4_4_hfm_speeds.toml"),
     Experiment("4.5", "HFM drive cycles in SUMO", "sec4_5_hfm_cycles.toml"),
+    Experiment("highway", "highway-env dense traffic vs SUMO", "highway_dense.toml"),
 )
 # Not a batch: sumo_acc.studies.horizon, run by full (not --quick) runs, resumed like a batch.
 HORIZON_STUDY = "4.1v"
