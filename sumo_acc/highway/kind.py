@@ -3,8 +3,10 @@
 A ``[[scenarios]]`` table with ``kind = "highway"`` takes ``x0`` (one state [e, e_v, a] or a
 list; default [0, 0, 0]) and ``v0`` (one speed [m/s] or a list; default: 20 m/s, or a lead
 cycle's first speed - e_v0) as the other kinds do, plus the :class:`HighwayScenario` fields
-listed in :data:`HIGHWAY_KEYS`. Traffic is seeded by the batch's ``seeds`` (each episode's seed
-seeds highway-env's ``reset``). Nothing here imports highway-env: the episode function does.
+listed in :data:`HIGHWAY_KEYS`; without ``duration_s`` (and no lead cycle) an episode lasts the
+batch's ``[params] episode_s``, so ``[quick] episode_s`` shortens it. Traffic is seeded by the
+batch's ``seeds`` (each episode's seed seeds highway-env's ``reset``). Nothing here imports
+highway-env: the episode function does.
 """
 
 from __future__ import annotations
@@ -69,7 +71,7 @@ def expand(
 ) -> list[ScenarioCase]:
     """States x ego speeds of one table; every case is checked against the scenario now."""
     sc = _scenario(table, where)
-    p = dataclasses.replace(params, episode_s=_duration(sc, params, where))
+    p = dataclasses.replace(params, episode_s=_duration(_timed(sc, params), params, where))
     try:
         sc.substeps(p)
     except UserInputError as exc:
@@ -89,10 +91,17 @@ def expand(
             except UserInputError as exc:
                 raise UserInputError(f"{where}: {exc}") from None
             case = HighwayCase(
-                table["name"], "highway", x0, v0, i, lead_accel=la, duration_s=p.episode_s
+                table["name"], "highway", x0, v0, i, lead_accel=la, duration_s=sc.duration_s
             )
             cases.append(dataclasses.replace(case, highway=sc))
     return cases
+
+
+def _timed(sc: HighwayScenario, params: ACCParams) -> HighwayScenario:
+    """Without ``duration_s`` or a cycle, the batch's ``episode_s`` (``[quick]`` shortens it)."""
+    if sc.duration_s is None and sc.lead_cycle is None:
+        return dataclasses.replace(sc, duration_s=params.episode_s)
+    return sc
 
 
 def _duration(sc: HighwayScenario, params: ACCParams, where: str) -> float:
@@ -110,7 +119,7 @@ def episode(
 
     if not isinstance(case, HighwayCase):
         raise TypeError(f"kind 'highway' runs HighwayCase cases, got {type(case).__name__}")
-    sc = case.highway
+    sc = _timed(case.highway, params)
     if case.duration_s is not None and case.duration_s != sc.duration_s:
-        sc = dataclasses.replace(sc, duration_s=case.duration_s)  # e.g. a batch's [quick] cut
+        sc = dataclasses.replace(sc, duration_s=case.duration_s)
     return highway_episode(controller, sc, plant, np.array(case.x0), case.v0, params, seed)

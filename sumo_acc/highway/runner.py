@@ -24,16 +24,14 @@ def highway_params(scenario: HighwayScenario, params: ACCParams | None = None) -
 def highway_summary(scene: HighwayScene) -> dict[str, Any]:
     """Scenario figures for the summary (docs/highway.md section 5).
 
-    ``leader_changes`` (count) with ``leader_change_events`` (t, from, to, state after);
-    ``background_collisions`` (count) with ``background_collision_events``; highway-env's median
-    step time ``highway_step_us_median`` [us].
+    The keys of the SUMO summary (docs/traffic.md, "Episode summary"), so both simulators' rows
+    share columns: ``leader_changes`` (when any: t, from, to and the state e, e_v, a after the
+    change), ``background_collisions`` (count) with ``background_collision_events``; plus
+    highway-env's median step time ``highway_step_us_median`` [us].
     """
-    out: dict[str, Any] = {
-        "leader_changes": len(scene.leader_changes),
-        "background_collisions": len(scene.background_collisions),
-    }
+    out: dict[str, Any] = {"background_collisions": len(scene.background_collisions)}
     if scene.leader_changes:
-        out["leader_change_events"] = list(scene.leader_changes)
+        out["leader_changes"] = list(scene.leader_changes)
     if scene.background_collisions:
         out["background_collision_events"] = list(scene.background_collisions)
     if scene.step_s:

@@ -193,7 +193,9 @@ class HighwayWorld(HighwayEnv):
             v = IDMVehicle.create_random(road, spacing=1.0 / sc.density)
             v.randomize_behavior()
             road.vehicles.append(v)
-        traffic = [v for v in road.vehicles[1:] if not _blocks(v, lane, x_ego, x_lead, sc)]
+        # the lead's IDM gap ahead kept free: the episode starts from x0, not from a placement jam
+        ahead = IDMVehicle.DISTANCE_WANTED + IDMVehicle.TIME_WANTED * lay.lead_speed
+        traffic = [v for v in road.vehicles[1:] if not _blocks(v, lane, x_ego, x_lead + ahead, sc)]
         ego = PlantVehicle(road, lane.position(x_ego, 0.0), lay.ego_speed, sc.speed_limit)
         ego.color = EGO_COLOR
         lead: Vehicle
@@ -209,13 +211,13 @@ class HighwayWorld(HighwayEnv):
         return ego, lead
 
 
-def _blocks(v: Vehicle, lane: Any, x_ego: float, x_lead: float, sc: HighwayScenario) -> bool:
-    """True for a car in the ego's lane overlapping ego, lead or the gap between them."""
+def _blocks(v: Vehicle, lane: Any, x_ego: float, x_end: float, sc: HighwayScenario) -> bool:
+    """True for a car in the ego's lane between the ego's rear and ``x_end`` (centres) [m]."""
     if v.lane_index is None or v.lane_index[2] != sc.ego_lane:
         return False
     x = lane.local_coordinates(v.position)[0]
     reach = Vehicle.LENGTH + CLEAR
-    return x_ego - reach < x < x_lead + reach
+    return x_ego - reach < x < x_end + reach
 
 
 class HighwayScene:
@@ -236,7 +238,7 @@ class HighwayScene:
         self._crashed: set[int] = set()
         self.leaders: list[str] = []  # the ego's leader at the start of each step k
         self.leader_changes: list[dict[str, Any]] = []  # t [s], from, to, state after
-        self.background_collisions: list[dict[str, Any]] = []  # t [s], vehicles, lane, x [m]
+        self.background_collisions: list[dict[str, Any]] = []  # t [s], vehicles, lane, pos [m]
         self.step_s: list[float] = []  # wall time of highway-env's part of each step [s]
 
     # -- Scene protocol ------------------------------------------------------------------------
@@ -365,7 +367,7 @@ class HighwayScene:
                 seen.add(pair)
                 lane = v.lane_index[2] if v.lane_index else -1
                 self.background_collisions.append(
-                    {"t": t, "vehicles": list(pair), "lane": lane, "x": float(v.position[0])}
+                    {"t": t, "vehicles": list(pair), "lane": lane, "pos": float(v.position[0])}
                 )
         if ego_hit is None:
             return NO_EVENTS

@@ -9,6 +9,7 @@ simulators side by side per controller and ranks the controllers within each.
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import pandas as pd
@@ -38,6 +39,13 @@ def _mean(g: pd.DataFrame, col: str) -> float | None:
     return float(g[col].mean()) if col in g and g[col].notna().any() else None
 
 
+def _changes(g: pd.DataFrame) -> pd.Series:
+    """Leader changes per episode: the stored ``leader_changes`` lists (JSON; absent = none)."""
+    if "leader_changes" not in g:
+        return pd.Series(0.0, index=g.index)
+    return g["leader_changes"].map(lambda v: len(json.loads(v)) if isinstance(v, str) else 0)
+
+
 def _row(kind: str, method: Method, g: pd.DataFrame) -> dict[str, Any]:
     done = g[g["completed"] == True]  # noqa: E712  (a column of booleans)
     return {
@@ -52,7 +60,7 @@ def _row(kind: str, method: Method, g: pd.DataFrame) -> dict[str, Any]:
         "background collisions": int(g["background_collisions"].fillna(0).sum())
         if "background_collisions" in g
         else 0,
-        "leader changes / ep": _mean(g, "leader_changes") if kind == "highway" else None,
+        "leader changes / ep": float(_changes(g).mean()),
         "gap min [m]": float(g["gap_min"].min()) if "gap_min" in g else None,
         "TTC min [s]": float(g["ttc_min"].min()) if "ttc_min" in g else None,
         "time below ISO headway [s/ep]": _mean(g, "thw_below_iso_s"),

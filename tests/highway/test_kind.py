@@ -86,3 +86,13 @@ def test_bad_values_are_one_line_errors(tmp_path: Path, line: str, message: str)
         load_batch(_write(tmp_path, text))
     text = str(err.value)
     assert message in text and "[[scenarios]] #1" in text and "\n" not in text
+
+
+def test_episode_length_follows_params_and_quick(tmp_path: Path) -> None:
+    """Without duration_s the batch's episode_s sets the length; [quick] episode_s shortens it."""
+    text = BATCH.replace("duration_s = 2.0", "") + "[params]\nepisode_s = 2.0\n"
+    text += "[quick]\nepisode_s = 1.0\n"
+    spec = load_batch(_write(tmp_path, text))
+    full = run_batch(spec, tmp_path / "full", workers=0, progress=False).table
+    quick = run_batch(spec.reduced(), tmp_path / "quick", workers=0, progress=False).table
+    assert set(full["steps"]) == {20} and set(quick["steps"]) == {10}

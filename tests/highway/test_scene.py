@@ -163,9 +163,9 @@ def test_leader_ids_logged_and_changes_recorded() -> None:
         leaders = [r["leader"] for r in res.rows]
         assert leaders[0] == "lead"
         changes = sum(x != y for x, y in zip(leaders[:-1], leaders[1:], strict=True))
-        events = res.summary.get("leader_change_events", [])
+        events = res.summary.get("leader_changes", [])
         # a change at the last step shows in the final state, after the last row
-        assert res.summary["leader_changes"] == len(events) in (changes, changes + 1)
+        assert len(events) in (changes, changes + 1)
         for ev in events:
             k = round(ev["t"] / 0.1)
             if k < len(leaders):
