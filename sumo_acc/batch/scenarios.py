@@ -101,7 +101,7 @@ class ScenarioKind:
 # ---------------------------------------------------------------- value parsing helpers
 
 
-def _states(value: Any, where: str) -> list[tuple[float, float, float]]:
+def initial_states(value: Any, where: str) -> list[tuple[float, float, float]]:
     """``x0`` as one state [e, e_v, a] or a list of states."""
     if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
         rows = value
@@ -153,7 +153,7 @@ def _expand_com(
             (float(e), float(ev), float(a)) for e, ev, a in GRIDS[grid].states()
         ]
     else:
-        states = _states(table["x0"], where)
+        states = initial_states(table["x0"], where)
     speeds = numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
     lead: float | tuple[float, ...] | None = None
     if "lead_accel" in table:
@@ -256,7 +256,7 @@ def _expand_sumo(
     if not routes:
         raise UserInputError(f"{where}: route must not be an empty list")
     paths = [resolve_path(r, where, "route", base) for r in routes]
-    states = _states(table["x0"], where) if "x0" in table else None
+    states = initial_states(table["x0"], where) if "x0" in table else None
     speeds = (
         numbers(table["v0"], where, "v0", minimum=0.0, maximum=MAX_SPEED) if "v0" in table else None
     )
@@ -309,7 +309,6 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
             | {"lead_accel", "lead_cycle", "speed_limit", "sensor_range", "simulation_frequency"}
         ),
         expand=lambda *args: _highway_kind().expand(*args),
-        available=lambda: _highway_kind().available(),
         episode=lambda *args: _highway_kind().episode(*args),
     ),
 }

@@ -20,13 +20,14 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.batch.scenarios import ScenarioCase, _numbers, _states
+from sumo_acc.batch.scenarios import ScenarioCase, initial_states
 from sumo_acc.controllers.base import Controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.highway.config import HighwayScenario
 from sumo_acc.loop import EpisodeResult
 from sumo_acc.params import MAX_SPEED, ACCParams
 from sumo_acc.plants import PlantSpec
+from sumo_acc.validation import numbers
 
 _FIELDS = tuple(f.name for f in fields(HighwayScenario))
 HIGHWAY_KEYS = frozenset({"x0", "v0", *_FIELDS})  # keys of a kind = "highway" table
@@ -70,17 +71,18 @@ def expand(
     table: Mapping[str, Any], where: str, base: Path, params: ACCParams
 ) -> list[ScenarioCase]:
     """States x ego speeds of one table; every case is checked against the scenario now."""
+    missing = available()
+    if missing:
+        raise UserInputError(f"{where}: {missing}")
     sc = _scenario(table, where)
     p = dataclasses.replace(params, episode_s=_duration(_timed(sc, params), params, where))
     try:
         sc.substeps(p)
     except UserInputError as exc:
         raise UserInputError(f"{where}: {exc}") from None
-    states = _states(table["x0"], where) if "x0" in table else [(0.0, 0.0, 0.0)]
+    states = initial_states(table["x0"], where) if "x0" in table else [(0.0, 0.0, 0.0)]
     given = (
-        _numbers(table["v0"], where, "v0", minimum=0.0, maximum=MAX_SPEED)
-        if "v0" in table
-        else None
+        numbers(table["v0"], where, "v0", minimum=0.0, maximum=MAX_SPEED) if "v0" in table else None
     )
     la = sc.lead_accel
     cases: list[ScenarioCase] = []

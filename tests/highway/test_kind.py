@@ -10,6 +10,7 @@ from sumo_acc.batch import SCENARIO_KINDS, load_batch, run_batch
 from sumo_acc.controllers import ControllerSpec, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.highway import HighwayScenario
+from sumo_acc.highway import kind as hw_kind
 from sumo_acc.highway.kind import HIGHWAY_KEYS, HighwayCase
 from sumo_acc.highway.runner import highway_episode
 from sumo_acc.params import ACCParams
@@ -41,7 +42,7 @@ def _write(tmp_path: Path, text: str) -> Path:
 
 def test_keys_are_the_scenario_fields() -> None:
     assert SCENARIO_KINDS["highway"].keys == HIGHWAY_KEYS
-    assert SCENARIO_KINDS["highway"].available() is None
+    assert hw_kind.available() is None
 
 
 def test_batch_row_equals_direct_episode(tmp_path: Path) -> None:

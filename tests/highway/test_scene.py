@@ -106,10 +106,9 @@ def test_ego_in_highway_env_is_the_plant_and_leader_is_nearest_ahead() -> None:
     """Every step: highway-env's ego centre = plant front - L/2; no car in the lane is nearer."""
     scene, loop = _loop(DENSE, seed=3)
     ctrl = _controller("linear", loop.params)
-    state = loop.reset(np.array(X0), V0)
+    loop.reset(np.array(X0), V0)
     for _ in range(loop.params.n_steps):
-        out = loop.step(float(ctrl.act(state)))
-        state = out.state
+        loop.step(float(ctrl.act(loop.observe())))
         world = scene.world
         assert world is not None and world.road is not None
         ego = world.ego
@@ -192,7 +191,7 @@ def test_background_collision_recorded_once_and_episode_goes_on() -> None:
     """Two traffic cars made to overlap: highway-env crashes them; the scene records the pair."""
     scene, loop = _loop(DENSE, seed=1)
     ctrl = _controller("linear", loop.params)
-    state = loop.reset(np.array(X0), V0)
+    loop.reset(np.array(X0), V0)
     world = scene.world
     assert world is not None and world.road is not None
     others = [v for v in world.road.vehicles if scene.vehicle_id(v).startswith("hw")]
@@ -200,8 +199,7 @@ def test_background_collision_recorded_once_and_episode_goes_on() -> None:
     b.position = a.position.copy() + np.array([1.0, 0.0])
     b.heading = a.heading
     for _ in range(5):
-        out = loop.step(float(ctrl.act(state)))
-        state = out.state
+        out = loop.step(float(ctrl.act(loop.observe())))
         assert not out.events.collision
     pairs = [tuple(c["vehicles"]) for c in scene.background_collisions]
     assert pairs == [tuple(sorted((scene.vehicle_id(a), scene.vehicle_id(b))))]
