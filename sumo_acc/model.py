@@ -110,6 +110,21 @@ def ego_step(x: Any, u: Any, p: ACCParams, h: float | None = None) -> Any:
     return rk4(lambda xx, uu: ego_rhs(xx, uu, p), x, u, p.dt if h is None else h)
 
 
+_DELAY_ROUND = 1e-9  # [steps]: a delay within this of a multiple of dt is that multiple
+
+
+def delay_split(delay: float, dt: float) -> tuple[int, float]:
+    """A transport delay as ``(m, r)``: ``delay = m dt + r`` with 0 <= r < dt [s].
+
+    docs/formulation.md section "Actuation delay": the input applied over step k is the
+    command of step k - m, preceded, when r > 0, by the command of step k - m - 1 for the
+    first r seconds of the step. One rounding rule for the plant and the controllers' models.
+    """
+    m = math.floor(delay / dt + _DELAY_ROUND)
+    rest = delay - m * dt
+    return m, (0.0 if rest < _DELAY_ROUND else rest)
+
+
 class AffineMap(NamedTuple):
     """A step ``x -> A x + B u`` as nested tuples of floats (rows of A, and B)."""
 

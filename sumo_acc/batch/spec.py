@@ -55,7 +55,7 @@ from typing import Any
 from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, resolve_path
 from sumo_acc.configs import convert, field_types, from_mapping
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec
+from sumo_acc.controllers import CONTROLLERS, ControllerSpec, with_plant_delay
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import MAX_SEED, ACCParams, is_multiple
 from sumo_acc.paths import project_root
@@ -151,6 +151,12 @@ class Episode:
         return out
 
 
+def _bound(ctrl: ControllerEntry, plant: PlantEntry) -> ControllerEntry:
+    """``ctrl`` with a controller delay of "auto" set to the plant's (docs/mpc.md)."""
+    spec = with_plant_delay(ctrl.spec, plant.spec.delay)
+    return ctrl if spec is ctrl.spec else dataclasses.replace(ctrl, spec=spec)
+
+
 @dataclass(frozen=True)
 class BatchSpec:
     """A validated batch file."""
@@ -174,7 +180,9 @@ class BatchSpec:
         cases = [c for _, _, cs in self.scenarios for c in cs]
         combos = itertools.product(cases, self.controllers, self.plants, self.seeds)
         return [
-            Episode(i, self.name, case, ctrl, plant, seed, self.params, self.trajectories)
+            Episode(
+                i, self.name, case, _bound(ctrl, plant), plant, seed, self.params, self.trajectories
+            )
             for i, (case, ctrl, plant, seed) in enumerate(combos)
         ]
 

@@ -8,10 +8,12 @@ solver, CasADi, SciPy or torch.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 from sumo_acc._lazy import lazy_attributes
 from sumo_acc.controllers.base import Controller, NonFiniteActionError
@@ -29,6 +31,17 @@ class ControllerSpec:
     n_steps: int | None = None  # IPO plan length [steps]; None = the episode length
     solver: str = "newton"  # MPC/IPO solver: "newton" (tailored) or "ipopt"
     replan_tol: float | None = None  # IPO: re-solve when the state leaves the plan by this much
+    # IPO: the plant delay it plans for; MPC: the delay its prediction assumes [s];
+    # "auto" = the plant's delay (with_plant_delay); None = none (docs/mpc.md "Actuation delay")
+    delay: float | Literal["auto"] | None = None
+    tau: float | None = None  # MPC: the lag its model assumes [s]; None = the problem's
+
+
+def with_plant_delay(spec: ControllerSpec, plant_delay: float | None) -> ControllerSpec:
+    """``spec`` with ``delay = "auto"`` replaced by the plant's delay [s] (None: no delay)."""
+    if spec.delay != "auto":
+        return spec
+    return dataclasses.replace(spec, delay=plant_delay or None)
 
 
 def check_horizon(horizon: float, params: ACCParams, what: str = "MPC horizon") -> int:
@@ -56,6 +69,11 @@ def check_spec(spec: ControllerSpec, params: ACCParams) -> None:
         )
     if spec.kind == "mpc":
         check_horizon(spec.horizon, params)
+    for name, kinds in (("delay", ("mpc", "ipo")), ("tau", ("mpc",))):
+        if getattr(spec, name) is not None and spec.kind not in kinds:
+            raise UserInputError(
+                f"controller field {name} applies to {' and '.join(kinds)} only, not {spec.kind}"
+            )
     if spec.kind == "drl" and spec.agent is not None and not Path(spec.agent).is_file():
         raise UserInputError(f"agent file {spec.agent} not found")
 
@@ -64,13 +82,25 @@ def _make_mpc(spec: ControllerSpec, params: ACCParams) -> Controller:
     from sumo_acc.controllers.mpc import MPC
 
     check_horizon(spec.horizon, params)
-    return MPC(params, horizon=spec.horizon, solver=spec.solver)
+    return MPC(params, horizon=spec.horizon, solver=spec.solver, delay=_delay(spec), tau=spec.tau)
 
 
 def _make_ipo(spec: ControllerSpec, params: ACCParams) -> Controller:
     from sumo_acc.controllers.ipo import IPO
 
-    return IPO(params, n_steps=spec.n_steps, solver=spec.solver, replan_tol=spec.replan_tol)
+    return IPO(
+        params,
+        n_steps=spec.n_steps,
+        solver=spec.solver,
+        replan_tol=spec.replan_tol,
+        delay=_delay(spec),
+    )
+
+
+def _delay(spec: ControllerSpec) -> float | None:
+    # "auto" is resolved where the controller meets its plant; building before that (a check
+    # of the other fields) builds the controller without a delay.
+    return None if spec.delay == "auto" else spec.delay
 
 
 def _make_drl(spec: ControllerSpec, params: ACCParams) -> Controller:
@@ -132,4 +162,5 @@ __all__ = [
     "check_horizon",
     "check_spec",
     "make_controller",
+    "with_plant_delay",
 ]

@@ -23,7 +23,7 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import lapack
 
-from sumo_acc.model import com_step
+from sumo_acc.model import com_step, delay_split
 from sumo_acc.params import ACCParams
 
 
@@ -33,14 +33,69 @@ def _box(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
 
 
 @functools.cache
-def discrete_matrices(params: ACCParams) -> tuple[np.ndarray, np.ndarray]:
-    """A_d (3x3) and B_d (3,) of one RK4/ZOH step of the COM with a_lead = 0 (exact: linear)."""
+def discrete_matrices(params: ACCParams, h: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """A_d (3x3) and B_d (3,) of one RK4/ZOH step of the COM with a_lead = 0 (exact: linear).
+
+    ``h``: the step length [s] (default ``params.dt``).
+    """
     x = ca.SX.sym("x", 3)
     u = ca.SX.sym("u")
-    f = com_step(x, u, params)
+    f = com_step(x, u, params, h=h)
     a_d = np.array(ca.evalf(ca.jacobian(f, x)), dtype=float)
     b_d = np.array(ca.evalf(ca.jacobian(f, u)), dtype=float).reshape(3)
     return a_d, b_d
+
+
+def buffer_length(delay: float, dt: float) -> int:
+    """Commands a delay of ``delay`` [s] keeps in flight: m, plus one if it splits a step."""
+    m, r = delay_split(delay, dt)
+    return m + (1 if r else 0)
+
+
+@functools.cache
+def delayed_matrices(params: ACCParams, delay: float) -> tuple[np.ndarray, np.ndarray]:
+    """The COM with an actuation delay [s] as one linear step of the buffered state.
+
+    docs/mpc.md section "Actuation delay": the state is xi = [e, e_v, a, w_1, ..., w_L], w_i the
+    command sent i steps ago (L = :func:`buffer_length`), and xi_{k+1} = A xi_k + B u_k with u_k
+    the command sent now. The split of a step by a delay that is not a multiple of dt is the
+    COM plant's (sumo_acc.plants.com): the older command for the first r seconds, then the
+    newer one. With no delay this is :func:`discrete_matrices`.
+    """
+    m, r = delay_split(delay, params.dt)
+    big_l = m + (1 if r else 0)
+    nx = 3 + big_l
+    a = np.zeros((nx, nx))
+    b = np.zeros(nx)
+    if r:
+        a_e, b_e = discrete_matrices(params, r)
+        a_l, b_l = discrete_matrices(params, params.dt - r)
+        a[:3, :3] = a_l @ a_e
+        a[:3, 3 + m] = a_l @ b_e  # the older command w_{m+1}, over the first r seconds
+    else:
+        a_l, b_l = discrete_matrices(params)
+        a[:3, :3] = a_l
+    if m == 0:
+        b[:3] = b_l  # the command sent now acts within this step
+    else:
+        a[:3, 3 + m - 1] = b_l  # the command sent m steps ago
+    if big_l:
+        b[3] = 1.0  # the buffer shifts: the command sent now becomes w_1
+        for i in range(1, big_l):
+            a[3 + i, 3 + i - 1] = 1.0
+    return a, b
+
+
+def buffered_state(x: np.ndarray, sent: np.ndarray, a0: float, length: int) -> np.ndarray:
+    """The buffered state xi = [x, w_1..w_L] from the commands ``sent`` (oldest first) [m/s^2].
+
+    Before the episode the buffer holds the initial acceleration ``a0`` (docs/formulation.md
+    section "Actuation delay").
+    """
+    w = np.full(length, float(a0))
+    recent = np.asarray(sent, dtype=float)[::-1][:length]
+    w[: recent.size] = recent
+    return np.concatenate([np.asarray(x, dtype=float), w])
 
 
 @dataclass(frozen=True)
@@ -54,15 +109,21 @@ class SolveInfo:
 
 
 class CondensedProblem:
-    """Cost, gradient and Hessian of the n-step single-shooting problem as dense linear algebra."""
+    """Cost, gradient and Hessian of the n-step single-shooting problem as dense linear algebra.
 
-    def __init__(self, n: int, params: ACCParams) -> None:
+    ``delay`` [s]: the actuation delay the model carries (:func:`delayed_matrices`); x0 is
+    then the buffered state xi_0 and :meth:`predict` returns buffered states.
+    """
+
+    def __init__(self, n: int, params: ACCParams, delay: float = 0.0) -> None:
         self.n = n
         self.params = p = params
-        a_d, b_d = discrete_matrices(params)
-        phi = np.empty((n, 3, 3))
-        g = np.zeros((n, 3, n))
-        power = np.eye(3)
+        self.delay = float(delay)
+        a_d, b_d = delayed_matrices(params, delay) if delay else discrete_matrices(params)
+        nx = self.nx = a_d.shape[0]
+        phi = np.empty((n, nx, nx))
+        g = np.zeros((n, nx, n))
+        power = np.eye(nx)
         for k in range(n):
             phi[k] = power
             if k > 0:
@@ -75,7 +136,7 @@ class CondensedProblem:
         jerk_scale = 1.0 / (p.tau * p.j_max)
         # z = [e / e_nmax; u / u_min; (u - a) / (tau j_max)] = M U + C x0
         self.M = np.vstack([g[:, 0, :] / p.e_nmax, eye / p.u_min, (eye - g[:, 2, :]) * jerk_scale])
-        self.C = np.vstack([phi[:, 0, :] / p.e_nmax, np.zeros((n, 3)), -phi[:, 2, :] * jerk_scale])
+        self.C = np.vstack([phi[:, 0, :] / p.e_nmax, np.zeros((n, nx)), -phi[:, 2, :] * jerk_scale])
         # Blocks of M: the input rows are diagonal, so the Hessian is built from the two dense ones.
         self._dense_rows = np.r_[0:n, 2 * n : 3 * n]
         self._m_dense = np.ascontiguousarray(self.M[self._dense_rows])
@@ -85,7 +146,7 @@ class CondensedProblem:
         self.ub = np.full(n, p.u_max)
 
     def predict(self, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
-        """Predicted states x_0..x_{n-1}, shape (n, 3)."""
+        """Predicted states x_0..x_{n-1}, shape (n, nx) (nx = 3 without a delay)."""
         return self.phi @ x0 + self.g @ u
 
     def cost(self, u: np.ndarray, x0: np.ndarray) -> float:

@@ -21,7 +21,13 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.controllers._condensed import CondensedProblem, SolveInfo, discrete_matrices
+from sumo_acc.controllers._condensed import (
+    CondensedProblem,
+    SolveInfo,
+    buffer_length,
+    delayed_matrices,
+    discrete_matrices,
+)
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
@@ -34,7 +40,12 @@ class NewtonSolver:
     """One Newton method for the n-step problem; :meth:`solve` as CondensedProblem.solve."""
 
     def __init__(
-        self, n: int, params: ACCParams, method: str = "riccati", compiled: bool = True
+        self,
+        n: int,
+        params: ACCParams,
+        method: str = "riccati",
+        compiled: bool = True,
+        delay: float = 0.0,
     ) -> None:
         if method not in METHODS:
             raise UserInputError(
@@ -44,14 +55,15 @@ class NewtonSolver:
         self.params = p = params
         self.method = method
         self.compiled = compiled
+        self.delay = float(delay)  # [s]: x0 is then the buffered state (docs/mpc.md)
         self._zeros = np.zeros(n)
         self._w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self._lb = np.full(n, p.u_min)
         self._ub = np.full(n, p.u_max)
         if method == "dense":
-            self.problem = CondensedProblem(n, params)
+            self.problem = CondensedProblem(n, params, self.delay)
         else:
-            a, b = discrete_matrices(params)
+            a, b = delayed_matrices(params, self.delay) if delay else discrete_matrices(params)
             self._a = np.ascontiguousarray(a)
             self._b = np.ascontiguousarray(b)
             self._sc = np.array([1.0 / p.e_nmax, 1.0 / p.u_min, 1.0 / (p.tau * p.j_max)])
@@ -62,13 +74,21 @@ class NewtonSolver:
             return
         from sumo_acc.controllers import _newton_kernels as kernels
 
-        kernel = kernels.riccati_solve if self.method == "riccati" else kernels.dense_solve
+        if self.method == "dense":
+            kernel = kernels.dense_solve
+        else:  # the buffered state of a delay has more than 3 states
+            kernel = kernels.riccati_nd_solve if self.delay else kernels.riccati_solve
         self._kernel: Callable[..., Any] = kernel if self.compiled else kernel.py_func
         self._status = kernels.STATUS
         self._lib = kernels.BLAS_LAPACK
         if self.compiled:
             # Load (or compile) the machine code now, not inside the first control step.
-            self.solve(np.zeros(3), max_iter=0)
+            self.solve(np.zeros(self.nx), max_iter=0)
+
+    @property
+    def nx(self) -> int:
+        """Dimension of the state ``solve`` takes (3, plus the command buffer of a delay)."""
+        return 3 + buffer_length(self.delay, self.params.dt) if self.delay else 3
 
     def __getstate__(self) -> dict:
         """Pickle without the kernel and the BLAS pointers (ctypes); they are loaded again."""
@@ -89,7 +109,8 @@ class NewtonSolver:
     ) -> tuple[np.ndarray, np.ndarray, SolveInfo]:
         """Minimise the cost over the input box from ``u0`` (default 0); returns (U, y, info).
 
-        ``x0`` [m, m/s, m/s^2], ``y0`` the cost-term duals to warm-start from (shape (3n,)).
+        ``x0`` [m, m/s, m/s^2] (with a delay, the buffered state of length :attr:`nx`),
+        ``y0`` the cost-term duals to warm-start from (shape (3n,)).
         """
         eps = float(self.params.eps if eps is None else eps)
         x0 = np.ascontiguousarray(x0, dtype=float)

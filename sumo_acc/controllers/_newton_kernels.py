@@ -442,3 +442,210 @@ def riccati_solve(a, b, x0, sc, w, lb, ub, eps, tol, max_iter, u0, y0, have_y):
             y[i] = min(max(q[i] + dmat[i] * (z_new[i] - z[i]), -w[i]), w[i])
         u, u_new, z, z_new, r, r_new, f = u_new, u, z_new, z, r_new, r, f_new
     return u, y, _ITER_LIMIT, max_iter, f
+
+
+# The same iterations for a state of any dimension nx: the COM with its command buffer under an
+# actuation delay (docs/mpc.md section "Actuation delay"). The cost reads e = x[0] and a = x[2]
+# only, so every stage quadratic is the 3-state one padded with zeros; the 3-state kernels above
+# stay as they are (they are the nominal MPC's and IPO's, and their rounding is tested).
+
+
+@register_jitable
+def _affine_nd(a, b, x, u, out) -> None:
+    """Write A x + B u into ``out`` for a state of any dimension (no allocation)."""
+    nx = x.size
+    for i in range(nx):
+        s = b[i] * u
+        for j in range(nx):
+            s += a[i, j] * x[j]
+        out[i] = s
+
+
+@register_jitable
+def _rollout_nd(a, b, x0, u, sc, w, eps, z, r) -> float:
+    """:func:`_rollout` for the buffered state; returns the cost."""
+    n = u.size
+    x, nxt = x0.copy(), np.empty(x0.size)
+    f = 0.0
+    for k in range(n):
+        uk = u[k]
+        z[k] = x[0] * sc[0]
+        z[n + k] = uk * sc[1]
+        z[2 * n + k] = (uk - x[2]) * sc[2]
+        for i in (k, n + k, 2 * n + k):
+            r[i] = np.sqrt(z[i] * z[i] + eps)
+            f += w[i] * r[i]
+        _affine_nd(a, b, x, uk, nxt)
+        x, nxt = nxt, x
+    return f
+
+
+@register_jitable
+def _adjoint_nd(a, b, q, sc, grad) -> None:
+    """:func:`_adjoint` for the buffered state: grad = M^T q."""
+    n, nx = grad.size, b.size
+    lam, nxt = np.zeros(nx), np.empty(nx)
+    for k in range(n - 1, -1, -1):
+        qj = q[2 * n + k]
+        s = sc[1] * q[n + k] + sc[2] * qj
+        for i in range(nx):
+            s += b[i] * lam[i]
+        grad[k] = s
+        for j in range(nx):
+            t = 0.0
+            for i in range(nx):
+                t += a[i, j] * lam[i]
+            nxt[j] = t
+        nxt[0] += sc[0] * q[k]
+        nxt[2] -= sc[2] * qj
+        lam, nxt = nxt, lam
+
+
+@register_jitable
+def _congruence_nd(a, p, out) -> None:
+    """Write A^T P A (P symmetric) into ``out``."""
+    nx = a.shape[0]
+    t = np.zeros((nx, nx))
+    for i in range(nx):
+        for j in range(nx):
+            s = 0.0
+            for m in range(nx):
+                s += p[i, m] * a[m, j]
+            t[i, j] = s
+    for i in range(nx):
+        for j in range(nx):
+            s = 0.0
+            for m in range(nx):
+                s += a[m, i] * t[m, j]
+            out[i, j] = s
+
+
+@register_jitable
+def _quad_nd(p, x, y) -> float:
+    """x^T P y."""
+    s = 0.0
+    for i in range(x.size):
+        for j in range(y.size):
+            s += x[i] * p[i, j] * y[j]
+    return s
+
+
+@register_jitable
+def _ridge_nd(a, b, sc, dmat, free) -> float:
+    """:func:`_ridge` for the buffered state."""
+    n, nx = free.size, b.size
+    wm, nxt = np.zeros((nx, nx)), np.zeros((nx, nx))
+    hmax = -np.inf
+    for k in range(n - 1, -1, -1):
+        if free[k]:
+            hk = sc[1] ** 2 * dmat[n + k] + sc[2] ** 2 * dmat[2 * n + k] + _quad_nd(wm, b, b)
+            hmax = max(hmax, hk)
+        _congruence_nd(a, wm, nxt)
+        nxt[0, 0] += sc[0] ** 2 * dmat[k]
+        nxt[2, 2] += sc[2] ** 2 * dmat[2 * n + k]
+        wm, nxt = nxt, wm
+    return 1e-12 + 1e-12 * hmax
+
+
+@register_jitable
+def _riccati_direction_nd(a, b, sc, dmat, q, free, d) -> bool:
+    """:func:`_riccati_direction` for the buffered state (docs/mpc.md); False on breakdown."""
+    n, nx = free.size, b.size
+    ridge = _ridge_nd(a, b, sc, dmat, free)
+    pm, sm = np.zeros((nx, nx)), np.zeros((nx, nx))
+    v, t, pb, h = np.zeros(nx), np.zeros(nx), np.zeros(nx), np.zeros(nx)
+    gain, ff = np.zeros((n, nx)), np.zeros(n)
+    for k in range(n - 1, -1, -1):
+        dj, qj = dmat[2 * n + k], q[2 * n + k]
+        _congruence_nd(a, pm, sm)
+        for j in range(nx):
+            s = 0.0
+            for i in range(nx):
+                s += a[i, j] * v[i]
+            t[j] = s
+        if free[k]:
+            for i in range(nx):
+                s = 0.0
+                for j in range(nx):
+                    s += pm[i, j] * b[j]
+                pb[i] = s
+            ruu = sc[1] ** 2 * dmat[n + k] + sc[2] ** 2 * dj + ridge + np.dot(b, pb)
+            if not ruu > 0.0:  # also catches NaN
+                return False
+            ru = sc[1] * q[n + k] + sc[2] * qj + np.dot(b, v)
+            for j in range(nx):
+                s = 0.0
+                for i in range(nx):
+                    s += a[i, j] * pb[i]
+                h[j] = s
+            h[2] -= sc[2] ** 2 * dj
+            fk = -ru / ruu
+            ff[k] = fk
+            for i in range(nx):
+                gain[k, i] = -h[i] / ruu
+                t[i] += h[i] * fk
+                for j in range(nx):
+                    sm[i, j] += gain[k, i] * h[j]
+        pm, sm = sm, pm
+        pm[0, 0] += sc[0] ** 2 * dmat[k]
+        pm[2, 2] += sc[2] ** 2 * dj
+        v, t = t, v
+        v[0] += sc[0] * q[k]
+        v[2] -= sc[2] * qj
+    x, nxt = np.zeros(nx), np.empty(nx)
+    for k in range(n):
+        du = 0.0
+        if free[k]:
+            du = ff[k] + np.dot(gain[k], x)
+            d[k] = du
+        _affine_nd(a, b, x, du, nxt)
+        x, nxt = nxt, x
+    return True
+
+
+@register_jitable
+def _line_search_nd(a, b, x0, sc, w, lb, ub, eps, u, d, grad, f, u_new, z_new, r_new):
+    """:func:`_line_search` with :func:`_rollout_nd`."""
+    n = u.size
+    alpha = 1.0
+    for _ in range(60):
+        decrease = 0.0
+        for k in range(n):
+            u_new[k] = min(max(u[k] + alpha * d[k], lb[k]), ub[k])
+            decrease += grad[k] * (u[k] - u_new[k])
+        f_new = _rollout_nd(a, b, x0, u_new, sc, w, eps, z_new, r_new)
+        if f - f_new >= 1e-4 * decrease and f_new <= f:
+            return f_new, True
+        alpha *= 0.5
+    return f, False
+
+
+@njit(cache=True)
+def riccati_nd_solve(a, b, x0, sc, w, lb, ub, eps, tol, max_iter, u0, y0, have_y):
+    """:func:`riccati_solve` for a state of any dimension (the buffered state); same returns."""
+    n = u0.size
+    u, u_new, grad, d = _box(u0, lb, ub), np.empty(n), np.empty(n), np.empty(n)
+    z, r, z_new, r_new = np.empty(3 * n), np.empty(3 * n), np.empty(3 * n), np.empty(3 * n)
+    q, dmat, free = np.empty(3 * n), np.empty(3 * n), np.empty(n, dtype=np.bool_)
+    f = _rollout_nd(a, b, x0, u, sc, w, eps, z, r)
+    y = _box(y0, -w, w) if have_y else w * z / r
+    for it in range(max_iter):
+        for i in range(3 * n):
+            q[i] = w[i] * z[i] / r[i]
+            dmat[i] = (w[i] - y[i] * z[i] / r[i]) / r[i]
+        _adjoint_nd(a, b, q, sc, grad)
+        res = _stationarity(u, grad, lb, ub, free, d)
+        if res < tol:
+            return u, q, _CONVERGED, it, f
+        _riccati_direction_nd(a, b, sc, dmat, q, free, d)
+        f_new, found = _line_search_nd(
+            a, b, x0, sc, w, lb, ub, eps, u, d, grad, f, u_new, z_new, r_new
+        )
+        if not found:
+            return u, q, _STALLED if res < 1e3 * tol else _LS_FAILED, it, f
+        if f - f_new <= 1e-15 * abs(f) and res < 1e3 * tol:
+            return u_new, w * z_new / r_new, _STALLED, it + 1, f_new
+        for i in range(3 * n):
+            y[i] = min(max(q[i] + dmat[i] * (z_new[i] - z[i]), -w[i]), w[i])
+        u, u_new, z, z_new, r, r_new, f = u_new, u, z_new, z, r_new, r, f_new
+    return u, y, _ITER_LIMIT, max_iter, f

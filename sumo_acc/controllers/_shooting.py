@@ -22,9 +22,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from sumo_acc.controllers._condensed import CondensedProblem
+from sumo_acc.controllers._condensed import CondensedProblem, buffer_length
 from sumo_acc.controllers._newton import NewtonSolver
-from sumo_acc.model import com_step, stage_cost
+from sumo_acc.model import com_step, delay_split, stage_cost
 from sumo_acc.params import ACCParams
 
 SOLVERS = ("newton", "ipopt")
@@ -73,15 +73,33 @@ def shift_plan(u: np.ndarray) -> np.ndarray:
     return np.concatenate([u[1:], u[-1:]])
 
 
-def shooting_cost_expr(n: int, p: ACCParams) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """Symbolic single-shooting cost sum_{k<n} c(x_k, u_k) with x_{k+1} = COM step (a_lead = 0)."""
+def shooting_cost_expr(n: int, p: ACCParams, delay: float = 0.0) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """Symbolic single-shooting cost sum_{k<n} c(x_k, u_k) with x_{k+1} = COM step (a_lead = 0).
+
+    With an actuation ``delay`` [s] the parameter is the buffered state [x, w_1..w_L]
+    (docs/mpc.md section "Actuation delay") and the model applies the buffered commands as the
+    COM plant does, step by step from the model's RK4 text (not from the condensed matrices).
+    """
     u = ca.SX.sym("u", n)
-    x0 = ca.SX.sym("x0", 3)
-    x = x0
-    cost: Any = 0
+    if not delay:
+        x0 = ca.SX.sym("x0", 3)
+        x = x0
+        cost: Any = 0
+        for k in range(n):
+            cost = cost + stage_cost(x, u[k], p)
+            x = com_step(x, u[k], p)
+        return u, x0, cost
+    m, r = delay_split(delay, p.dt)
+    x0 = ca.SX.sym("x0", 3 + buffer_length(delay, p.dt))
+    x, w = x0[:3], [x0[3 + i] for i in range(x0.shape[0] - 3)]  # w[i]: sent i + 1 steps ago
+    cost = 0
     for k in range(n):
         cost = cost + stage_cost(x, u[k], p)
-        x = com_step(x, u[k], p)
+        late = u[k] if m == 0 else w[m - 1]
+        if r:
+            x = com_step(x, w[m], p, h=r)
+        x = com_step(x, late, p, h=p.dt - r)
+        w = [u[k], *w[:-1]]
     return u, x0, cost
 
 
@@ -91,12 +109,19 @@ class IpoptShooting:
     name = "ipopt"
 
     def __init__(
-        self, n: int, params: ACCParams, warm: bool = True, tol: float = 1e-8, max_iter: int = 1000
+        self,
+        n: int,
+        params: ACCParams,
+        warm: bool = True,
+        tol: float = 1e-8,
+        max_iter: int = 1000,
+        delay: float = 0.0,
     ) -> None:
         self.n = n
         self.params = params
         self.warm = warm
-        u, x0, cost = shooting_cost_expr(n, params)
+        self.delay = float(delay)  # [s]: x0 is then the buffered state
+        u, x0, cost = shooting_cost_expr(n, params, self.delay)
         opts: dict[str, Any] = dict(_IPOPT_OPTS)
         opts["ipopt.tol"] = tol
         opts["ipopt.max_iter"] = max_iter
@@ -166,15 +191,17 @@ class NewtonShooting:
         max_iter: int = 500,
         method: str = "riccati",
         compiled: bool | None = True,
+        delay: float = 0.0,
     ) -> None:
         self.n = n
         self.params = params
         self.tol = tol
         self.max_iter = max_iter
         self.method = method
+        self.delay = float(delay)  # [s]: x0 is then the buffered state (docs/mpc.md)
         self.auto = compiled is None
         self.compiled = method == "riccati" if compiled is None else compiled
-        self.newton = NewtonSolver(n, params, method, self.compiled)
+        self.newton = NewtonSolver(n, params, method, self.compiled, self.delay)
         self._solving_s = 0.0  # time spent in uncompiled solves (auto mode)
         self._shift_u = np.minimum(np.arange(1, n + 1), n - 1)
         self._shift_y = np.concatenate([self._shift_u + i * n for i in range(3)])
@@ -189,8 +216,9 @@ class NewtonShooting:
         """
         if self.compiled or not self.auto or self._solving_s < _AUTO_COMPILE_AFTER_S:
             return self.compiled
-        fast = NewtonSolver(self.n, self.params, self.method, compiled=True)
-        x0 = np.array([5.0, 5.0, 0.0])  # any state: a cold solve runs many iterations
+        fast = NewtonSolver(self.n, self.params, self.method, compiled=True, delay=self.delay)
+        x0 = np.zeros(fast.nx)
+        x0[:2] = 5.0  # any state: a cold solve runs many iterations
         a = self.newton.solve(x0, tol=self.tol, max_iter=self.max_iter)
         b = fast.solve(x0, tol=self.tol, max_iter=self.max_iter)
         if a[2] == b[2] and np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1]):
@@ -202,7 +230,7 @@ class NewtonShooting:
     @functools.cached_property
     def problem(self) -> CondensedProblem:
         """The condensed matrices (cost, gradient and prediction; built on first use)."""
-        return CondensedProblem(self.n, self.params)
+        return CondensedProblem(self.n, self.params, self.delay)
 
     def solve(self, x0: np.ndarray, warm: Solution | None = None) -> Solution:
         """Solve from state ``x0``, warm-started from ``warm`` (a shifted previous solution).

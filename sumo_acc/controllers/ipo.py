@@ -8,9 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.controllers._condensed import CondensedProblem
+from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
 from sumo_acc.controllers._newton import NewtonSolver
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
+from sumo_acc.controllers.mpc import check_delay
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
@@ -31,6 +32,12 @@ class IPO:
     :class:`sumo_acc.controllers._shooting.NewtonShooting`; the default is the compiled Riccati
     recursion, docs/mpc.md section "Choosing a method"), ``"ipopt"`` by IPOPT with tol 1e-10
     (building IPOPT's 200-step problem takes several seconds, once per controller).
+
+    ``delay`` [s] (default None: none) is the plant's actuation delay the plan is made for
+    (docs/mpc.md section "Actuation delay"): the first inputs applied come from the buffer the
+    plant starts with (the initial acceleration), and the plan minimises the episode cost the
+    loop logs, whose stage uses the commanded input. With a delay, replanning starts from the
+    observed state plus the commands this controller has sent and the plant not yet applied.
     """
 
     name = "ipo"
@@ -43,8 +50,11 @@ class IPO:
         replan_tol: float | None = None,
         newton_method: str = "riccati",
         compiled: bool | None = True,
+        delay: float | None = None,
     ) -> None:
         self.params = params or ACCParams()
+        self.delay = check_delay(delay, "IPO delay")
+        self._buffer = buffer_length(self.delay, self.params.dt)
         if solver not in SOLVERS:
             raise UserInputError(
                 f"unknown IPO solver {solver!r}; choose one of {', '.join(SOLVERS)}"
@@ -66,10 +76,13 @@ class IPO:
                 max_iter=5000,
                 method=newton_method,
                 compiled=compiled,
+                delay=self.delay,
             )
             self.compiled = self._solver.compiled  # None ("auto") resolved
         else:
-            self._solver = IpoptShooting(self.n, self.params, warm=False, tol=1e-10)
+            self._solver = IpoptShooting(
+                self.n, self.params, warm=False, tol=1e-10, delay=self.delay
+            )
         self.reset()
 
     def reset(self) -> None:
@@ -80,41 +93,69 @@ class IPO:
         self._pred = np.zeros((0, 3))  # predicted states for the same steps
         self._k0 = 0
         self.replans = 0
+        self._history: list[np.ndarray] = []  # commands of earlier plans, as sent [m/s^2]
+        self._a0 = 0.0  # the episode's initial acceleration [m/s^2] (the delay's buffer)
 
     def plan(self, x0: np.ndarray) -> Solution:
-        """Solve the whole-episode problem from ``x0`` (without changing the replay position)."""
-        return self._solver.solve(np.asarray(x0, dtype=float))
+        """Solve the whole-episode problem from ``x0`` (without changing the replay position).
+
+        With a delay, ``x0`` is the state at t = 0 and the buffer holds its acceleration.
+        """
+        x = np.asarray(x0, dtype=float)
+        if self._buffer:
+            x = buffered_state(x, np.zeros(0), float(x[2]), self._buffer)
+        return self._solver.solve(x)
+
+    def _buffered(self, state: np.ndarray) -> np.ndarray:
+        """The state with the commands in flight (those sent, and before t = 0 the a_0)."""
+        x = np.asarray(state, dtype=float)
+        if not self._buffer:
+            return x
+        if self._k == 0:
+            self._a0 = float(x[2])
+        sent = self._sent_before(self._k)
+        return buffered_state(x, sent[len(sent) - self._buffer :], self._a0, self._buffer)
+
+    def _sent_before(self, k: int) -> np.ndarray:
+        """The commands sent at steps 0..k-1 (the replayed plans) [m/s^2]."""
+        return np.concatenate([*self._history, self._plan[: k - self._k0]])
 
     def _solve_rest(self, state: np.ndarray) -> None:
         rest = self.n - self._k
+        xi = self._buffered(state)
         if rest == self.n:
-            sol = self.plan(state)
+            sol = self._solver.solve(xi)
             self.result = sol
             problem = self._condensed(self.n)
         else:
             problem = self._condensed(rest)
-            newton = self._newton_cached(rest, self.params, self.newton_method, self.compiled)
-            u, _, info = newton.solve(state, tol=1e-9, max_iter=5000)
+            newton = self._newton_cached(
+                rest, self.params, self.newton_method, self.compiled, self.delay
+            )
+            u, _, info = newton.solve(xi, tol=1e-9, max_iter=5000)
             sol = Solution(
                 u, np.zeros(0), info.cost, info.success, info.status, info.iterations, 0.0
             )
             self.replans += 1
+            self._history.append(self._plan[: self._k - self._k0])
         self._plan = sol.u
-        self._pred = problem.predict(sol.u, state)
+        self._pred = problem.predict(sol.u, xi)[:, :3]
         self._k0 = self._k
 
     @staticmethod
     @functools.lru_cache(maxsize=16)
-    def _condensed_cached(n: int, params: ACCParams) -> CondensedProblem:
-        return CondensedProblem(n, params)
+    def _condensed_cached(n: int, params: ACCParams, delay: float) -> CondensedProblem:
+        return CondensedProblem(n, params, delay)
 
     @staticmethod
     @functools.lru_cache(maxsize=16)
-    def _newton_cached(n: int, params: ACCParams, method: str, compiled: bool) -> NewtonSolver:
-        return NewtonSolver(n, params, method, compiled)
+    def _newton_cached(
+        n: int, params: ACCParams, method: str, compiled: bool, delay: float
+    ) -> NewtonSolver:
+        return NewtonSolver(n, params, method, compiled, delay)
 
     def _condensed(self, n: int) -> CondensedProblem:
-        return self._condensed_cached(n, self.params)
+        return self._condensed_cached(n, self.params, self.delay)
 
     def act(self, state: np.ndarray) -> float:
         """Return the next input of the open-loop plan (solving it at the first call)."""
@@ -145,4 +186,5 @@ class IPO:
             "last_solve_s": r.wall_s,
             "predicted_cost": r.cost,
             "replans": self.replans,
+            "planned_delay": self.delay,
         }

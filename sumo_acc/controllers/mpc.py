@@ -2,13 +2,35 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import math
 from typing import Any
 
 import numpy as np
 
+from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
+
+
+def check_delay(delay: float | None, what: str) -> float:
+    """A delay [s] a controller assumes: None (none) or a finite number >= 0; returns seconds."""
+    if delay is None:
+        return 0.0
+    ok = isinstance(delay, (int, float)) and not isinstance(delay, bool)
+    if not (ok and math.isfinite(delay) and delay >= 0):
+        raise UserInputError(f"{what} must be None or a number of seconds >= 0, got {delay!r}")
+    return float(delay)
+
+
+def check_tau(tau: float | None) -> float | None:
+    """The lag [s] an MPC's model assumes: None (the problem's) or a finite number > 0."""
+    ok = tau is None or (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0)
+    if not ok:
+        raise UserInputError(f"MPC tau must be None or a number of seconds > 0, got {tau!r}")
+    return tau
 
 
 class MPC:
@@ -26,6 +48,13 @@ class MPC:
     Newton solve fails, IPOPT retries it from the same warm start; if IPOPT fails or stops at
     its iteration limit, the controller applies the next input of the previous plan (0 if
     there is none). :meth:`diagnostics` counts each event.
+
+    ``delay`` [s] (default None: none) makes the MPC delay-aware (docs/mpc.md section
+    "Actuation delay"): its prediction carries the commands it has sent and the plant has not
+    yet applied, a record it keeps itself (reset per episode; before the first command, the
+    initial acceleration, as the plant assumes). ``tau`` [s] (default None: ``params.tau``) is
+    the lag its model assumes. Both are what the controller *assumes*; the plant's own values
+    may differ (a mismatch). With neither set the MPC is the paper's.
     """
 
     name = "mpc"
@@ -38,12 +67,19 @@ class MPC:
         ipopt_max_iter: int = 1000,
         newton_method: str = "dense",
         compiled: bool | None = None,
+        delay: float | None = None,
+        tau: float | None = None,
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
             raise UserInputError(
                 f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}"
             )
+        self.delay = check_delay(delay, "MPC delay")
+        self.tau = check_tau(tau)
+        # The model the MPC predicts with: the problem's, with the lag it assumes.
+        self.model = self.params if tau is None else dataclasses.replace(self.params, tau=tau)
+        self._buffer = buffer_length(self.delay, self.params.dt)
         self.horizon = float(horizon)
         self.n = self.params.steps(horizon, "MPC horizon")
         self.solver = solver
@@ -52,7 +88,9 @@ class MPC:
         # KKT residual 1e-7: the closed-loop episode cost then differs from a fully converged
         # IPOPT MPC by ~1e-8 relative (benchmarks/mpc_speed.py).
         self._primary = (
-            NewtonShooting(self.n, self.params, 1e-7, method=newton_method, compiled=compiled)
+            NewtonShooting(
+                self.n, self.model, 1e-7, method=newton_method, compiled=compiled, delay=self.delay
+            )
             if solver == "newton"
             else self._get_ipopt()
         )
@@ -61,7 +99,7 @@ class MPC:
     def _get_ipopt(self) -> IpoptShooting:
         if self._ipopt is None:
             self._ipopt = IpoptShooting(
-                self.n, self.params, warm=True, max_iter=self.ipopt_max_iter
+                self.n, self.model, warm=True, max_iter=self.ipopt_max_iter, delay=self.delay
             )
         return self._ipopt
 
@@ -76,10 +114,38 @@ class MPC:
         self.solves = 0
         self.iterations_total = 0
         self.last: Solution | None = None
+        self._sent: list[float] = []  # commands sent this episode [m/s^2] (a delay's buffer)
+        self._a0 = 0.0  # the episode's initial acceleration [m/s^2]
+        self._x0 = np.zeros(3 + self._buffer)  # the (buffered) state of the last solve
+
+    def _model_state(self, state: np.ndarray) -> np.ndarray:
+        """The state the prediction starts from: ``state``, plus the commands in flight."""
+        x = np.asarray(state, dtype=float)
+        if self._buffer:
+            if not self._sent:
+                self._a0 = float(x[2])
+            x = buffered_state(x, np.array(self._sent[-self._buffer :]), self._a0, self._buffer)
+        self._x0 = x
+        return x
+
+    def _sending(self, u: float) -> float:
+        if self._buffer:
+            self._sent.append(u)
+        return u
+
+    def predicted_states(self) -> np.ndarray:
+        """The last plan's predicted (buffered) states x_0..x_{n-1}, shape (n, 3 + buffer)."""
+        if self.last is None:
+            return np.zeros((0, 3 + self._buffer))
+        return self._condensed.predict(self.last.u, self._x0)
+
+    @functools.cached_property
+    def _condensed(self) -> CondensedProblem:
+        return CondensedProblem(self.n, self.model, self.delay)
 
     def act(self, state: np.ndarray) -> float:
         """Solve the horizon problem from ``state`` and return its first input [m/s^2]."""
-        x0 = np.asarray(state, dtype=float)
+        x0 = self._model_state(state)
         sol = self._primary.solve(x0, self._warm)
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
@@ -91,14 +157,14 @@ class MPC:
         self.last = sol
         if ok:
             self._warm = self._primary.shifted(sol)
-            return float(sol.u[0])
+            return self._sending(float(sol.u[0]))
         self.failures += 1
         if self._warm is None:
-            return 0.0
+            return self._sending(0.0)
         # The previous plan was already shifted for this step: its head is due now.
         u = float(self._warm.u[0])
         self._warm = self._primary.shifted(self._warm)
-        return u
+        return self._sending(u)
 
     def diagnostics(self) -> dict[str, Any]:
         """Solves, IPOPT fallbacks, failures (shifted plan applied), last status, iterations."""
@@ -112,4 +178,6 @@ class MPC:
             "last_iterations": last.iterations if last else 0,
             "mean_iterations": self.iterations_total / self.solves if self.solves else 0.0,
             "last_solve_s": last.wall_s if last else 0.0,
+            "assumed_delay": self.delay,
+            "assumed_tau": self.model.tau,
         }

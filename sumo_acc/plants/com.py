@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.model import AffineMap, affine_map, affine_step, ego_step
+from sumo_acc.model import AffineMap, affine_map, affine_step, delay_split, ego_step
 from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState
 
@@ -68,10 +68,7 @@ class COMPlant:
             raise UserInputError(f"delay must be a finite number of seconds >= 0, got {delay!r}")
         self.dt = self.params.dt
         self.delay = float(delay)
-        m = math.floor(self.delay / self.dt + 1e-9)
-        rest = self.delay - m * self.dt
-        self._m = m
-        self._r = 0.0 if rest < 1e-9 else rest
+        self._m, self._r = delay_split(self.delay, self.dt)
         self._full = self._maps(self.dt)
         if self._r:
             self._early_map = self._maps(self._r)
