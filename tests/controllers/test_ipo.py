@@ -105,3 +105,111 @@ def test_bad_replan_tolerance(params):
 
     with pytest.raises(UserInputError, match="replan_tol"):
         IPO(params, replan_tol=0.0)
+
+
+# --- The delayed IPO (docs/mpc.md section "Actuation delay") ---------------------------------
+
+DELAYS = [0.1, 0.25, 0.4]  # 0.25 s splits a control step
+
+
+class _Replay:
+    """Sends a fixed command sequence (to score perturbed plans on the real loop)."""
+
+    name = "replay"
+
+    def __init__(self, u):
+        self.u, self.k = u, 0
+
+    def reset(self):
+        self.k = 0
+
+    def act(self, state):
+        self.k += 1
+        return float(self.u[self.k - 1])
+
+    def diagnostics(self):
+        return {}
+
+
+def _closed_loop_cost(ctrl, params, delay, x0=SINGLE_X0):
+    from sumo_acc.experiment import com_episode
+    from sumo_acc.plants import PlantSpec
+
+    res = com_episode(ctrl, x0, PlantSpec("com", delay), params=params)
+    assert res.summary["completed"]
+    return res.summary["cost"]
+
+
+@pytest.fixture(scope="module", params=DELAYS)
+def delayed(request, params):
+    ipo = IPO(params, delay=request.param)
+    cost = _closed_loop_cost(ipo, params, request.param)
+    return request.param, ipo, cost
+
+
+def test_delayed_plan_cost_is_the_logged_closed_loop_cost(delayed, params):
+    delay, ipo, cost = delayed
+    assert ipo.result.success, ipo.result.status
+    assert ipo.result.cost == pytest.approx(cost, rel=1e-11)
+    # the optimum for the delayed plant beats the undelayed optimum replayed on it
+    assert cost < _closed_loop_cost(IPO(params), params, delay)
+
+
+def test_delayed_plan_is_a_kkt_point_of_the_symbolic_model(delayed, params):
+    from sumo_acc.controllers._condensed import buffer_length
+
+    delay, ipo, cost = delayed
+    u, xi0, j = shooting_cost_expr(ipo.n, params, delay)  # the model's RK4 text, step by step
+    f = ca.Function("f", [u, xi0], [j, ca.gradient(j, u)])
+    buffer = np.full(buffer_length(delay, params.dt), SINGLE_X0[2])
+    xi = np.concatenate([SINGLE_X0, buffer])
+    value, grad = (np.asarray(v).reshape(-1) for v in f(ipo.result.u, xi))
+    assert float(value[0]) == pytest.approx(cost, rel=1e-11)
+    projected = ipo.result.u - np.clip(ipo.result.u - grad, params.u_min, params.u_max)
+    assert np.max(np.abs(projected)) < 1e-8
+
+
+def test_no_perturbation_of_the_delayed_plan_lowers_the_closed_loop_cost(delayed, params):
+    delay, ipo, cost = delayed
+    rng = np.random.default_rng(1)
+    for scale in (1e-1, 1e-3):
+        for _ in range(8):
+            trial = np.clip(ipo.result.u + rng.normal(size=ipo.n) * scale, params.u_min, 2.0)
+            assert _closed_loop_cost(_Replay(trial), params, delay) >= cost - 1e-9
+
+
+def test_delay_zero_is_the_undelayed_ipo(params):
+    a, b = IPO(params).plan(np.array(SINGLE_X0)), IPO(params, delay=0.0).plan(np.array(SINGLE_X0))
+    np.testing.assert_array_equal(a.u, b.u)
+
+
+def test_delayed_replanning_never_fires_on_the_nominal_delayed_com(params):
+    ipo = IPO(params, replan_tol=1e-6, delay=0.3)
+    cost = _closed_loop_cost(ipo, params, 0.3, x0=[-5.0, 2.5, 2.0])
+    assert ipo.replans == 0
+    assert ipo.result.cost == pytest.approx(cost, rel=1e-11)
+
+
+def test_delayed_replan_starts_from_the_commands_in_flight(params):
+    """A replan mid-episode with a buffer: its plan is the optimum of the rest from there."""
+    ipo = IPO(params, n_steps=60, replan_tol=1e-3, delay=0.3)
+    sent = [ipo.act(np.array(SINGLE_X0))]
+    sent += [ipo.act(ipo._pred[k]) for k in range(1, 5)]  # the plant as predicted
+    assert ipo.replans == 0
+    surprise = np.array([1.0, -2.0, 0.5])
+    ipo.act(surprise)
+    assert ipo.replans == 1
+    rest = IPO(params, n_steps=55, delay=0.3)
+    from sumo_acc.controllers._condensed import buffered_state
+
+    xi = buffered_state(surprise, np.array(sent), SINGLE_X0[2], 3)
+    sol = rest._solver.solve(xi)
+    np.testing.assert_allclose(ipo._plan, sol.u, atol=1e-6)
+
+
+def test_bad_ipo_delay(params):
+    from sumo_acc.errors import UserInputError
+
+    for bad in (-0.1, float("nan"), "x"):
+        with pytest.raises(UserInputError, match="IPO delay"):
+            IPO(params, n_steps=5, delay=bad)

@@ -79,3 +79,116 @@ def test_unknown_controller_and_solver(params):
         make_controller(ControllerSpec("pid"), params)
     with pytest.raises(UserInputError, match="solver"):
         MPC(params, 1.0, solver="qp")
+
+
+# --- The delay-aware MPC (docs/mpc.md section "Actuation delay") -----------------------------
+
+
+def _loop(params, delay):
+    from sumo_acc.loop import ControlLoop
+    from sumo_acc.plants.com import COMPlant
+    from sumo_acc.scene import PointLeadScene
+
+    return ControlLoop(PointLeadScene(), COMPlant(params, delay), params)
+
+
+@pytest.mark.parametrize("mpc_kwargs", [{"delay": 0.0}, {"delay": None, "tau": None}])
+def test_delay_zero_is_the_paper_mpc_bitwise(params, mpc_kwargs):
+    from sumo_acc.plants import PlantSpec
+
+    plant = PlantSpec("com", 0.4)
+    a = com_episode(MPC(params), SINGLE_X0, plant, params=params)
+    b = com_episode(MPC(params, **mpc_kwargs), SINGLE_X0, plant, params=params)
+    assert a.rows == b.rows
+
+
+@pytest.mark.parametrize("delay", [0.2, 0.25])
+def test_prediction_of_the_buffered_state_is_the_delayed_plant(params, delay):
+    """Mid-episode (commands in flight), the plan replayed on the plant follows the prediction."""
+    import copy
+
+    mpc = MPC(params, horizon=3.0, delay=delay)
+    loop = _loop(params, delay)
+    state = loop.reset(SINGLE_X0, 20.0)
+    mpc.reset()
+    sent = []
+    for _ in range(7):
+        sent.append(mpc.act(state))
+        state = loop.step(sent[-1]).state
+    mpc.act(state)
+    pred, plan = mpc.predicted_states(), mpc.last.u
+    np.testing.assert_array_equal(pred[0, 3:], sent[::-1][: pred.shape[1] - 3])
+    twin = copy.deepcopy(loop)
+    for k in range(mpc.n):
+        np.testing.assert_allclose(twin.state, pred[k, :3], rtol=0, atol=1e-10)
+        twin.step(plan[k])
+
+
+def test_mismatched_mpc_predicts_with_its_assumed_delay_and_tau(params):
+    import dataclasses
+
+    mpc = MPC(params, horizon=2.0, delay=0.2, tau=0.15)
+    x0 = np.array([3.0, 1.0, 1.0])  # a_0 != 0: the initial buffer shows in the prediction
+    assumed = _loop(dataclasses.replace(params, tau=0.15), 0.2)
+    true = _loop(params, 0.4)
+    assumed.reset(x0, 20.0)
+    true.reset(x0, 20.0)
+    mpc.reset()
+    mpc.act(x0)
+    pred, plan = mpc.predicted_states(), mpc.last.u
+    err_true = 0.0
+    for k in range(mpc.n):
+        np.testing.assert_allclose(assumed.state, pred[k, :3], rtol=0, atol=1e-10)
+        err_true = max(err_true, float(np.abs(true.state - pred[k, :3]).max()))
+        assumed.step(plan[k])
+        true.step(plan[k])
+    assert err_true > 1e-3  # the true plant does not follow it: the test can tell them apart
+    assert mpc.diagnostics()["assumed_tau"] == 0.15
+
+
+def test_delay_aware_mpc_is_near_the_delayed_optimum(params):
+    from sumo_acc.plants import PlantSpec
+
+    plant = PlantSpec("com", 0.4)
+    best = com_episode(IPO(params, delay=0.4), SINGLE_X0, plant, params=params).summary["cost"]
+    paper = com_episode(MPC(params), SINGLE_X0, plant, params=params).summary["cost"]
+    aware = com_episode(MPC(params, delay=0.4), SINGLE_X0, plant, params=params).summary["cost"]
+    assert best <= aware < paper
+    assert aware < 1.02 * best
+
+
+@pytest.mark.parametrize("method", ["riccati", "dense"])
+def test_delay_aware_newton_and_ipopt_give_the_same_episode(params, method):
+    from sumo_acc.plants import PlantSpec
+
+    plant = PlantSpec("com", 0.25)
+    costs = [
+        com_episode(
+            MPC(params, horizon=2.0, delay=0.25, solver=s, newton_method=method),
+            SINGLE_X0,
+            plant,
+            params=params,
+        ).summary["cost"]
+        for s in ("newton", "ipopt")
+    ]
+    assert costs[0] == pytest.approx(costs[1], rel=1e-6)
+
+
+def test_bad_mpc_delay_and_tau(params):
+    with pytest.raises(UserInputError, match="MPC delay"):
+        MPC(params, delay=-1.0)
+    with pytest.raises(UserInputError, match="MPC tau"):
+        MPC(params, tau=0.0)
+    with pytest.raises(UserInputError, match="applies to mpc"):
+        from sumo_acc.controllers import check_spec
+
+        check_spec(ControllerSpec("drl", delay=0.2), params)
+
+
+def test_auto_delay_is_the_plants(params):
+    from sumo_acc.controllers import with_plant_delay
+
+    spec = ControllerSpec("ipo", delay="auto")
+    assert with_plant_delay(spec, 0.4).delay == 0.4
+    assert with_plant_delay(spec, None).delay is None
+    assert with_plant_delay(ControllerSpec("ipo", delay=0.1), 0.4).delay == 0.1

@@ -160,3 +160,65 @@ def test_unknown_newton_method(params):
 def test_importing_the_controllers_does_not_import_numba():
     code = "import sys, sumo_acc.controllers; assert 'numba' not in sys.modules, 'numba imported'"
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+# --- The buffered state of an actuation delay (docs/mpc.md section "Actuation delay") --------
+
+
+@pytest.fixture(scope="module", params=[0.0, 0.2, 0.25])
+def delayed_data(request, params):
+    """A random Newton system of the buffered state (delay 0: the plain 3-state COM)."""
+    from sumo_acc.controllers._condensed import delayed_matrices
+
+    n, delay = 30, request.param
+    rng = np.random.default_rng(4)
+    prob = CondensedProblem(n, params, delay)
+    a, b = delayed_matrices(params, delay) if delay else discrete_matrices(params)
+    x0 = rng.uniform(-3, 2, prob.nx)
+    x0[:2] = rng.uniform([-10, -5], [10, 5])
+    u = rng.uniform(params.u_min, params.u_max, n)
+    z = prob.M @ u + prob.C @ x0
+    q = prob.w * np.tanh(z / 0.1)
+    dmat = rng.uniform(1e-3, 2.0, 3 * n)
+    free = rng.uniform(size=n) > 0.3
+    return prob, a, b, x0, u, z, q, dmat, free
+
+
+def test_buffered_sweeps_are_the_condensed_products(params, delayed_data):
+    prob, a, b, x0, u, z, q, dmat, free = delayed_data
+    sc = np.array([1 / params.e_nmax, 1 / params.u_min, 1 / (params.tau * params.j_max)])
+    zz, rr = np.empty_like(z), np.empty_like(z)
+    f = kernels._rollout_nd(a, b, x0, u, sc, prob.w, params.eps, zz, rr)
+    np.testing.assert_allclose(zz, z, rtol=1e-13, atol=1e-13)
+    assert f == pytest.approx(prob.cost(u, x0), rel=1e-13)
+    grad = np.empty(prob.n)
+    kernels._adjoint_nd(a, b, q, sc, grad)
+    np.testing.assert_allclose(grad, prob.M.T @ q, rtol=1e-12, atol=1e-13)
+    grad = prob.M.T @ q
+    h_ff = (prob.M.T @ (dmat[:, None] * prob.M))[np.ix_(free, free)]
+    ridge = 1e-12 + 1e-12 * np.diag(h_ff).max()
+    assert kernels._ridge_nd(a, b, sc, dmat, free) == pytest.approx(ridge, rel=1e-12)
+    d = -grad
+    assert kernels._riccati_direction_nd(a, b, sc, dmat, q, free, d)
+    np.testing.assert_allclose(d[free], prob._newton_direction(dmat, free, grad), rtol=1e-9)
+
+
+def test_buffered_kernel_on_the_plain_com_is_the_three_state_kernel(params):
+    x0 = np.array([5.0, 5.0, 0.0])
+    plain = NewtonSolver(50, params, "riccati")
+    nd = NewtonSolver(50, params, "riccati")
+    nd._kernel = kernels.riccati_nd_solve
+    u_a, _, info_a = plain.solve(x0, tol=1e-9, max_iter=500)
+    u_b, _, info_b = nd.solve(x0, tol=1e-9, max_iter=500)
+    assert info_a.success and info_b.success
+    np.testing.assert_allclose(u_a, u_b, rtol=0, atol=1e-7)
+    assert info_a.cost == pytest.approx(info_b.cost, rel=1e-12)
+
+
+@pytest.mark.parametrize("delay", [0.1, 0.25, 0.4])
+def test_delayed_ipo_riccati_plan_equals_dense(params, delay):
+    x0 = np.array([-5.0, 2.5, 2.0])
+    a = IPO(params, delay=delay).plan(x0)
+    b = IPO(params, delay=delay, newton_method="dense").plan(x0)
+    assert a.success and b.success
+    assert a.cost == pytest.approx(b.cost, rel=1e-12)
