@@ -19,7 +19,7 @@ from sumo_acc.commands._common import (
     seed_int,
 )
 from sumo_acc.config import load_params
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec
+from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec, with_plant_delay
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import DEFAULT_V0, ACCParams, check_speed, validate_state
@@ -41,6 +41,15 @@ SUMMARY_KEYS = (
     "status",
     "wall_s",
 )
+
+
+def _delay_or_auto(text: str) -> float | str:
+    if text == "auto":
+        return text
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected 'auto' or seconds >= 0, got {text!r}")
+    return value
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -69,7 +78,22 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=DEFAULT_V0,
         help="ego initial speed [m/s], 0..100 (the COM's cost does not depend on it)",
     )
-    p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
+    p.add_argument(
+        "--delay",
+        type=finite_float,
+        default=None,
+        help="actuation delay [s] (IPO plans for it: the delayed optimum)",
+    )
+    p.add_argument(
+        "--mpc-delay",
+        type=_delay_or_auto,
+        default=None,
+        metavar="auto|SECONDS",
+        help="delay-aware MPC: the delay its prediction assumes [s]; auto = --delay",
+    )
+    p.add_argument(
+        "--mpc-tau", type=positive_float, default=None, help="the lag the MPC's model assumes [s]"
+    )
     p.add_argument(
         "--params",
         type=Path,
@@ -112,6 +136,8 @@ def validate(args: argparse.Namespace) -> Plan:
     only_with(args, "--horizon", "horizon", ("mpc",))
     only_with(args, "--agent", "agent", ("drl",))
     only_with(args, "--solver", "solver", ("mpc", "ipo"))
+    only_with(args, "--mpc-delay", "mpc_delay", ("mpc",))
+    only_with(args, "--mpc-tau", "mpc_tau", ("mpc",))
     check_speed(args.v0, "--v0")
     plant = PlantSpec(args.plant, args.delay)
     check_plant(plant, params, "--delay")
@@ -120,7 +146,10 @@ def validate(args: argparse.Namespace) -> Plan:
         horizon=5.0 if args.horizon is None else args.horizon,
         agent=args.agent,
         solver=args.solver or "newton",
+        delay=args.delay if args.controller == "ipo" else args.mpc_delay,
+        tau=args.mpc_tau,
     )
+    spec = with_plant_delay(spec, args.delay)
     check_spec(spec, params)
     if args.trajectory is not None:
         check_output_file(args.trajectory, "--trajectory")
@@ -158,6 +187,8 @@ def run(args: argparse.Namespace) -> int:
                 "seed": args.seed,
                 "agent": str(args.agent) if args.agent else None,
                 "solver": plan.controller.solver,
+                "controller_delay": plan.controller.delay,
+                "mpc_tau": plan.controller.tau,
                 "params": dataclasses.asdict(params),
             },
             "diagnostics": res.diagnostics,
