@@ -54,6 +54,9 @@ def _c3(f: Facts) -> tuple[str, str]:
     d, m = f.delay_vs_none.get((DRL, 0.4)), f.delay_vs_none.get((MPC5, 0.4))
     if d is not None and m is not None:
         tests.append((f"delay 0.4 s vs none: DRL {d:+.1f} %, MPC {m:+.1f} %", d < m))
+    d, m = f.delay_vs_delayed_ipo.get((DRL, 0.4)), f.delay_vs_delayed_ipo.get((MPC5, 0.4))
+    if d is not None and m is not None:  # what the controller loses, not what the delay costs
+        tests.append((f"delay 0.4 s vs delayed IPO: DRL {d:+.1f} %, MPC {m:+.1f} %", d < m))
     v = f.hfm_mpc_vs_drl.get(25.0)
     if v is not None and math.isfinite(v):
         tests.append((f"HFM 25 m/s: MPC {v:+.1f} % vs DRL", v > 0))

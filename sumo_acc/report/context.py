@@ -21,6 +21,8 @@ class Facts:
     step_s_median: dict[Method, float] = field(default_factory=dict)  # 4.1 compute per step [s]
     grid_vs_ipo: dict[tuple[str, Method], float] = field(default_factory=dict)  # 4.2 [%]
     delay_vs_none: dict[tuple[Method, float], float] = field(default_factory=dict)  # 4.3 [%]
+    # 4.3 against the delayed optimum (IPO planned for the delay) [%]
+    delay_vs_delayed_ipo: dict[tuple[Method, float], float] = field(default_factory=dict)
     hfm_mpc_vs_drl: dict[float, float] = field(default_factory=dict)  # 4.4, by v0 [%]
     cycle_mpc_vs_drl: dict[str, float] = field(default_factory=dict)  # 4.5, by cycle [%]
 

@@ -1,4 +1,8 @@
-"""Section 4.3 (docs/experiments.md): cost against actuation delay on the normal grid."""
+"""Section 4.3 (docs/experiments.md): cost against actuation delay on the normal grid.
+
+Each delayed cost is compared with the same method without delay, with the undelayed optimum
+and with the delayed optimum (the IPO planned for the plant's delay, docs/mpc.md).
+"""
 
 from __future__ import annotations
 
@@ -11,7 +15,7 @@ import pandas as pd
 from sumo_acc.report import figures
 from sumo_acc.report.context import Context
 from sumo_acc.report.markdown import links, md_table
-from sumo_acc.report.results import pct
+from sumo_acc.report.results import IPO, pct
 
 PAPER_SAYS = (
     "similar costs for delays <= 0.2 s; at 0.4 s MPC oscillates in steady state and "
@@ -65,7 +69,24 @@ def table(ctx: Context, allrows: pd.DataFrame) -> list[dict[str, Any]]:
         r["vs delay 0 [%]"] = pct(r["mean cost"], ref[0]["mean cost"]) if ref else None
         if r["vs delay 0 [%]"] is not None:
             ctx.facts.delay_vs_none[(r["_method"], float(r["delay [s]"]))] = r["vs delay 0 [%]"]
+        _vs_optima(ctx, r, rows)
     return rows
+
+
+def _vs_optima(ctx: Context, r: dict[str, Any], rows: list[dict[str, Any]]) -> None:
+    """Both references of a delayed row: the undelayed optimum and the delayed one.
+
+    The undelayed optimum (IPO at delay 0) mixes what the delay costs any controller with how
+    badly this one handles it; the delayed optimum (IPO planned for the plant's delay,
+    docs/mpc.md section "Actuation delay") measures only the second.
+    """
+    ipo = {q["delay [s]"]: q["mean cost"] for q in rows if q["_method"] == IPO}
+    none, same = ipo.get(0.0), ipo.get(r["delay [s]"])
+    r["vs IPO, no delay [%]"] = pct(r["mean cost"], none) if none is not None else None
+    r["vs delayed IPO [%]"] = pct(r["mean cost"], same) if same is not None else None
+    if r["vs delayed IPO [%]"] is not None and r["delay [s]"] > 0.0:
+        key = (r["_method"], float(r["delay [s]"]))
+        ctx.facts.delay_vs_delayed_ipo[key] = r["vs delayed IPO [%]"]
 
 
 COLUMNS = [
@@ -74,6 +95,8 @@ COLUMNS = [
     "episodes",
     "mean cost",
     "vs delay 0 [%]",
+    "vs IPO, no delay [%]",
+    "vs delayed IPO [%]",
     "mean abs(e), last 5 s [m]",
     "std(u), last 5 s [m/s^2]",
 ]

@@ -264,3 +264,18 @@ def test_bad_route_file_rejected_at_load(write, tmp_path) -> None:
                 f"[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\nroute='{bad}'\n" + CTRL
             )
         )
+
+
+def test_controller_delay_auto_is_bound_to_each_plants_delay(
+    write, small_text: str, tmp_path: Path
+) -> None:
+    text = small_text.replace('kind = "mpc"\nhorizon = [0.5, 1.0]', 'kind = "ipo"\ndelay = "auto"')
+    spec = load_batch(write(text))
+    pairs = {(e.controller.spec.delay, e.plant.spec.delay) for e in spec.episodes()}
+    assert pairs == {(None, 0.0), (0.2, 0.2)}
+    rep = run_batch(spec, tmp_path / "out", workers=0, progress=False)
+    ok = rep.table[rep.table["status"] == "ok"]
+    assert len(ok) == 4
+    bad = small_text.replace("horizon = [0.5, 1.0]", 'delay = "soon"')
+    with pytest.raises(UserInputError, match="delay"):
+        load_batch(write(bad, "bad.toml"))
