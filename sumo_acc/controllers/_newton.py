@@ -74,6 +74,7 @@ class NewtonSolver:
             return
         from sumo_acc.controllers import _newton_kernels as kernels
 
+        kernel: Any
         if self.method == "dense":
             kernel = kernels.dense_solve
         else:  # the buffered state of a delay has more than 3 states
@@ -89,6 +90,24 @@ class NewtonSolver:
     def nx(self) -> int:
         """Dimension of the state ``solve`` takes (3, plus the command buffer of a delay)."""
         return 3 + buffer_length(self.delay, self.params.dt) if self.delay else 3
+
+    def _dense_finish(
+        self, x0: np.ndarray, out: tuple, tol: float, max_iter: int, eps: float
+    ) -> tuple[np.ndarray, np.ndarray, SolveInfo]:
+        """Finish a buffered Riccati solve that stopped short with the dense method.
+
+        On the buffered state the recursion's step can lose accuracy near the optimum; the
+        dense Cholesky step of the same iteration (docs/mpc.md) takes over from the point
+        reached. Its iterations are added to the count.
+        """
+        dense = getattr(self, "_dense", None)
+        if dense is None:
+            dense = self._dense = NewtonSolver(
+                self.n, self.params, "dense", self.compiled, self.delay
+            )
+        u, y, info = dense.solve(x0, out[0], out[1], tol, max_iter, eps)
+        total = int(out[3]) + info.iterations
+        return u, y, SolveInfo(info.success, total, info.status, info.cost)
 
     def __getstate__(self) -> dict:
         """Pickle without the kernel and the BLAS pointers (ctypes); they are loaded again."""
@@ -122,6 +141,8 @@ class NewtonSolver:
         args = (self._w, self._lb, self._ub, eps, float(tol), int(max_iter), u0, y0, have_y)
         if self.method == "riccati":
             out = self._kernel(self._a, self._b, x0, self._sc, *args)
+            if self.delay and not self._status[out[2]][1]:
+                return self._dense_finish(x0, out, tol, max_iter, eps)
         else:
             pr = self.problem
             c = pr.C @ x0

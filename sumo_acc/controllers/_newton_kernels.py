@@ -36,6 +36,7 @@ STATUS = (
     ("iteration limit", False),
 )
 _CONVERGED, _STALLED, _LS_FAILED, _ITER_LIMIT = 0, 1, 2, 3
+_IDLE_STEPS = 5  # riccati_nd_solve: steps without progress before it gives up
 
 
 @register_jitable
@@ -629,6 +630,7 @@ def riccati_nd_solve(a, b, x0, sc, w, lb, ub, eps, tol, max_iter, u0, y0, have_y
     q, dmat, free = np.empty(3 * n), np.empty(3 * n), np.empty(n, dtype=np.bool_)
     f = _rollout_nd(a, b, x0, u, sc, w, eps, z, r)
     y = _box(y0, -w, w) if have_y else w * z / r
+    idle = 0  # consecutive steps without a decrease above rounding
     for it in range(max_iter):
         for i in range(3 * n):
             q[i] = w[i] * z[i] / r[i]
@@ -643,8 +645,17 @@ def riccati_nd_solve(a, b, x0, sc, w, lb, ub, eps, tol, max_iter, u0, y0, have_y
         )
         if not found:
             return u, q, _STALLED if res < 1e3 * tol else _LS_FAILED, it, f
-        if f - f_new <= 1e-15 * abs(f) and res < 1e3 * tol:
-            return u_new, w * z_new / r_new, _STALLED, it + 1, f_new
+        if f - f_new <= 1e-15 * abs(f):
+            if res < 1e3 * tol:
+                return u_new, w * z_new / r_new, _STALLED, it + 1, f_new
+            # The recursion's step has lost its accuracy (rounding in the buffer's long
+            # chains): report it rather than idle to the iteration limit; the caller
+            # finishes with the dense method (NewtonSolver.solve).
+            idle += 1
+            if idle >= _IDLE_STEPS:
+                return u_new, w * z_new / r_new, _LS_FAILED, it + 1, f_new
+        else:
+            idle = 0
         for i in range(3 * n):
             y[i] = min(max(q[i] + dmat[i] * (z_new[i] - z[i]), -w[i]), w[i])
         u, u_new, z, z_new, r, r_new, f = u_new, u, z_new, z, r_new, r, f_new

@@ -215,9 +215,18 @@ def test_buffered_kernel_on_the_plain_com_is_the_three_state_kernel(params):
     assert info_a.cost == pytest.approx(info_b.cost, rel=1e-12)
 
 
-@pytest.mark.parametrize("delay", [0.1, 0.25, 0.4])
-def test_delayed_ipo_riccati_plan_equals_dense(params, delay):
-    x0 = np.array([-5.0, 2.5, 2.0])
+@pytest.mark.parametrize(
+    ("delay", "x0"),
+    [
+        (0.1, [-5.0, 2.5, 2.0]),
+        (0.25, [-5.0, 2.5, 2.0]),
+        (0.4, [-5.0, 2.5, 2.0]),
+        # the buffered recursion stops short here and the dense method finishes the solve
+        (0.2, [-2.5, -2.5, 2.0]),
+    ],
+)
+def test_delayed_ipo_riccati_plan_equals_dense(params, delay, x0):
+    x0 = np.array(x0)
     a = IPO(params, delay=delay).plan(x0)
     b = IPO(params, delay=delay, newton_method="dense").plan(x0)
     assert a.success and b.success
