@@ -127,6 +127,14 @@ ControllerEntry = ComponentEntry
 PlantEntry = ComponentEntry
 
 
+def _bound(ctrl: ComponentEntry, plant: ComponentEntry) -> ComponentEntry:
+    """``ctrl`` with a model delay of "auto" set to the plant's delay (docs/mpc.md)."""
+    from sumo_acc.controllers import with_plant_delay
+
+    config = with_plant_delay(ctrl.config, getattr(plant.config, "delay", None))
+    return ctrl if config is ctrl.config else dataclasses.replace(ctrl, config=config)
+
+
 @dataclass(frozen=True)
 class Episode:
     """One episode of a batch: a case, a controller, a plant, a seed."""
@@ -200,7 +208,9 @@ class BatchSpec:
         cases = [c for _, _, cs in self.scenarios for c in cs]
         combos = itertools.product(cases, self.controllers, self.plants, self.seeds)
         return [
-            Episode(i, self.name, case, ctrl, plant, seed, self.params, self.trajectories)
+            Episode(
+                i, self.name, case, _bound(ctrl, plant), plant, seed, self.params, self.trajectories
+            )
             for i, (case, ctrl, plant, seed) in enumerate(combos)
         ]
 

@@ -7,6 +7,7 @@ import dataclasses
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -19,7 +20,7 @@ from sumo_acc.commands._common import (
     seed_int,
 )
 from sumo_acc.config import load_params
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec
+from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec, with_plant_delay
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import DEFAULT_V0, ACCParams, check_speed, validate_state
@@ -41,6 +42,15 @@ SUMMARY_KEYS = (
     "status",
     "wall_s",
 )
+
+
+def _delay_or_auto(text: str) -> float | str:
+    if text == "auto":
+        return text
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected 'auto' or seconds >= 0, got {text!r}")
+    return value
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -69,7 +79,22 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=DEFAULT_V0,
         help="ego initial speed [m/s], 0..100 (the COM's cost does not depend on it)",
     )
-    p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
+    p.add_argument(
+        "--delay",
+        type=finite_float,
+        default=None,
+        help="actuation delay [s] (IPO plans for it: the delayed optimum)",
+    )
+    p.add_argument(
+        "--mpc-delay",
+        type=_delay_or_auto,
+        default=None,
+        metavar="auto|SECONDS",
+        help="delay-aware MPC: the delay its prediction assumes [s]; auto = --delay",
+    )
+    p.add_argument(
+        "--mpc-tau", type=positive_float, default=None, help="the lag the MPC's model assumes [s]"
+    )
     p.add_argument(
         "--params",
         type=Path,
@@ -96,7 +121,7 @@ class Plan:
 
     params: ACCParams
     x0: np.ndarray
-    controller: ControllerSpec
+    controller: Any  # the controller's registered config
     plant: PlantSpec
 
 
@@ -112,6 +137,8 @@ def validate(args: argparse.Namespace) -> Plan:
     only_with(args, "--horizon", "horizon", ("mpc",))
     only_with(args, "--agent", "agent", ("drl",))
     only_with(args, "--solver", "solver", ("mpc", "ipo"))
+    only_with(args, "--mpc-delay", "mpc_delay", ("mpc",))
+    only_with(args, "--mpc-tau", "mpc_tau", ("mpc",))
     check_speed(args.v0, "--v0")
     plant = PlantSpec(args.plant, args.delay)
     check_plant(plant, params, "--delay")
@@ -120,7 +147,10 @@ def validate(args: argparse.Namespace) -> Plan:
         horizon=5.0 if args.horizon is None else args.horizon,
         agent=args.agent,
         solver=args.solver or "newton",
+        model_delay=args.delay if args.controller == "ipo" else args.mpc_delay,
+        model_tau=args.mpc_tau,
     )
+    spec = with_plant_delay(spec, args.delay)
     check_spec(spec, params)
     if args.trajectory is not None:
         check_output_file(args.trajectory, "--trajectory")
@@ -150,14 +180,16 @@ def run(args: argparse.Namespace) -> int:
             **summary,
             "config": {
                 "controller": args.controller,
-                "horizon": plan.controller.horizon,
+                **{
+                    k: str(v) if isinstance(v, Path) else v
+                    for k, v in dataclasses.asdict(plan.controller).items()
+                },
                 "plant": args.plant,
                 "x0": x0.tolist(),
                 "v0": args.v0,
                 "delay": args.delay,
                 "seed": args.seed,
                 "agent": str(args.agent) if args.agent else None,
-                "solver": plan.controller.solver,
                 "params": dataclasses.asdict(params),
             },
             "diagnostics": res.diagnostics,

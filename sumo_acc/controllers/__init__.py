@@ -17,6 +17,7 @@ from typing import Any
 from sumo_acc._lazy import lazy_attributes
 from sumo_acc.controllers.base import Controller, NonFiniteActionError
 from sumo_acc.controllers.mpc_config import check_horizon
+from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.registry import Component, Registry
 
@@ -55,13 +56,31 @@ class ControllerSpec:
     n_steps: int | None = None
     solver: str = "newton"
     replan_tol: float | None = None
+    model_delay: float | str | None = None
+    model_tau: float | None = None
 
     def config(self) -> Any:
-        """The registered config of this kind, built from the fields it declares."""
+        """The registered config of this kind, built from the fields it declares.
+
+        A model delay or lag given to a kind that has none is a one-line error (the old flat
+        fields stay lenient, as the commands written against them expect).
+        """
         cls = CONTROLLERS.config_class(self.kind)
         names = {f.name for f in dataclasses.fields(cls)}
+        for f in dataclasses.fields(self):
+            strict = f.name in ("model_delay", "model_tau")
+            if strict and f.name not in names and getattr(self, f.name) is not None:
+                raise UserInputError(f"controller field {f.name} does not apply to {self.kind}")
         mine = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
         return cls(**{k: v for k, v in mine.items() if k in names})
+
+
+def with_plant_delay(config: Any, plant_delay: float | None) -> Any:
+    """``config`` with ``model_delay = "auto"`` replaced by the plant's delay [s] (None: none)."""
+    config = as_config(config)
+    if getattr(config, "model_delay", None) != "auto":
+        return config
+    return dataclasses.replace(config, model_delay=plant_delay or None)
 
 
 def as_config(spec: Any) -> Any:
@@ -103,4 +122,5 @@ __all__ = [
     "check_horizon",
     "check_spec",
     "make_controller",
+    "with_plant_delay",
 ]

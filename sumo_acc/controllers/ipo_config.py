@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from sumo_acc.controllers.mpc_config import Solver
+from sumo_acc.controllers.mpc_config import Delay, Solver, check_delay, resolved_delay
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
@@ -32,6 +32,13 @@ class IPOConfig:
         default=None,
         metadata={"help": "re-solve when the state leaves the plan by this much; none = never"},
     )
+    model_delay: Delay = field(
+        default=None,
+        metadata={
+            "help": "actuation delay the plan is optimal for: seconds, auto (the plant's) or none",
+            "unit": "s",
+        },
+    )
 
     def __post_init__(self) -> None:
         if self.n_steps is not None and self.n_steps < 1:
@@ -39,10 +46,18 @@ class IPOConfig:
         tol = self.replan_tol
         if tol is not None and not (math.isfinite(tol) and tol > 0):
             raise UserInputError(f"replan_tol must be a positive number, got {tol!r}")
+        if self.model_delay != "auto":
+            check_delay(self.model_delay, "model_delay")
 
 
 def build(params: ACCParams, config: IPOConfig) -> Controller:
     """The IPO controller of ``config``."""
     from sumo_acc.controllers.ipo import IPO
 
-    return IPO(params, n_steps=config.n_steps, solver=config.solver, replan_tol=config.replan_tol)
+    return IPO(
+        params,
+        n_steps=config.n_steps,
+        solver=config.solver,
+        replan_tol=config.replan_tol,
+        delay=resolved_delay(config.model_delay),
+    )

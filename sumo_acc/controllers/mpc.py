@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 from typing import Any
 
 import numpy as np
 
+from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
+from sumo_acc.controllers.mpc_config import check_delay, check_tau
 from sumo_acc.errors import UserInputError
 from sumo_acc.observation import EMPTY, Observation
 from sumo_acc.params import ACCParams
@@ -27,6 +31,13 @@ class MPC:
     Newton solve fails, IPOPT retries it from the same warm start; if IPOPT fails or stops at
     its iteration limit, the controller applies the next input of the previous plan (0 if
     there is none). :meth:`diagnostics` counts each event.
+
+    ``delay`` [s] (default None: none) makes the MPC delay-aware (docs/mpc.md section
+    "Actuation delay"): its prediction carries the commands it has sent and the plant has not
+    yet applied, a record it keeps itself (reset per episode; before the first command, the
+    initial acceleration, as the plant assumes). ``tau`` [s] (default None: ``params.tau``) is
+    the lag its model assumes. Both are what the controller *assumes*; the plant's own values
+    may differ (a mismatch). With neither set the MPC is the paper's.
     """
 
     name = "mpc"
@@ -39,12 +50,19 @@ class MPC:
         ipopt_max_iter: int = 1000,
         newton_method: str = "dense",
         compiled: bool | None = None,
+        delay: float | None = None,
+        tau: float | None = None,
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
             raise UserInputError(
                 f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}"
             )
+        self.delay = check_delay(delay, "MPC delay")
+        self.tau = check_tau(tau)
+        # The model the MPC predicts with: the problem's, with the lag it assumes.
+        self.model = self.params if tau is None else dataclasses.replace(self.params, tau=tau)
+        self._buffer = buffer_length(self.delay, self.params.dt)
         self.horizon = float(horizon)
         self.n = self.params.steps(horizon, "MPC horizon")
         self.solver = solver
@@ -53,7 +71,9 @@ class MPC:
         # KKT residual 1e-7: the closed-loop episode cost then differs from a fully converged
         # IPOPT MPC by ~1e-8 relative (benchmarks/mpc_speed.py).
         self._primary = (
-            NewtonShooting(self.n, self.params, 1e-7, method=newton_method, compiled=compiled)
+            NewtonShooting(
+                self.n, self.model, 1e-7, method=newton_method, compiled=compiled, delay=self.delay
+            )
             if solver == "newton"
             else self._get_ipopt()
         )
@@ -62,7 +82,7 @@ class MPC:
     def _get_ipopt(self) -> IpoptShooting:
         if self._ipopt is None:
             self._ipopt = IpoptShooting(
-                self.n, self.params, warm=True, max_iter=self.ipopt_max_iter
+                self.n, self.model, warm=True, max_iter=self.ipopt_max_iter, delay=self.delay
             )
         return self._ipopt
 
@@ -77,10 +97,38 @@ class MPC:
         self.solves = 0
         self.iterations_total = 0
         self.last: Solution | None = None
+        self._sent: list[float] = []  # commands sent this episode [m/s^2] (a delay's buffer)
+        self._a0 = 0.0  # the episode's initial acceleration [m/s^2]
+        self._x0 = np.zeros(3 + self._buffer)  # the (buffered) state of the last solve
+
+    def _model_state(self, state: np.ndarray) -> np.ndarray:
+        """The state the prediction starts from: ``state``, plus the commands in flight."""
+        x = np.asarray(state, dtype=float)
+        if self._buffer:
+            if not self._sent:
+                self._a0 = float(x[2])
+            x = buffered_state(x, np.array(self._sent[-self._buffer :]), self._a0, self._buffer)
+        self._x0 = x
+        return x
+
+    def _sending(self, u: float) -> float:
+        if self._buffer:
+            self._sent.append(u)
+        return u
+
+    def predicted_states(self) -> np.ndarray:
+        """The last plan's predicted (buffered) states x_0..x_{n-1}, shape (n, 3 + buffer)."""
+        if self.last is None:
+            return np.zeros((0, 3 + self._buffer))
+        return self._condensed.predict(self.last.u, self._x0)
+
+    @functools.cached_property
+    def _condensed(self) -> CondensedProblem:
+        return CondensedProblem(self.n, self.model, self.delay)
 
     def act(self, obs: Observation) -> float:
         """Solve the horizon problem from the measured state and return its first input [m/s^2]."""
-        x0 = np.asarray(obs.state, dtype=float)
+        x0 = self._model_state(obs.state)
         sol = self._primary.solve(x0, self._warm)
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
@@ -92,14 +140,14 @@ class MPC:
         self.last = sol
         if ok:
             self._warm = self._primary.shifted(sol)
-            return float(sol.u[0])
+            return self._sending(float(sol.u[0]))
         self.failures += 1
         if self._warm is None:
-            return 0.0
+            return self._sending(0.0)
         # The previous plan was already shifted for this step: its head is due now.
         u = float(self._warm.u[0])
         self._warm = self._primary.shifted(self._warm)
-        return u
+        return self._sending(u)
 
     def planned_inputs(self) -> np.ndarray:
         """The commands of the last solve from its step on [m/s^2] (V2V, docs/observation.md 3)."""
@@ -117,4 +165,6 @@ class MPC:
             "last_iterations": last.iterations if last else 0,
             "mean_iterations": self.iterations_total / self.solves if self.solves else 0.0,
             "last_solve_s": last.wall_s if last else 0.0,
+            "assumed_delay": self.delay,
+            "assumed_tau": self.model.tau,
         }

@@ -17,6 +17,9 @@ if TYPE_CHECKING:
     from sumo_acc.controllers.base import Controller
 
 Solver = Literal["newton", "ipopt"]  # tailored Newton or IPOPT (docs/mpc.md)
+# A delay a controller is told [s]: a number, "auto" (the plant's, bound where the controller
+# meets its plant) or None (none); docs/mpc.md "Actuation delay"
+Delay = float | Literal["auto"] | None
 
 
 def check_horizon(horizon: float, params: ACCParams, what: str = "MPC horizon") -> int:
@@ -36,6 +39,24 @@ def check_horizon(horizon: float, params: ACCParams, what: str = "MPC horizon") 
     return params.steps(horizon, what)
 
 
+def check_delay(delay: float | None, what: str) -> float:
+    """A delay [s] a controller assumes: None (none) or a finite number >= 0; returns seconds."""
+    if delay is None:
+        return 0.0
+    ok = isinstance(delay, (int, float)) and not isinstance(delay, bool)
+    if not (ok and math.isfinite(delay) and delay >= 0):
+        raise UserInputError(f"{what} must be None or a number of seconds >= 0, got {delay!r}")
+    return float(delay)
+
+
+def check_tau(tau: float | None) -> float | None:
+    """The lag [s] an MPC's model assumes: None (the problem's) or a finite number > 0."""
+    ok = tau is None or (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0)
+    if not ok:
+        raise UserInputError(f"MPC tau must be None or a number of seconds > 0, got {tau!r}")
+    return tau
+
+
 @dataclass(frozen=True)
 class MPCConfig:
     """Receding-horizon MPC on the COM (docs/formulation.md section 3, docs/mpc.md)."""
@@ -46,12 +67,26 @@ class MPCConfig:
     solver: Solver = field(
         default="newton", metadata={"help": "solver: tailored Newton or IPOPT (docs/mpc.md)"}
     )
+    model_delay: Delay = field(
+        default=None,
+        metadata={
+            "help": "actuation delay the prediction carries: seconds, auto (the plant's) or none",
+            "unit": "s",
+        },
+    )
+    model_tau: float | None = field(
+        default=None,
+        metadata={"help": "actuator lag the model assumes; none = the problem's", "unit": "s"},
+    )
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):
             raise UserInputError(
                 f"horizon must be a positive number of seconds, got {self.horizon!r}"
             )
+        if self.model_delay != "auto":
+            check_delay(self.model_delay, "model_delay")
+        check_tau(self.model_tau)
 
     def check(self, params: ACCParams) -> None:
         """The horizon is a multiple of ``dt`` and at most the episode."""
@@ -62,4 +97,17 @@ def build(params: ACCParams, config: MPCConfig) -> Controller:
     """The MPC controller of ``config``."""
     from sumo_acc.controllers.mpc import MPC
 
-    return MPC(params, horizon=config.horizon, solver=config.solver)
+    return MPC(
+        params,
+        horizon=config.horizon,
+        solver=config.solver,
+        delay=resolved_delay(config.model_delay),
+        tau=config.model_tau,
+    )
+
+
+def resolved_delay(delay: Delay) -> float | None:
+    """The delay a controller is built with: "auto" not bound to a plant yet means none."""
+    # "auto" is bound where the controller meets its plant (controllers.with_plant_delay); a
+    # check that builds before that builds the controller without a delay.
+    return None if delay == "auto" else delay

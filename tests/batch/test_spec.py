@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acc.batch import load_batch
+from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.batch.scenarios import resolve_path
 from sumo_acc.cli import main
 from sumo_acc.controllers import CONTROLLERS
@@ -237,3 +237,20 @@ def test_bad_route_file_rejected_at_load(write, tmp_path) -> None:
                 f"[batch]\nname='x'\n[[scenarios]]\nname='s'\nkind='sumo'\nroute='{bad}'\n" + CTRL
             )
         )
+
+
+def test_controller_delay_auto_is_bound_to_each_plants_delay(
+    write, small_text: str, tmp_path: Path
+) -> None:
+    text = small_text.replace(
+        'kind = "mpc"\nhorizon = [0.5, 1.0]', 'kind = "ipo"\nmodel_delay = "auto"'
+    )
+    spec = load_batch(write(text))
+    pairs = {(e.controller.config.model_delay, e.plant.config.delay) for e in spec.episodes()}
+    assert pairs == {(None, 0.0), (0.2, 0.2)}
+    rep = run_batch(spec, tmp_path / "out", workers=0, progress=False)
+    ok = rep.table[rep.table["status"] == "ok"]
+    assert len(ok) == 4
+    bad = small_text.replace("horizon = [0.5, 1.0]", 'model_delay = "soon"')
+    with pytest.raises(UserInputError, match="model_delay"):
+        load_batch(write(bad, "bad.toml"))
