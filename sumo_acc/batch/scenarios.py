@@ -15,7 +15,8 @@ a check that what it needs is installed, and the episode function. Kinds:
     route file's own). It runs through ``sumo_acc.traffic.sumo_episode`` (imported only when
     needed), i.e. the SUMO scene inside the same :class:`~sumo_acc.loop.ControlLoop` as every
     other episode. The episode lasts as long as the scenario says (a drive cycle sets its own
-    length), or ``duration_s`` [s] if that is shorter.
+    length), or ``duration_s`` [s] if that is shorter. ``sumo_options``: a table of SUMO's own
+    options passed through (``fcd-output = "fcd.xml"``; docs/traffic.md, "SUMO options").
 
 Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
 """
@@ -55,11 +56,18 @@ class ScenarioCase:
     route: str = ""  # route file (resolved path), for SUMO scenarios
     lead_accel: float | tuple[float, ...] | None = None  # lead acceleration [m/s^2]
     duration_s: float | None = None  # episode length [s]; None = the scene's or episode_s
+    sumo_options: tuple[tuple[str, str], ...] = ()  # SUMO's own options (name, value), checked
 
     def config(self) -> dict[str, Any]:
-        """The case as plain values (for episode ids and result columns)."""
+        """The case as plain values (for episode ids and result columns).
+
+        ``sumo_options`` appears only when set, so the ids of runs without them do not change.
+        """
         la = self.lead_accel
+        opts = " ".join(f"{k}={v}" for k, v in self.sumo_options)
+        extra = {"sumo_options": opts} if opts else {}
         return {
+            **extra,
             "scenario": self.scenario,
             "scenario_kind": self.kind,
             "grid": self.grid,
@@ -272,6 +280,7 @@ def _expand_sumo(
         longest = PARAM_RANGES["episode_s"][1]
         duration = _number(table["duration_s"], where, "duration_s", params.dt, longest)
         params.steps(duration, f"{where}: duration_s")
+    options = _sumo_options(table, where)
     traffic = _traffic()
     cases = []
     for path in paths:
@@ -298,10 +307,24 @@ def _expand_sumo(
                     except UserInputError as exc:
                         raise UserInputError(f"{where}: route {path.name}: {exc}") from None
             cases += [
-                ScenarioCase(name, "sumo", x0, v0, i, route=str(path), duration_s=duration)
+                ScenarioCase(
+                    name, "sumo", x0, v0, i, str(path), duration_s=duration, sumo_options=options
+                )
                 for v0 in speeds
             ]
     return cases
+
+
+def _sumo_options(table: Mapping[str, Any], where: str) -> tuple[tuple[str, str], ...]:
+    """The ``sumo_options`` table (SUMO option -> value), checked against SUMO's options."""
+    value = table.get("sumo_options", {})
+    if not isinstance(value, Mapping):
+        raise UserInputError(f"{where}: sumo_options must be a table of SUMO option = value")
+    if not value:
+        return ()
+    from sumo_acc.traffic.options import check_options
+
+    return tuple(check_options(value, f"{where}: sumo_options").items())
 
 
 def sumo_episode_fn(
@@ -317,8 +340,9 @@ def sumo_episode_fn(
     scenario = traffic.load_scenario(Path(case.route))
     if case.duration_s is not None and case.duration_s < scenario.duration:
         scenario = dataclasses.replace(scenario, duration=case.duration_s)
+    setup = {"sumo": traffic.SumoSetup(options=case.sumo_options)} if case.sumo_options else {}
     return traffic.sumo_episode(
-        controller, scenario, plant, x0=np.array(case.x0), v0=case.v0, params=params, seed=seed
+        controller, scenario, plant, np.array(case.x0), case.v0, params, seed, **setup
     )
 
 
@@ -330,7 +354,7 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
         episode=com_episode_fn,
     ),
     "sumo": ScenarioKind(
-        keys=frozenset({"route", "x0", "v0", "duration_s"}),
+        keys=frozenset({"route", "x0", "v0", "duration_s", "sumo_options"}),
         expand=_expand_sumo,
         available=_sumo_available,
         episode=sumo_episode_fn,

@@ -7,6 +7,6 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from sumo_acc.commands import batch, episode, hfm, reproduce, sumo, table, train
+from sumo_acc.commands import batch, episode, hfm, replay, reproduce, sumo, table, train
 
-COMMANDS: tuple[ModuleType, ...] = (episode, table, hfm, sumo, batch, reproduce, train)
+COMMANDS: tuple[ModuleType, ...] = (episode, table, hfm, sumo, replay, batch, reproduce, train)

@@ -69,7 +69,41 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed_int, default=0, help="SUMO's random seed (recorded)")
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_sumo_flags(p)
     p.set_defaults(run=run, validate=validate)
+
+
+def add_sumo_flags(p: argparse.ArgumentParser) -> None:
+    """SUMO's backend, its own options, its warnings and sumo-gui (docs/traffic.md)."""
+    p.add_argument(
+        "--sumo-backend",
+        choices=("auto", "libsumo", "traci"),
+        default="auto",
+        help="how SUMO runs: libsumo in this process, traci (a SUMO process), auto (libsumo)",
+    )
+    p.add_argument(
+        "--sumo-option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a SUMO option passed through, e.g. fcd-output=fcd.xml (repeatable)",
+    )
+    p.add_argument("--quiet", action="store_true", help="turn SUMO's warnings off")
+    p.add_argument("--gui", action="store_true", help="watch the episode live in sumo-gui")
+
+
+def sumo_setup(args: argparse.Namespace) -> Any:
+    """The ``--sumo-*``, ``--quiet`` and ``--gui`` flags checked, as a ``SumoSetup``."""
+    from sumo_acc.errors import UserInputError
+    from sumo_acc.traffic.options import SumoSetup, parse_options
+    from sumo_acc.traffic.session import check_display
+
+    options = parse_options(args.sumo_option, "--sumo-option")
+    if args.gui:
+        if args.sumo_backend == "libsumo":
+            raise UserInputError("--gui runs sumo-gui through traci; drop --sumo-backend libsumo")
+        check_display("--gui")
+    return SumoSetup(args.sumo_backend, args.gui, tuple(options.items()), args.quiet)
 
 
 @dataclass(frozen=True)
@@ -82,6 +116,7 @@ class Plan:
     v0: float
     controller: ControllerSpec
     plant: PlantSpec
+    sumo: Any = None  # sumo_acc.traffic.SumoSetup: backend, SUMO options, gui
 
 
 def validate(args: argparse.Namespace) -> Plan:
@@ -112,7 +147,7 @@ def validate(args: argparse.Namespace) -> Plan:
     check_spec(spec, params)
     if args.trajectory is not None:
         check_output_file(args.trajectory, "--trajectory")
-    return Plan(scenario, params, x0, v0, spec, plant)
+    return Plan(scenario, params, x0, v0, spec, plant, sumo_setup(args))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -126,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ctrl = make_controller(plan.controller, plan.params)
     build_s = time.perf_counter() - t0
-    res = sumo_episode(ctrl, plan.scenario, plan.plant, x0, v0, plan.params, args.seed)
+    res = sumo_episode(ctrl, plan.scenario, plan.plant, x0, v0, plan.params, args.seed, plan.sumo)
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
@@ -147,6 +182,10 @@ def run(args: argparse.Namespace) -> int:
                 "replan_tol": args.replan_tol,
                 "seed": args.seed,
                 "agent": str(args.agent) if args.agent else None,
+                "sumo_backend": args.sumo_backend,
+                "sumo_options": dict(plan.sumo.options),
+                "quiet": args.quiet,
+                "gui": args.gui,
             },
             "diagnostics": res.diagnostics,
             **provenance(),

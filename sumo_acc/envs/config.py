@@ -188,6 +188,20 @@ class SumoEnvConfig(EnvConfig):
     route: Path = Path("routes/constant.rou.xml")
     v0: float | None = None  # ego initial speed [m/s]; None = the route file's
     x0_from_route: bool = False  # start from the route file's x0 instead of the init ranges
+    # auto: libsumo, or traci when this process already runs a libsumo simulation
+    sumo_backend: Literal["auto", "libsumo", "traci"] = "auto"
+    # SUMO's own options (a mapping KEY -> value, e.g. {"fcd-output": "fcd.xml"}), as pairs
+    sumo_options: tuple[tuple[str, str], ...] = ()
+
+    def __post_init__(self) -> None:
+        if isinstance(self.sumo_options, Mapping):  # frozen as pairs, checked below
+            object.__setattr__(self, "sumo_options", tuple(self.sumo_options.items()))
+        super().__post_init__()
+        if self.sumo_options:  # against SUMO's own option list (docs/traffic.md)
+            from sumo_acc.traffic.options import check_options  # the traffic package: on use
+
+            checked = check_options(dict(self.sumo_options), f"{self._what} key 'sumo_options'")
+            object.__setattr__(self, "sumo_options", tuple(checked.items()))
 
 
 @dataclass(frozen=True)

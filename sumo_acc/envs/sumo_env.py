@@ -2,9 +2,11 @@
 
 A thin shell over :class:`sumo_acc.loop.ControlLoop` with a :class:`~sumo_acc.traffic.SumoScene`
 and a plant from :data:`sumo_acc.plants.PLANTS`: the same loop, state and cost as every other run.
-libsumo allows one simulation per process, so one environment per process: vectorise with SB3's
-``SubprocVecEnv`` (each worker its own process and SUMO). Configuration, observation variants and
-rendering: ``docs/environments.md``.
+SUMO runs through libsumo, or through traci (one SUMO process per environment) when the process
+already runs a libsumo simulation (config ``sumo_backend``, ``docs/traffic.md`` "Backends"): so
+several environments step in one process (gymnasium's sync vector env, SB3's ``DummyVecEnv`` and
+``EvalCallback``) with the same results; ``SubprocVecEnv`` keeps libsumo in every worker.
+Configuration, observation variants and rendering: ``docs/environments.md``.
 """
 
 from __future__ import annotations
@@ -79,7 +81,7 @@ class SumoCarFollowingEnv(CarFollowingBase):
         cfg = SumoEnvConfig.from_mapping(config)
         self._setup(cfg, self._base_params, render_mode)
         self.init_range = None if cfg.x0_from_route else cfg.init_range
-        self._session = SumoSession()
+        self._session = SumoSession(cfg.sumo_backend)
         self._plant_key: tuple[Path | None, float | None] = (None, None)
         self._route: Path | None = None
         self._set_route(cfg.route)
@@ -88,7 +90,9 @@ class SumoCarFollowingEnv(CarFollowingBase):
         self._route = route
         self.scenario: Scenario = load_scenario(route)
         self.params = scenario_params(self.scenario, self._base_params)
-        self._scene = SumoScene(self.scenario, session=self._session)
+        self._scene = SumoScene(
+            self.scenario, session=self._session, sumo_options=dict(self.config.sumo_options)
+        )
         self._plant_key = (None, None)
 
     def _set_plant(self, delay: float | None) -> None:
@@ -153,9 +157,7 @@ class SumoCarFollowingEnv(CarFollowingBase):
         return float(self._ls().vehicle.getLength(vid))
 
     def _ls(self) -> Any:
-        from sumo_acc.traffic.session import libsumo
-
-        return libsumo()
+        return self._scene.handle
 
     def _others(self, leader: str) -> tuple[tuple[float, int, float], ...]:
         """Vehicles near the ego other than its leader: (front position, lane offset, length)."""

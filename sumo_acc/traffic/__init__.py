@@ -1,11 +1,12 @@
 """SUMO traffic for the control loop: sessions, scenarios from route files, the SUMO scene.
 
 ``load_scenario`` reads and validates a route file and its network, :class:`SumoScene` runs it
-in libsumo behind the :class:`~sumo_acc.scene.Scene` protocol, and :func:`sumo_episode` runs
-one episode through :class:`~sumo_acc.loop.ControlLoop`. Importing this package does not import
-libsumo; the first simulation does.
+in SUMO (libsumo or traci) behind the :class:`~sumo_acc.scene.Scene` protocol, and
+:func:`sumo_episode` runs one episode through :class:`~sumo_acc.loop.ControlLoop`. Importing this
+package does not import libsumo; the first simulation does.
 """
 
+from sumo_acc.traffic.options import SumoSetup
 from sumo_acc.traffic.runner import bind_scene, initial_speed, scenario_params, sumo_episode
 from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, CutIn, Scenario, load_scenario, sumo_args
 from sumo_acc.traffic.scene import LeaderChange, SumoScene
@@ -19,6 +20,7 @@ __all__ = [
     "Scenario",
     "SumoScene",
     "SumoSession",
+    "SumoSetup",
     "bind_scene",
     "initial_speed",
     "load_scenario",

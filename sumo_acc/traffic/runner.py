@@ -13,6 +13,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import ACCParams, validate_state
 from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.traffic.options import SumoSetup
 from sumo_acc.traffic.scenario import Scenario, load_scenario
 from sumo_acc.traffic.scene import SumoScene
 
@@ -117,23 +118,28 @@ def sumo_episode(
     v0: float | None = None,
     params: ACCParams | None = None,
     seed: int = 0,
+    sumo: SumoSetup | None = None,
 ) -> EpisodeResult:
     """Run ``controller`` on ``plant`` in the scenario of ``route`` for the scenario's length.
 
-    ``x0`` and ``v0`` default to the route file's (``x0`` param, ego ``departSpeed``). The
-    summary holds the keys of :func:`sumo_acc.loop.run_episode` plus :func:`sumo_summary`'s.
+    ``x0`` and ``v0`` default to the route file's (``x0`` param, ego ``departSpeed``). ``sumo``:
+    the backend, sumo-gui and the user's SUMO options (default: backend ``auto``, none;
+    ``docs/traffic.md``, "Backends"). The summary holds the keys of
+    :func:`sumo_acc.loop.run_episode` plus :func:`sumo_summary`'s and the backend used.
     """
     scenario = route if isinstance(route, Scenario) else load_scenario(route)
     p = scenario_params(scenario, params)
     x0 = validate_state(scenario.x0 if x0 is None else x0)
     v = initial_speed(scenario, x0, v0)
-    scene = SumoScene(scenario, seed=seed)
+    setup = sumo or SumoSetup()
+    scene = SumoScene(scenario, seed, setup.session(), setup.sumo_options())
     with ControlLoop(scene, make_plant(plant or PlantSpec(), p), p) as loop:
         bind_scene(controller, scene)
         res = run_episode(controller, loop, x0, v, n_steps=scenario.n_steps(p.dt))
         steps = len(res.rows)
         ended = "" if res.summary["status"] == "ok" else res.summary.get("detail", "")
         res.summary.update(sumo_summary(scene, steps, ended))
+        res.summary["sumo_backend"] = scene.session.backend
         for name, column in trajectory_columns(scene, steps).items():
             for row, value in zip(res.rows, column, strict=True):
                 row[name] = value  # type: ignore[assignment]  # ids beside the float signals

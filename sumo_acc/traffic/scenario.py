@@ -41,6 +41,7 @@ time gap (used by the ``sumo-acc`` baseline), checked equal to ``ACCParams.t_g``
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -543,6 +544,7 @@ def sumo_options(p: ACCParams, seed: int = 0) -> dict[str, str]:
 
     Teleports off, collisions only reported (the episode ends on them, SUMO resolves nothing),
     a collision means touching bumpers (mingap factor 0), and the step is the control step.
+    SUMO's warnings stay on (``--quiet`` turns them off, ``docs/traffic.md``, "SUMO options").
     """
     return {
         "step-length": f"{p.dt:g}",
@@ -553,18 +555,23 @@ def sumo_options(p: ACCParams, seed: int = 0) -> dict[str, str]:
         "collision.mingap-factor": "0",
         "collision.check-junctions": "true",
         "no-step-log": "true",
-        "no-warnings": "true",
     }
 
 
-def sumo_args(scenario: Scenario, p: ACCParams, seed: int = 0) -> list[str]:
-    """Command-line arguments (without the binary) to run ``scenario``."""
+def sumo_args(
+    scenario: Scenario, p: ACCParams, seed: int = 0, extra: Mapping[str, str] | None = None
+) -> list[str]:
+    """Command-line arguments (without the binary) to run ``scenario``.
+
+    ``extra``: the user's SUMO options, checked by :mod:`sumo_acc.traffic.options` (they may
+    replace a reporting default such as ``no-step-log``, never an option the loop depends on).
+    """
     args = [
         "--net-file",
         str(scenario.network.path),
         "--route-files",
         str(scenario.route_file.resolve()),
     ]
-    for key, value in sumo_options(p, seed).items():
+    for key, value in {**sumo_options(p, seed), **(extra or {})}.items():
         args += [f"--{key}", value]
     return args

@@ -1,4 +1,4 @@
-"""The SUMO scene: the :class:`~sumo_acc.scene.Scene` protocol over libsumo.
+"""The SUMO scene: the :class:`~sumo_acc.scene.Scene` protocol over libsumo or traci.
 
 Each control step (``ControlLoop.step``):
 
@@ -38,6 +38,7 @@ stops the episode.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -52,6 +53,8 @@ from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario, sumo_args
 from sumo_acc.traffic.session import SessionBusyError, SumoSession
 
 _NO_EVENTS = StepEvents()
+# sumo-gui colours (RGBA) of the vehicles the loop drives; the same in replays (docs/traffic.md)
+CONTROLLED_COLOURS = {EGO_ID: (255, 0, 0, 255), LEAD_ID: (0, 0, 255, 255)}
 
 
 @dataclass(frozen=True)
@@ -66,14 +69,25 @@ class LeaderChange:
 
 
 class SumoScene:
-    """A scenario from a route file, run in libsumo (see the module docstring)."""
+    """A scenario from a route file, run in SUMO (libsumo or traci; see the module docstring)."""
 
     def __init__(
-        self, scenario: Scenario, seed: int = 0, session: SumoSession | None = None
+        self,
+        scenario: Scenario,
+        seed: int = 0,
+        session: SumoSession | None = None,
+        sumo_options: Mapping[str, str] | None = None,
     ) -> None:
+        """Run ``scenario`` with SUMO's ``seed``.
+
+        ``session``: where SUMO runs (default: a new one, backend ``auto``, docs/traffic.md
+        "Backends"); ``sumo_options``: the user's SUMO options, already checked by
+        :func:`sumo_acc.traffic.options.check_options` ("SUMO options and outputs").
+        """
         self.scenario = scenario
         self.seed = int(seed)
         self.session = session or SumoSession()
+        self.sumo_options = dict(sumo_options or {})
         self.params = ACCParams()
         self._ls: Any = None
         self._k = 0
@@ -107,8 +121,8 @@ class SumoScene:
         self._road_length = sc.road_length
         self._range = sc.sensor_range
         try:
-            self._ls = ls = self.session.load(sumo_args(sc, p, self.seed))
-            # Bound libsumo functions: the step runs every 0.1 s of simulated time, keep it lean.
+            self._ls = ls = self.session.load(sumo_args(sc, p, self.seed, self.sumo_options))
+            # Bound backend functions: the step runs every 0.1 s of simulated time, keep it lean.
             self._set_speed = ls.vehicle.setSpeed
             self._set_previous = ls.vehicle.setPreviousSpeed
             self._get_leader = ls.vehicle.getLeader
@@ -117,7 +131,7 @@ class SumoScene:
             ls.simulationStep()  # inserts the vehicles departing at 0: this is episode time 0
         except (UserInputError, SessionBusyError):
             raise
-        except Exception as exc:  # libsumo raises its own exception types with SUMO's message
+        except Exception as exc:  # libsumo and traci raise their own types with SUMO's message
             msg = " ".join(str(exc).split())
             raise UserInputError(f"{sc.route_file}: SUMO refused the scenario: {msg}") from None
         present = set(ls.vehicle.getIDList())
@@ -137,6 +151,9 @@ class SumoScene:
         ls.vehicle.moveTo(LEAD_ID, lane, sc.lead_start((e0, ev0, a0), v0, p))
         # Accelerations read from SUMO are those of the last step; before t = 0 the lead held still.
         ls.vehicle.setPreviousSpeed(LEAD_ID, v_lead, 0.0)
+        if self.session.gui:
+            for vid, colour in CONTROLLED_COLOURS.items():
+                ls.vehicle.setColor(vid, colour)
         self.cutins = CutIns(ls, sc, p)
         self.leader_changes = []
         self.background_collisions = []
@@ -147,6 +164,11 @@ class SumoScene:
         self._view = self._read_leader()
         self.leaders = [self._view.vehicle]
         return self._ego
+
+    @property
+    def handle(self) -> Any:
+        """The running simulation's API (libsumo's module or a traci connection)."""
+        return self._ls
 
     def observe(self) -> LeadView:
         """The ego's leader as its sensor sees it (read at the end of the last step)."""

@@ -1,0 +1,59 @@
+"""``sumo-acc replay``: watch a stored episode in sumo-gui from its fcd output."""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import tempfile
+from pathlib import Path
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register the sub-command."""
+    p = sub.add_parser(
+        "replay", help="replay an episode's fcd output (sumo --sumo-option fcd-output=...)"
+    )
+    p.add_argument("--fcd", required=True, type=Path, help="the episode's fcd output (XML)")
+    p.add_argument("--route", required=True, type=Path, help="the episode's route file")
+    p.add_argument(
+        "--write",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="only write the replay's .sumocfg into DIR and print the sumo-gui command",
+    )
+    p.add_argument(
+        "--delay", type=int, default=100, help="sumo-gui's delay per step [ms] (100: real time)"
+    )
+    p.set_defaults(run=run, validate=validate)
+
+
+def validate(args: argparse.Namespace) -> None:
+    """Files exist; a display exists unless only writing (one-line errors)."""
+    from sumo_acc.errors import UserInputError
+    from sumo_acc.traffic.scenario import load_scenario
+    from sumo_acc.traffic.session import check_display
+
+    if not args.fcd.is_file():
+        raise UserInputError(f"--fcd {args.fcd} does not exist")
+    load_scenario(args.route)
+    if args.delay < 0:
+        raise UserInputError(f"--delay must be >= 0 ms, got {args.delay}")
+    if args.write is None:
+        check_display("sumo-acc replay", "write the configuration with --write DIR instead")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Write the replay configuration; open it in sumo-gui unless ``--write``."""
+    validate(args)
+    from sumo_acc.traffic.replay import write_replay
+    from sumo_acc.traffic.session import sumo_binary, sumo_env
+
+    if args.write is not None:
+        cfg = write_replay(args.fcd, args.route, args.write)
+        print(f"{sumo_binary('sumo-gui')} -c {cfg} --delay {args.delay}")
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = write_replay(args.fcd, args.route, Path(tmp))
+        gui = [str(sumo_binary("sumo-gui")), "-c", str(cfg), "--delay", str(args.delay)]
+        return subprocess.run([*gui, "--start"], env=sumo_env(), check=False).returncode

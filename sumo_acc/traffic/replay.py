@@ -1,0 +1,104 @@
+"""Replay a stored episode in sumo-gui from its fcd output (``docs/traffic.md``, "Watching").
+
+An episode run with ``--sumo-option fcd-output=ep.fcd.xml`` records every vehicle's position,
+lane and speed at every step. :func:`write_replay` turns that file and the episode's route file
+into a SUMO configuration that plays it back with SUMO's fcd-replay device
+(``--device.fcd-replay.files``): every vehicle of the fcd file is inserted and moved along its
+recorded trajectory, nothing is simulated. The ego and the lead get their own vTypes (copies of
+the route file's) coloured :data:`~sumo_acc.traffic.scene.CONTROLLED_COLOURS`, so the cars the
+loop drove stand out; the other vehicles keep their route file's colours.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from sumo_acc.errors import UserInputError
+from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, load_scenario
+from sumo_acc.traffic.scene import CONTROLLED_COLOURS
+
+REPLAY_TYPE = "sumo_acc.{}"  # vType id of a controlled vehicle in the replay
+
+
+def _colour(rgba: tuple[int, int, int, int]) -> str:
+    return ",".join(str(c) for c in rgba)
+
+
+def _fcd(path: Path) -> ET.ElementTree:
+    try:
+        tree = ET.parse(path)
+    except FileNotFoundError:
+        raise UserInputError(f"--fcd {path} does not exist") from None
+    except ET.ParseError as exc:
+        raise UserInputError(f"--fcd {path}: not an XML file ({exc})") from None
+    root = tree.getroot()
+    if root.tag != "fcd-export" or root.find("timestep") is None:
+        raise UserInputError(f"--fcd {path}: not SUMO fcd output (<fcd-export> with timesteps)")
+    return tree
+
+
+def _times(root: ET.Element) -> tuple[float, float, float]:
+    """First and last time of the fcd file and its step [s]."""
+    times = [float(ts.get("time", "nan")) for ts in root.iter("timestep")]
+    step = times[1] - times[0] if len(times) > 1 else 0.1
+    return times[0], times[-1], step
+
+
+def write_replay(fcd: Path, route: Path, out: Path) -> Path:
+    """Write ``out/<fcd stem>.replay.sumocfg`` (and its fcd and vType files); return its path.
+
+    ``route`` is the episode's route file (its network and vTypes). ``sumo-gui -c`` on the
+    result shows the episode; ``sumo -c`` replays it headless (what the test compares).
+    """
+    scenario = load_scenario(route)
+    tree = _fcd(fcd)
+    root = tree.getroot()
+    types = {t.get("id"): t for t in ET.parse(scenario.route_file).getroot().iter("vType")}
+    add = ET.Element("additional")
+    add.extend(types.values())
+    for vid in (EGO_ID, LEAD_ID):
+        veh = next(v for v in (scenario.ego, scenario.lead) if v.id == vid)
+        base = types.get(veh.vtype.id)
+        own = ET.SubElement(add, "vType", dict(base.attrib) if base is not None else {})
+        own.set("id", REPLAY_TYPE.format(vid))
+        own.set("color", _colour(CONTROLLED_COLOURS[vid]))
+        for v in root.iter("vehicle"):
+            if v.get("id") == vid:
+                v.set("type", REPLAY_TYPE.format(vid))
+    out.mkdir(parents=True, exist_ok=True)
+    stem = fcd.name.removesuffix(".xml")
+    fcd_out, add_out = out / f"{stem}.replay.fcd.xml", out / f"{stem}.replay.add.xml"
+    tree.write(fcd_out, encoding="UTF-8", xml_declaration=True)
+    ET.ElementTree(add).write(add_out, encoding="UTF-8", xml_declaration=True)
+    begin, end, step = _times(root)
+    cfg = out / f"{stem}.replay.sumocfg"
+    cfg.write_text(_config(scenario.network.path, add_out, fcd_out, begin, end + step, step))
+    return cfg
+
+
+def _config(net: Path, add: Path, fcd: Path, begin: float, end: float, step: float) -> str:
+    """The replay's SUMO configuration (paths absolute, so it opens from anywhere)."""
+    options = {
+        "net-file": net.resolve(),
+        "additional-files": add.resolve(),
+        "device.fcd-replay.files": fcd.resolve(),
+        "begin": f"{begin:g}",
+        "end": f"{end:g}",
+        "step-length": f"{step:g}",
+        # the recorded trajectories may overlap (a collision) or start close: insert and keep all
+        "insertion-checks": "none",
+        "time-to-teleport": "-1",
+        "collision.action": "warn",
+        "no-step-log": "true",
+        # the device's first step sets every car to its recorded speed: SUMO calls it braking
+        "no-warnings": "true",
+    }
+    lines = "\n".join(f'    <{k} value="{v}"/>' for k, v in options.items())
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        "<!-- A stored sumo-acc episode replayed from its fcd output (sumo-acc replay):\n"
+        "     SUMO's fcd-replay device moves every vehicle along its recorded trajectory;\n"
+        "     the ego is red, the lead blue (docs/traffic.md, 'Watching an episode'). -->\n"
+        f"<configuration>\n{lines}\n</configuration>\n"
+    )
