@@ -308,7 +308,14 @@ def _expand_sumo(
                         raise UserInputError(f"{where}: route {path.name}: {exc}") from None
             cases += [
                 ScenarioCase(
-                    name, "sumo", x0, v0, i, str(path), duration_s=duration, sumo_options=options
+                    name,
+                    "sumo",
+                    x0,
+                    v0,
+                    i,
+                    route=str(path),
+                    duration_s=duration,
+                    sumo_options=options,
                 )
                 for v0 in speeds
             ]

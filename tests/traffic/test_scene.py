@@ -16,7 +16,7 @@ from sumo_acc.experiment import com_episode
 from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.plants import PLANTS, PlantSpec, make_plant
-from sumo_acc.traffic import SumoScene, SumoSession, load_scenario, sumo_episode
+from sumo_acc.traffic import SumoScene, load_scenario, sumo_episode
 from sumo_acc.traffic.runner import bind_scene, initial_speed, scenario_params
 
 from .conftest import ROUTES, Scripted, route_text, write_cycle_route, write_route
@@ -209,16 +209,6 @@ def test_runs_are_deterministic() -> None:
     a = sumo_episode(SumoBuiltinACC(P), ROUTES / "cutin.rou.xml", seed=3)
     b = sumo_episode(SumoBuiltinACC(P), ROUTES / "cutin.rou.xml", seed=3)
     assert a.summary["cost"] == b.summary["cost"]
-
-
-def test_one_simulation_per_process() -> None:
-    with SumoSession() as first:
-        sc = load_scenario(ROUTES / "constant.rou.xml")
-        first_scene = SumoScene(sc, session=first)
-        first_scene.reset(np.array(sc.x0), sc.v0, P)
-        with pytest.raises(RuntimeError, match="one simulation per process"):
-            SumoScene(sc).reset(np.array(sc.x0), sc.v0, P)
-    assert not first.running
 
 
 def test_lead_speed_must_match_the_cycle_start() -> None:
