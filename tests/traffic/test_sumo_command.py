@@ -90,3 +90,49 @@ def test_bad_inputs_exit_2_with_one_line(
     assert "neg.csv:3: speed must be >= 0" in err
     err = _bad(tmp_path, capsys, ROUTES / "constant.rou.xml", "--delay", "-1")
     assert "--delay" in err
+
+
+@pytest.mark.parametrize(
+    ("flags", "words"),
+    [
+        (["--sumo-option", "step-length=0.2"], "--sumo-option: SUMO option 'step-length'"),
+        (["--sumo-option", "seed=4"], "'seed' is set by sumo-acc"),
+        (["--sumo-option", "fcd"], "--sumo-option takes KEY=VALUE"),
+        (["--gui"], "--gui needs a display"),
+        (["--gui", "--sumo-backend", "libsumo"], "drop --sumo-backend libsumo"),
+    ],
+)
+def test_sumo_flags_refused_in_one_line(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture,
+    monkeypatch: pytest.MonkeyPatch,
+    flags: list[str],
+    words: str,
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    err = _bad(tmp_path, capsys, ROUTES / "cutin.rou.xml", *flags)
+    assert words in err, err
+
+
+def test_backend_and_sumo_options_reach_the_episode(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    """Same summary on both backends; the fcd and tripinfo files come out; the config says so."""
+    out = {}
+    for backend in ("libsumo", "traci"):
+        fcd, trips = tmp_path / f"{backend}.fcd.xml", tmp_path / f"{backend}.trips.xml"
+        args = ["sumo", "--route", str(ROUTES / "cutin.rou.xml"), "--controller", "sumo-acc"]
+        args += ["--json", "--quiet", "--sumo-backend", backend]
+        args += ["--sumo-option", f"fcd-output={fcd}", "--sumo-option", f"tripinfo={trips}"]
+        assert main(args) == 0
+        out[backend] = json.loads(capsys.readouterr().out)
+        assert fcd.stat().st_size > 0 and trips.is_file()
+        config = out[backend]["config"]
+        assert config["sumo_options"] == {"fcd-output": str(fcd), "tripinfo-output": str(trips)}
+        assert (config["sumo_backend"], config["quiet"], out[backend]["sumo_backend"]) == (
+            backend,
+            True,
+            backend,
+        )
+    assert out["traci"]["cost"] == pytest.approx(out["libsumo"]["cost"], rel=1e-9)
