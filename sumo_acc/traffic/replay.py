@@ -25,9 +25,9 @@ def _colour(rgba: tuple[int, int, int, int]) -> str:
     return ",".join(str(c) for c in rgba)
 
 
-def _fcd(path: Path) -> ET.ElementTree:
+def _fcd(path: Path) -> tuple[ET.ElementTree[ET.Element], ET.Element]:
     try:
-        tree = ET.parse(path)
+        tree: ET.ElementTree[ET.Element] = ET.parse(path)
     except FileNotFoundError:
         raise UserInputError(f"--fcd {path} does not exist") from None
     except ET.ParseError as exc:
@@ -35,7 +35,7 @@ def _fcd(path: Path) -> ET.ElementTree:
     root = tree.getroot()
     if root.tag != "fcd-export" or root.find("timestep") is None:
         raise UserInputError(f"--fcd {path}: not SUMO fcd output (<fcd-export> with timesteps)")
-    return tree
+    return tree, root
 
 
 def _times(root: ET.Element) -> tuple[float, float, float]:
@@ -52,8 +52,7 @@ def write_replay(fcd: Path, route: Path, out: Path) -> Path:
     result shows the episode; ``sumo -c`` replays it headless (what the test compares).
     """
     scenario = load_scenario(route)
-    tree = _fcd(fcd)
-    root = tree.getroot()
+    tree, root = _fcd(fcd)
     types = {t.get("id"): t for t in ET.parse(scenario.route_file).getroot().iter("vType")}
     add = ET.Element("additional")
     add.extend(types.values())

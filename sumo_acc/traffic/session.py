@@ -174,7 +174,8 @@ class SumoSession:
         from traci.main import getFreeSocketPort
 
         binary = "sumo-gui" if self.gui else "sumo"
-        extra = ["--start", "--quit-on-end"] if self.gui else []
+        # running at once, closing at the end, 100 ms a 0.1 s step: watched in real time
+        extra = ["--start", "--quit-on-end", "--delay", "100"] if self.gui else []
         label = f"sumo_acc-{os.getpid()}-{next(_labels)}"
         for _ in range(3):  # a port taken between the pick and SUMO's bind: pick another
             port = getFreeSocketPort()
