@@ -16,7 +16,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fcd", required=True, type=Path, help="the episode's fcd output (XML)")
     p.add_argument("--route", required=True, type=Path, help="the episode's route file")
     p.add_argument(
-        "--write",
+        "--out",
         type=Path,
         default=None,
         metavar="DIR",
@@ -29,28 +29,31 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def validate(args: argparse.Namespace) -> None:
-    """Files exist; a display exists unless only writing (one-line errors)."""
+    """Output folder writable, files exist, a display unless only writing (one-line errors)."""
     from sumo_acc.errors import UserInputError
+    from sumo_acc.fileio import check_output_dir
     from sumo_acc.traffic.scenario import load_scenario
     from sumo_acc.traffic.session import check_display
 
+    if args.out is not None:
+        check_output_dir(args.out, "--out")
     if not args.fcd.is_file():
         raise UserInputError(f"--fcd {args.fcd} does not exist")
     load_scenario(args.route)
     if args.delay < 0:
         raise UserInputError(f"--delay must be >= 0 ms, got {args.delay}")
-    if args.write is None:
-        check_display("sumo-acc replay", "write the configuration with --write DIR instead")
+    if args.out is None:
+        check_display("sumo-acc replay", "write the configuration with --out DIR instead")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Write the replay configuration; open it in sumo-gui unless ``--write``."""
+    """Write the replay configuration; open it in sumo-gui unless ``--out``."""
     validate(args)
     from sumo_acc.traffic.replay import write_replay
     from sumo_acc.traffic.session import sumo_binary, sumo_env
 
-    if args.write is not None:
-        cfg = write_replay(args.fcd, args.route, args.write)
+    if args.out is not None:
+        cfg = write_replay(args.fcd, args.route, args.out)
         print(f"{sumo_binary('sumo-gui')} -c {cfg} --delay {args.delay}")
         return 0
     with tempfile.TemporaryDirectory() as tmp:

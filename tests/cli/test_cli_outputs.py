@@ -27,6 +27,7 @@ REQUIRED: dict[str, tuple[str, ...]] = {
     "hfm-speeds": (),
     "train": (),
     "table": ("com-single",),
+    "replay": ("--fcd", "cutin.fcd.xml", "--route", "routes/cutin.rou.xml"),  # --out checked first
 }
 
 

@@ -73,13 +73,13 @@ def test_replay_command_writes_or_needs_a_display(
     fcd: Path, tmp_path: Path, capsys: pytest.CaptureFixture, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     args = ["replay", "--fcd", str(fcd), "--route", str(ROUTES / "cutin.rou.xml")]
-    assert main([*args, "--write", str(tmp_path)]) == 0
+    assert main([*args, "--out", str(tmp_path)]) == 0
     command = capsys.readouterr().out.split()
     assert command[0].endswith("sumo-gui") and Path(command[2]).is_file()
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     assert main(args) == 2
     err = capsys.readouterr().err.strip()
-    assert "needs a display" in err and "--write DIR" in err and "\n" not in err
+    assert "needs a display" in err and "--out DIR" in err and "\n" not in err
     assert main([*args[:2], str(tmp_path / "none.xml"), *args[3:]]) == 2
     assert "does not exist" in capsys.readouterr().err
