@@ -20,6 +20,7 @@ SUMO is the ``eclipse-sumo`` wheel: ``SUMO_HOME`` and the binaries come from the
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import functools
 import io
@@ -27,6 +28,7 @@ import itertools
 import os
 import subprocess
 import sys
+import weakref
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
@@ -44,6 +46,14 @@ class SessionBusyError(RuntimeError):
 
 _active: list[SumoSession] = []  # the process's one running libsumo session (a singleton)
 _labels = itertools.count()  # traci connection labels, unique in the process
+# open traci sessions: closed at exit, else their SUMO reports the dropped socket as an error
+_traci_open: weakref.WeakSet[SumoSession] = weakref.WeakSet()
+
+
+@atexit.register
+def _close_traci_sessions() -> None:
+    for session in list(_traci_open):
+        session.close()
 
 
 def sumo_home() -> Path:
@@ -154,6 +164,7 @@ class SumoSession:
         else:
             self._handle = self._start_traci(args)
             self.backend = "traci"
+            _traci_open.add(self)
         self.args = tuple(args)
         return self._handle
 
@@ -205,6 +216,7 @@ class SumoSession:
             _active.remove(self)
             handle.close()
         else:
+            _traci_open.discard(self)
             with contextlib.suppress(Exception):  # SUMO may have quit already (window closed)
                 handle.connection.close()
 

@@ -1,7 +1,8 @@
 """rl_zoo3 hyperparameters for both environments: ``--conf-file sumo_acc.envs.zoo.<algo>``.
 
 rl_zoo3 imports the module named by ``--conf-file`` and reads its ``hyperparams`` (one entry per
-environment id). SB3's defaults otherwise; the SUMO environment runs one env per process
-(libsumo), so ``n_envs`` is 1 there (use ``--vec-env subproc`` for more) and rl_zoo3's
-in-process evaluation must be off (``--eval-freq -1``). See README "Train your own agent".
+environment id). SB3's defaults otherwise; the SUMO environment has ``n_envs`` 1 (use
+``--vec-env subproc`` for more, libsumo in every worker); rl_zoo3's in-process evaluation
+environment runs on the traci backend (``docs/traffic.md``, "Backends"). See README "Train your
+own agent".
 """
