@@ -185,7 +185,7 @@ class SumoSession:
         from traci.main import getFreeSocketPort
 
         binary = "sumo-gui" if self.gui else "sumo"
-        # running at once, closing at the end, 100 ms a 0.1 s step: watched in real time
+        # running at once, closing at the end, slowed by 100 ms a step so that it can be watched
         extra = ["--start", "--quit-on-end", "--delay", "100"] if self.gui else []
         label = f"sumo_acc-{os.getpid()}-{next(_labels)}"
         for _ in range(3):  # a port taken between the pick and SUMO's bind: pick another
