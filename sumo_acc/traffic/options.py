@@ -19,9 +19,10 @@ import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from sumo_acc.errors import UserInputError
+from sumo_acc.fileio import check_output_file
 
 if TYPE_CHECKING:
     from sumo_acc.traffic.session import SumoSession
@@ -48,9 +49,15 @@ LOOP_OPTIONS: dict[str, str] = {
 QUIET = {"no-warnings": "true"}  # what --quiet adds
 
 
+class _Option(NamedTuple):
+    name: str  # SUMO's full option name
+    section: str  # its section in SUMO's template: input, output, processing, ...
+    kind: str  # SUMO's value type: FILE, BOOL, TIME, STR, ...
+
+
 @functools.cache
-def _known() -> dict[str, str]:
-    """SUMO's option names and synonyms -> the full name (from the wheel's option template)."""
+def _known() -> dict[str, _Option]:
+    """SUMO's option names and synonyms -> the option (from the wheel's option template)."""
     from sumo_acc.traffic.session import sumo_binary, sumo_env
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -62,13 +69,27 @@ def _known() -> dict[str, str]:
             capture_output=True,
         )
         root = ET.parse(path).getroot()
-    names: dict[str, str] = {}
+    names: dict[str, _Option] = {}
     for section in root:
         for option in section:
-            names[option.tag] = option.tag
+            entry = _Option(option.tag, section.tag, option.get("type", ""))
+            names[option.tag] = entry
             for synonym in option.get("synonymes", "").split():
-                names.setdefault(synonym, option.tag)
+                names.setdefault(synonym, entry)
     return names
+
+
+def _check_files(option: _Option, value: str, where: str) -> None:
+    """Before any work: an output file must be writable, an input file must exist."""
+    if option.kind != "FILE" or not value:
+        return
+    what = f"{where}: SUMO option {option.name!r}"
+    if option.section == "output" and "input" not in option.name:
+        check_output_file(value, what)
+    elif option.section == "input":
+        for item in value.split(","):
+            if not Path(item.strip()).is_file():
+                raise UserInputError(f"{what}: {item.strip()} does not exist")
 
 
 def _refused(key: str) -> str | None:
@@ -80,7 +101,10 @@ def _refused(key: str) -> str | None:
 
 
 def check_option(key: str, value: object, where: str) -> tuple[str, str]:
-    """``(full SUMO option name, value as SUMO reads it)``; one-line error naming ``where``."""
+    """``(full SUMO option name, value as SUMO reads it)``; one-line error naming ``where``.
+
+    Output files are checked writable and input files present, before any work starts.
+    """
     name = str(key).strip().lstrip("-")
     if isinstance(value, bool):
         text = "true" if value else "false"
@@ -91,16 +115,17 @@ def check_option(key: str, value: object, where: str) -> tuple[str, str]:
             f"{where}: SUMO option {name!r} needs a string, number or boolean, "
             f"got {type(value).__name__}"
         )
-    full = _known().get(name)
-    if full is None:
+    option = _known().get(name)
+    if option is None:
         raise UserInputError(
             f"{where}: {name!r} is not a SUMO option (see `sumo --help`; e.g. fcd-output, "
             "tripinfo-output, emission-output, additional-files)"
         )
-    why = _refused(full)
+    why = _refused(option.name)
     if why is not None:
-        raise UserInputError(f"{where}: SUMO option {full!r} is set by sumo-acc: {why}")
-    return full, text
+        raise UserInputError(f"{where}: SUMO option {option.name!r} is set by sumo-acc: {why}")
+    _check_files(option, text, where)
+    return option.name, text
 
 
 def check_options(options: Mapping[str, object] | None, where: str) -> dict[str, str]:

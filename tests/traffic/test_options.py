@@ -52,6 +52,18 @@ def test_bad_options_are_user_errors(item: str, match: str) -> None:
         parse_options([item], "--sumo-option")
 
 
+def test_output_and_input_files_are_checked_before_work(tmp_path: Path) -> None:
+    for item, match in (
+        (f"fcd-output={tmp_path}", "is a folder"),
+        ("tripinfo-output=/proc/trips.xml", "tripinfo-output"),
+        (f"additional-files={tmp_path / 'none.add.xml'}", "none.add.xml does not exist"),
+    ):
+        with pytest.raises(UserInputError, match=match) as err:
+            parse_options([item], "--sumo-option")
+        assert str(err.value).startswith("--sumo-option") and "\n" not in str(err.value)
+    assert list(tmp_path.iterdir()) == []  # nothing written by the checks
+
+
 def test_synonyms_and_values_become_sumo_s_spelling() -> None:
     got = check_options({"--tripinfo": "t.xml", "W": True, "precision": 4}, "x")
     assert got == {"tripinfo-output": "t.xml", "no-warnings": "true", "precision": "4"}
