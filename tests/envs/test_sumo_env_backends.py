@@ -78,6 +78,13 @@ def test_gymnasium_sync_vector_env_and_dummy_vec_env() -> None:
         dummy.seed(0)
         assert dummy.reset().shape == (2, 3)
         assert [_backend(e) for e in dummy.envs] == ["libsumo", "traci"]
+        dones = 0
+        for _ in range(205):  # past the end of the first episodes: auto-reset on both
+            obs, rewards, done, _ = dummy.step(np.zeros((2, 1), dtype=np.float32))
+            dones += int(done.sum())
+        assert dones == 2 and np.all(np.isfinite(obs))
+        for env in dummy.envs:  # both pass the checkers while the other one runs
+            sb3_check_env(env, warn=False)
     finally:
         dummy.close()
 
