@@ -52,47 +52,59 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+_NO = object()  # "this type does not take the value" (None is a value a type may take)
+
+
+def _union(value: Any, args: tuple[Any, ...], what: str) -> Any:
+    if value is None and type(None) in args:
+        return None
+    for arg in (a for a in args if a is not type(None)):
+        try:
+            return convert(value, arg, what)
+        except UserInputError:
+            continue
+    return _NO
+
+
+def _tuple(value: Any, args: tuple[Any, ...], what: str) -> Any:
+    if not isinstance(value, (list, tuple)):
+        return _NO
+    if len(args) == 2 and args[1] is Ellipsis:
+        return tuple(convert(v, args[0], f"{what}[{i}]") for i, v in enumerate(value))
+    if len(value) != len(args):
+        return _NO
+    return tuple(
+        convert(v, a, f"{what}[{i}]") for i, (v, a) in enumerate(zip(value, args, strict=True))
+    )
+
+
+# One test and conversion per scalar type; bool is not an int here (TOML true is not 1).
+_SCALARS: dict[Any, Any] = {
+    bool: lambda v: v if isinstance(v, bool) else _NO,
+    int: lambda v: v if isinstance(v, int) and not isinstance(v, bool) else _NO,
+    float: lambda v: float(v) if _is_number(v) and math.isfinite(v) else _NO,
+    str: lambda v: v if isinstance(v, str) else _NO,
+    Path: lambda v: Path(v).expanduser() if isinstance(v, (str, Path)) and str(v) else _NO,
+    Any: lambda v: v,
+}
+
+
 def convert(value: Any, tp: Any, what: str) -> Any:
     """``value`` checked against (and converted to) type ``tp``; ``what`` names it in errors."""
     origin, args = typing.get_origin(tp), typing.get_args(tp)
     if origin in (typing.Union, types.UnionType):
-        if value is None and type(None) in args:
-            return None
-        for arg in (a for a in args if a is not type(None)):
-            try:
-                return convert(value, arg, what)
-            except UserInputError:
-                continue
+        out = _union(value, args, what)
     elif origin is typing.Literal:
-        if value in args:
-            return value
+        out = value if value in args else _NO
     elif origin is tuple:
-        if isinstance(value, (list, tuple)):
-            if len(args) == 2 and args[1] is Ellipsis:
-                return tuple(convert(v, args[0], f"{what}[{i}]") for i, v in enumerate(value))
-            if len(value) == len(args):
-                return tuple(
-                    convert(v, a, f"{what}[{i}]")
-                    for i, (v, a) in enumerate(zip(value, args, strict=True))
-                )
-    elif tp is bool:
-        if isinstance(value, bool):
-            return value
-    elif tp is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-    elif tp is float:
-        if _is_number(value) and math.isfinite(value):
-            return float(value)
-    elif tp is str:
-        if isinstance(value, str):
-            return value
-    elif tp is Path:
-        if isinstance(value, (str, Path)) and str(value):
-            return Path(value).expanduser()
-    elif tp is Any:
-        return value
-    raise UserInputError(f"{what} must be {_describe(tp)}, got {value!r}")
+        out = _tuple(value, args, what)
+    elif tp in _SCALARS:
+        out = _SCALARS[tp](value)
+    else:
+        out = _NO
+    if out is _NO:
+        raise UserInputError(f"{what} must be {_describe(tp)}, got {value!r}")
+    return out
 
 
 def from_mapping(cls: type[T], data: Mapping[str, Any], where: str) -> T:
