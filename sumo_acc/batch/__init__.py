@@ -5,16 +5,29 @@ local process pool or a Dask cluster. See :mod:`sumo_acc.batch.spec` for the fil
 :mod:`sumo_acc.batch.store` for the results layout.
 """
 
-from sumo_acc.batch.runner import (
-    BatchReport,
-    WorkerPool,
-    default_workers,
-    execute,
-    run_batch,
-)
-from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase, ScenarioKind
-from sumo_acc.batch.spec import BatchSpec, Episode, load_batch, parse_batch
-from sumo_acc.batch.store import ResultStore, load_episodes, load_trajectory
+from sumo_acc._lazy import lazy_attributes
+
+# Lazy (PEP 562): a one-episode CLI run reaches the batch engine without importing pandas or
+# pyarrow, which only the results store and the pool's tables need.
+_WHERE = {
+    "BatchReport": "sumo_acc.batch.runner",
+    "WorkerPool": "sumo_acc.batch.runner",
+    "default_workers": "sumo_acc.batch.runner",
+    "execute": "sumo_acc.batch.runner",
+    "run_batch": "sumo_acc.batch.runner",
+    "run_in_memory": "sumo_acc.batch.runner",
+    "SCENARIO_KINDS": "sumo_acc.batch.scenarios",
+    "ScenarioCase": "sumo_acc.batch.scenarios",
+    "ScenarioKind": "sumo_acc.batch.scenarios",
+    "BatchSpec": "sumo_acc.batch.spec",
+    "Episode": "sumo_acc.batch.spec",
+    "load_batch": "sumo_acc.batch.spec",
+    "parse_batch": "sumo_acc.batch.spec",
+    "ResultStore": "sumo_acc.batch.store",
+    "load_episodes": "sumo_acc.batch.store",
+    "load_trajectory": "sumo_acc.batch.store",
+}
+__getattr__ = lazy_attributes(__name__, _WHERE)
 
 __all__ = [
     "SCENARIO_KINDS",
@@ -32,4 +45,5 @@ __all__ = [
     "load_trajectory",
     "parse_batch",
     "run_batch",
+    "run_in_memory",
 ]

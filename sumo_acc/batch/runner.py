@@ -38,18 +38,21 @@ import traceback
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from sumo_acc.batch._lifetime import die_with
 from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.scenarios import SCENARIO_KINDS
 from sumo_acc.batch.spec import BatchSpec, Episode
-from sumo_acc.batch.store import ResultStore
 from sumo_acc.errors import UserInputError
 from sumo_acc.provenance import git_revision, versions
 from sumo_acc.threads import single_threaded_blas
+
+if TYPE_CHECKING:  # pandas and the store only where tables are built (not a one-episode run)
+    import pandas as pd
+
+    from sumo_acc.batch.store import ResultStore
+    from sumo_acc.loop import EpisodeResult
 
 _lock = threading.Lock()
 
@@ -72,21 +75,26 @@ class Outcome:
 
     record: dict[str, Any]
     trajectory: pd.DataFrame | None
+    # the whole result (list-valued summary entries, diagnostics): in-process runs only, never
+    # sent between processes
+    result: EpisodeResult | None = None
 
 
-def execute(episode: Episode) -> Outcome:
-    """Run one episode in this process and return its row (never raises for episode errors).
+def execute(episode: Episode, keep_result: bool = False, raise_errors: bool = False) -> Outcome:
+    """Run one episode in this process and return its row.
 
-    BLAS runs single-threaded inside (parallelism is by processes; see sumo_acc.threads).
+    An episode's error is recorded in its row (``status = "failed"``), or raised with
+    ``raise_errors`` (a one-episode command reports it as the command's error). BLAS runs
+    single-threaded inside (parallelism is by processes; see sumo_acc.threads).
     """
     with _lock, single_threaded_blas():
         torch = sys.modules.get("torch")  # a DRL policy: one intra-op thread as well
         if torch is not None and torch.get_num_threads() != 1:
             torch.set_num_threads(1)
-        return _execute(episode)
+        return _execute(episode, keep_result, raise_errors)
 
 
-def _execute(episode: Episode) -> Outcome:
+def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome:
     t0 = time.perf_counter()
     started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     record: dict[str, Any] = episode.config()
@@ -94,13 +102,15 @@ def _execute(episode: Episode) -> Outcome:
     record.update(
         {"status": "failed", "error": "", "collisions": 0, "solver_failures": 0, "steps": 0}
     )
-    traj = None
+    traj = result = None
     build = 0.0
     try:
         kind = SCENARIO_KINDS[episode.case.kind]
         ctrl, build = cached_controller(episode.controller.spec, episode.params)
         result = kind.episode(episode.case, ctrl, episode.plant.spec, episode.params, episode.seed)
     except Exception as exc:  # noqa: BLE001 - an episode's failure is data, not a crash
+        if raise_errors:
+            raise
         record["error"] = f"{type(exc).__name__}: {exc}"
         record["traceback"] = traceback.format_exc(limit=8)
     else:
@@ -123,7 +133,7 @@ def _execute(episode: Episode) -> Outcome:
     record["host"] = platform.node()
     record["git_revision"] = git_revision()
     record["versions"] = json.dumps(versions(), sort_keys=True)
-    return Outcome(record, traj)
+    return Outcome(record, traj, result if keep_result else None)
 
 
 def default_workers() -> int:
@@ -426,6 +436,8 @@ def run_batch(
     instead; ``pool`` reuses running local workers (``workers`` is then ignored). Episodes that
     already have a result are skipped (failed ones too, unless ``retry_failed``).
     """
+    from sumo_acc.batch.store import ResultStore
+
     t0 = time.perf_counter()
     store = ResultStore(os.fspath(out), spec.name)
     episodes, todo = _plan(spec, store, retry_failed)
@@ -466,6 +478,25 @@ def run_batch(
             )
     ran, failed = counts["ran"], counts["failed_this_run"]
     return BatchReport(spec.name, len(episodes), skipped, ran, failed, wall, table, str(store.dir))
+
+
+def run_in_memory(
+    spec: BatchSpec, pool: WorkerPool | None = None, raise_errors: bool = False
+) -> list[Outcome]:
+    """Every episode of ``spec``, in batch order, with no results folder (the CLI's tables).
+
+    Without ``pool`` the episodes run in this process (no pool start-up: a one-episode command
+    costs its episode) and each outcome keeps its whole result; ``raise_errors`` then raises an
+    episode's error instead of recording it. With ``pool`` they run on its workers.
+    """
+    missing = spec.unavailable()
+    if missing:
+        raise UserInputError(f"{spec.source}: cannot run: {missing[0]}")
+    episodes = spec.episodes()
+    if pool is None:
+        return [execute(ep, keep_result=True, raise_errors=raise_errors) for ep in episodes]
+    done = {ep.id: out for ep, out in pool.run(episodes)}
+    return [done[ep.id] for ep in episodes]
 
 
 def _plan(

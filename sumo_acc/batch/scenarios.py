@@ -39,7 +39,7 @@ from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import GRIDS, MAX_SPEED, PARAM_RANGES, STATE_BOUND, ACCParams, validate_state
 from sumo_acc.paths import project_root
 from sumo_acc.plants import PlantSpec, make_plant
-from sumo_acc.scene import PointLeadScene
+from sumo_acc.scene import LeadAccel, PointLeadScene
 
 
 @dataclass(frozen=True)
@@ -213,13 +213,29 @@ def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
     return lambda t: const
 
 
+def point_lead_episode(
+    controller: Controller,
+    x0: np.ndarray,
+    plant: PlantSpec,
+    v0: float,
+    params: ACCParams,
+    lead_accel: LeadAccel = None,
+) -> EpisodeResult:
+    """One episode of ``controller`` on ``plant`` behind a point lead starting at ``v0 + x0[1]``.
+
+    The one implementation of a point-lead episode: the ``com`` kind's episodes and
+    :func:`sumo_acc.experiment.com_episode` both run through it (docs/batch.md).
+    """
+    with ControlLoop(PointLeadScene(lead_accel), make_plant(plant, params), params) as loop:
+        return run_episode(controller, loop, x0, v0)
+
+
 def com_episode_fn(
     case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
 ) -> EpisodeResult:
     """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
-    scene = PointLeadScene(_lead_accel_fn(case.lead_accel))
-    with ControlLoop(scene, make_plant(plant, params), params) as loop:
-        return run_episode(controller, loop, np.array(case.x0), case.v0)
+    lead = _lead_accel_fn(case.lead_accel)
+    return point_lead_episode(controller, np.array(case.x0), plant, case.v0, params, lead)
 
 
 # ---------------------------------------------------------------- kind "sumo"

@@ -1,4 +1,8 @@
-"""``sumo-acc episode``: one episode without SUMO, summary as a table or JSON."""
+"""``sumo-acc episode``: one episode without SUMO, summary as a table or JSON.
+
+The episode is a one-episode batch (the mapping a batch file would hold, checked by
+:func:`sumo_acc.batch.spec.parse_batch`) run by the batch engine in this process (docs/batch.md).
+"""
 
 from __future__ import annotations
 
@@ -7,6 +11,7 @@ import dataclasses
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +30,9 @@ from sumo_acc.fileio import check_output_file
 from sumo_acc.params import DEFAULT_V0, ACCParams, check_speed, validate_state
 from sumo_acc.plants import PLANTS, PlantSpec
 from sumo_acc.plants import check_spec as check_plant
+
+if TYPE_CHECKING:
+    from sumo_acc.loop import EpisodeResult
 
 SUMMARY_KEYS = (
     "cost",
@@ -127,18 +135,67 @@ def validate(args: argparse.Namespace) -> Plan:
     return Plan(params, x0, spec, plant)
 
 
+def batch_doc(
+    args: argparse.Namespace, spec: ControllerSpec, plant_spec: PlantSpec, params: dict[str, Any]
+) -> dict[str, Any]:
+    """The one-episode batch (the mapping a batch file would hold) the arguments describe.
+
+    ``args.scenario_kind`` and ``args.scenario`` name the scenario; ``params`` are the
+    ``[params]`` table.
+    """
+    controller: dict[str, Any] = {"kind": spec.kind}
+    if spec.kind == "mpc":
+        controller["horizon"] = spec.horizon
+    if spec.agent is not None:
+        controller["agent"] = str(spec.agent)
+    if spec.solver != "newton":
+        controller["solver"] = spec.solver
+    if spec.replan_tol is not None:
+        controller["replan_tol"] = spec.replan_tol
+    plant: dict[str, Any] = {"kind": plant_spec.kind}
+    if plant_spec.delay is not None:
+        plant["delay"] = plant_spec.delay
+    return {
+        "batch": {"name": args.command, "seeds": [args.seed], "trajectories": False},
+        "params": params,
+        "scenarios": [{"name": args.command, "kind": args.scenario_kind, **args.scenario}],
+        "controllers": [controller],
+        "plants": [plant],
+    }
+
+
+def run_one(
+    doc: dict[str, Any], controller: ControllerSpec, params: ACCParams, trajectory: bool
+) -> tuple[EpisodeResult, float]:
+    """Run the one episode of ``doc`` through the batch engine in this process.
+
+    Returns the episode's result and the build time [s] of its controller (``controller`` with
+    ``params``): built and cached here first, so the batch engine reuses it.
+    """
+    from sumo_acc.batch.cache import cached_controller
+    from sumo_acc.batch.runner import run_in_memory
+    from sumo_acc.batch.spec import parse_batch
+
+    agent = None if controller.agent is None else Path(controller.agent).resolve()
+    _ctrl, build_s = cached_controller(dataclasses.replace(controller, agent=agent), params)
+    doc["batch"]["trajectories"] = trajectory
+    spec = parse_batch(doc, Path.cwd() / f"sumo-acc {doc['batch']['name']}")
+    [outcome] = run_in_memory(spec, raise_errors=True)
+    assert outcome.result is not None
+    return outcome.result, build_s
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run the episode and print its summary."""
+    """Run the episode (a one-episode batch, in this process) and print its summary."""
     plan = validate(args)
-    from sumo_acc.controllers import make_controller
-    from sumo_acc.experiment import com_episode
     from sumo_acc.fileio import atomic_write_text
 
     params, x0 = plan.params, plan.x0
-    t0 = time.perf_counter()
-    ctrl = make_controller(plan.controller, params)
-    build_s = time.perf_counter() - t0
-    res = com_episode(ctrl, x0, plan.plant, v0=args.v0, params=params)
+    args.scenario_kind = "com"
+    args.scenario = {"x0": x0.tolist(), "v0": args.v0}
+    given = dataclasses.asdict(params) if args.params else {}
+    doc = batch_doc(args, plan.controller, plan.plant, given)
+    res, build_s = run_one(doc, plan.controller, params, args.trajectory is not None)
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:

@@ -1,9 +1,13 @@
-"""``sumo-acc sumo``: one episode in a SUMO scenario (a route file), summary as a table or JSON."""
+"""``sumo-acc sumo``: one episode in a SUMO scenario (a route file), summary as a table or JSON.
+
+Like ``sumo-acc episode``, a one-episode batch (scenario kind ``sumo``, the episode length the
+scenario's) run by the batch engine in this process (docs/batch.md).
+"""
 
 from __future__ import annotations
 
 import argparse
-import time
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,6 +23,7 @@ from sumo_acc.commands._common import (
     seed_int,
 )
 from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
+from sumo_acc.commands.episode import batch_doc, run_one
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import ACCParams, check_speed, validate_state
@@ -116,17 +121,15 @@ def validate(args: argparse.Namespace) -> Plan:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the episode and print its summary."""
+    """Run the episode (a one-episode batch, in this process) and print its summary."""
     plan = validate(args)
-    from sumo_acc.controllers import make_controller
     from sumo_acc.fileio import atomic_write_text
-    from sumo_acc.traffic.runner import sumo_episode
 
     x0, v0 = plan.x0, plan.v0
-    t0 = time.perf_counter()
-    ctrl = make_controller(plan.controller, plan.params)
-    build_s = time.perf_counter() - t0
-    res = sumo_episode(ctrl, plan.scenario, plan.plant, x0, v0, plan.params, args.seed)
+    args.scenario_kind = "sumo"
+    args.scenario = {"route": str(args.route), "x0": x0.tolist(), "v0": v0}
+    doc = batch_doc(args, plan.controller, plan.plant, dataclasses.asdict(plan.params))
+    res, build_s = run_one(doc, plan.controller, plan.params, args.trajectory is not None)
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
