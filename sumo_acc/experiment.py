@@ -26,5 +26,11 @@ def com_episode(
 ) -> EpisodeResult:
     """Run one episode of ``controller`` (or a spec to build one) on ``plant`` behind a lead."""
     params = params or ACCParams()
-    ctrl = make_controller(controller, params) if isinstance(controller, ControllerSpec) else controller
-    return point_lead_episode(ctrl, validate_state(x0), plant or PlantSpec(), v0, params, lead_accel)
+    ctrl = (
+        make_controller(controller, params)
+        if isinstance(controller, ControllerSpec)
+        else controller
+    )
+    return point_lead_episode(
+        ctrl, validate_state(x0), plant or PlantSpec(), v0, params, lead_accel
+    )

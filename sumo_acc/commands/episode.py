@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -135,54 +134,29 @@ def validate(args: argparse.Namespace) -> Plan:
     return Plan(params, x0, spec, plant)
 
 
-def batch_doc(
-    args: argparse.Namespace, spec: ControllerSpec, plant_spec: PlantSpec, params: dict[str, Any]
-) -> dict[str, Any]:
-    """The one-episode batch (the mapping a batch file would hold) the arguments describe.
-
-    ``args.scenario_kind`` and ``args.scenario`` name the scenario; ``params`` are the
-    ``[params]`` table.
-    """
-    controller: dict[str, Any] = {"kind": spec.kind}
-    if spec.kind == "mpc":
-        controller["horizon"] = spec.horizon
-    if spec.agent is not None:
-        controller["agent"] = str(spec.agent)
-    if spec.solver != "newton":
-        controller["solver"] = spec.solver
-    if spec.replan_tol is not None:
-        controller["replan_tol"] = spec.replan_tol
-    plant: dict[str, Any] = {"kind": plant_spec.kind}
-    if plant_spec.delay is not None:
-        plant["delay"] = plant_spec.delay
-    return {
-        "batch": {"name": args.command, "seeds": [args.seed], "trajectories": False},
-        "params": params,
-        "scenarios": [{"name": args.command, "kind": args.scenario_kind, **args.scenario}],
-        "controllers": [controller],
-        "plants": [plant],
-    }
-
-
-def run_one(
-    doc: dict[str, Any], controller: ControllerSpec, params: ACCParams, trajectory: bool
+def one_episode(
+    args: argparse.Namespace, scenario: dict[str, Any], plan: Any, params: dict[str, Any]
 ) -> tuple[EpisodeResult, float]:
-    """Run the one episode of ``doc`` through the batch engine in this process.
+    """Run the one-episode batch the arguments describe, in this process.
 
-    Returns the episode's result and the build time [s] of its controller (``controller`` with
-    ``params``): built and cached here first, so the batch engine reuses it.
+    ``scenario`` is its ``[[scenarios]]`` table, ``params`` its ``[params]``; returns the result
+    and the controller's build time [s].
     """
-    from sumo_acc.batch.cache import cached_controller
-    from sumo_acc.batch.runner import run_in_memory
-    from sumo_acc.batch.spec import parse_batch
+    from sumo_acc.batch import presets
 
-    agent = None if controller.agent is None else Path(controller.agent).resolve()
-    _ctrl, build_s = cached_controller(dataclasses.replace(controller, agent=agent), params)
-    doc["batch"]["trajectories"] = trajectory
-    spec = parse_batch(doc, Path.cwd() / f"sumo-acc {doc['batch']['name']}")
-    [outcome] = run_in_memory(spec, raise_errors=True)
-    assert outcome.result is not None
-    return outcome.result, build_s
+    build_s = presets.build_first(plan.controller, plan.params)
+    doc = presets.batch_doc(
+        args.command,
+        [{"name": args.command, **scenario}],
+        [presets.controller_table(plan.controller)],
+        [presets.plant_table(plan.plant)],
+        seeds=(args.seed,),
+        trajectories=args.trajectory is not None,
+    )
+    doc["params"] = params
+    [run] = presets.run(doc, raise_errors=True)
+    assert run.outcome.result is not None
+    return run.outcome.result, build_s
 
 
 def run(args: argparse.Namespace) -> int:
@@ -191,11 +165,9 @@ def run(args: argparse.Namespace) -> int:
     from sumo_acc.fileio import atomic_write_text
 
     params, x0 = plan.params, plan.x0
-    args.scenario_kind = "com"
-    args.scenario = {"x0": x0.tolist(), "v0": args.v0}
+    scenario = {"kind": "com", "x0": x0.tolist(), "v0": args.v0}
     given = dataclasses.asdict(params) if args.params else {}
-    doc = batch_doc(args, plan.controller, plan.plant, given)
-    res, build_s = run_one(doc, plan.controller, params, args.trajectory is not None)
+    res, build_s = one_episode(args, scenario, plan, given)
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:

@@ -23,7 +23,7 @@ from sumo_acc.commands._common import (
     seed_int,
 )
 from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
-from sumo_acc.commands.episode import batch_doc, run_one
+from sumo_acc.commands.episode import one_episode
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import ACCParams, check_speed, validate_state
@@ -126,10 +126,8 @@ def run(args: argparse.Namespace) -> int:
     from sumo_acc.fileio import atomic_write_text
 
     x0, v0 = plan.x0, plan.v0
-    args.scenario_kind = "sumo"
-    args.scenario = {"route": str(args.route), "x0": x0.tolist(), "v0": v0}
-    doc = batch_doc(args, plan.controller, plan.plant, dataclasses.asdict(plan.params))
-    res, build_s = run_one(doc, plan.controller, plan.params, args.trajectory is not None)
+    scenario = {"kind": "sumo", "route": str(args.route), "x0": x0.tolist(), "v0": v0}
+    res, build_s = one_episode(args, scenario, plan, dataclasses.asdict(plan.params))
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
