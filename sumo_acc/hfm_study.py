@@ -1,33 +1,30 @@
-"""docs/experiments.md section 4.4: controllers on the HFM behind a constant-speed lead.
+"""docs/experiments.md section 4.4: the controllers on the HFM behind a constant-speed lead.
 
-x0 = [5 m, 5 m/s, 0 m/s^2], ego initial speed v0 in {0, 5, 10, 15, 20, 25} m/s, lead at v0 + 5 m/s
-constant, Prius HFM plant (0.2 s delay by default), MPC h = 5 s (DRL joins through the same
-``controllers`` mapping once an agent exists). Each row also carries the same controller's cost on
-the COM from the same x0 (the COM's cost does not depend on v0), so the table shows what the
-HFM's modelling errors (delay, mode switches, PI overshoot, power limit) cost.
+A preset over the shipped batch file ``experiments/sec4_4_hfm_speeds.toml`` (its controllers,
+x0, plant and speeds are the defaults; ``sumo-acc reproduce`` runs the same file): the speeds,
+the MPC horizon and the HFM delay can be changed. Each row also carries the same controller's
+cost on the COM from the same x0 (the COM's cost does not depend on v0), so the table shows what
+the HFM's modelling errors (delay, mode switches, PI overshoot, power limit) cost.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+import copy
+import dataclasses
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import pandas as pd
 
-from sumo_acc.controllers import Controller, ControllerSpec, make_controller
-from sumo_acc.experiment import com_episode
-from sumo_acc.params import SINGLE_X0, ACCParams, validate_state
-from sumo_acc.plants import PlantSpec
-from sumo_acc.plants.prius import check_delay
+from sumo_acc.batch import presets
+from sumo_acc.paths import data_dir
 
-# ego initial speeds of docs/experiments.md section 4.4 [m/s]
-V0S = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0)
-
-
-def default_controllers() -> dict[str, ControllerSpec]:
-    """The study's controllers: MPC with h = 5 s (docs/experiments.md sections 4.1-4.4)."""
-    return {"mpc": ControllerSpec("mpc", horizon=5.0)}
+BATCH_FILE = "sec4_4_hfm_speeds.toml"  # in experiments/
+V0S = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0)  # the file's ego initial speeds [m/s]
+_SUMMARY = ("e_min", "e_mean", "e_max", "jerk_min", "jerk_max")
+_ENERGY = ("engine_starts", "fuel_energy_J", "battery_energy_J", "status")
 
 
 @dataclass
@@ -39,66 +36,73 @@ class HFMStudy:
     config: dict[str, Any] = field(default_factory=dict)
 
 
-def run_hfm_speeds(
-    controllers: Mapping[str, Controller | ControllerSpec] | None = None,
-    v0s: Sequence[float] = V0S,
-    x0: Sequence[float] = SINGLE_X0,
-    delay: float | None = None,
-    params: ACCParams | None = None,
-) -> HFMStudy:
-    """Run every controller on the HFM from ``x0`` at each ego speed in ``v0s``.
-
-    Args:
-        controllers: name -> controller or spec (built once, reused over the speeds).
-        v0s: ego initial speeds [m/s]; the lead drives at v0 + x0[1] constantly.
-        x0: initial ACC state [e, e_v, a].
-        delay: HFM actuation delay [s] (None = 0.2 s).
-        params: problem parameters.
-    """
-    params = params or ACCParams()
-    state = validate_state(x0)
+def study_doc(
+    v0s: Sequence[float] | None = None, horizon: float | None = None, delay: float | None = None
+) -> dict[str, Any]:
+    """The batch file's mapping with the given speeds [m/s], MPC horizon [s] and HFM delay [s]."""
+    doc = tomllib.loads((data_dir("experiments") / BATCH_FILE).read_text(encoding="utf-8"))
+    doc.pop("quick", None)
+    doc["batch"]["trajectories"] = True
+    if v0s is not None:
+        doc["scenarios"][0]["v0"] = [float(v) for v in v0s]
+    for table in doc["controllers"]:
+        if table["kind"] == "mpc" and horizon is not None:
+            table["horizon"] = horizon
     if delay is not None:
-        check_delay(delay)  # fail before any episode runs
-    specs = default_controllers() if controllers is None else dict(controllers)
-    rows: list[dict[str, Any]] = []
-    trajs: dict[tuple[str, float], pd.DataFrame] = {}
-    for name, spec in specs.items():
-        ctrl = make_controller(spec, params) if isinstance(spec, ControllerSpec) else spec
-        com = com_episode(ctrl, state, PlantSpec("com"), params=params)
-        for v0 in v0s:
-            res = com_episode(ctrl, state, PlantSpec("hfm", delay), v0=float(v0), params=params)
-            s, traj = res.summary, res.trajectory
-            rows.append(
-                {
-                    "controller": name,
-                    "v0": float(v0),
-                    "v_lead": float(v0) + float(state[1]),
-                    "cost": s["cost"],
-                    "cost_com": com.summary["cost"],
-                    "vs_com_pct": 100.0 * (s["cost"] / com.summary["cost"] - 1.0),
-                    "e_min": s["e_min"],
-                    "e_mean": s["e_mean"],
-                    "e_max": s["e_max"],
-                    "jerk_min": s["jerk_min"],
-                    "jerk_max": s["jerk_max"],
-                    "u_max": float(traj["u"].max()),
-                    "a_max": float(traj["a"].max()),
-                    "engine_starts": s["engine_starts"],
-                    "fuel_energy_J": s["fuel_energy_J"],
-                    "battery_energy_J": s["battery_energy_J"],
-                    "status": s["status"],
-                    "wall_s": s["wall_s"],
-                }
-            )
-            trajs[(name, float(v0))] = traj
+        doc["plants"][0]["delay"] = delay
+    return doc
+
+
+def com_doc(doc: dict[str, Any]) -> dict[str, Any]:
+    """The COM reference of ``doc``: its controllers from its x0 at one speed, on the COM."""
+    ref = copy.deepcopy(doc)
+    ref["batch"].update(name=f"{doc['batch']['name']}_com", trajectories=False)
+    ref["scenarios"][0]["v0"] = 20.0
+    ref["plants"] = [{"kind": "com"}]
+    return ref
+
+
+def _row(run: presets.Run, cost_com: float) -> dict[str, Any]:
+    r, case = run.outcome.record, run.episode.case
+    traj = run.outcome.trajectory
+    assert traj is not None
+    return {
+        "controller": run.episode.controller.spec.kind,
+        "v0": case.v0,
+        "v_lead": case.v0 + case.x0[1],
+        "cost": r["cost"],
+        "cost_com": cost_com,
+        "vs_com_pct": 100.0 * (r["cost"] / cost_com - 1.0),
+        **{k: r[k] for k in _SUMMARY},
+        "u_max": float(traj["u"].max()),
+        "a_max": float(traj["a"].max()),
+        **{k: r[k] for k in _ENERGY},
+        "wall_s": r["episode_wall_s"],
+    }
+
+
+def run_hfm_speeds(
+    v0s: Sequence[float] | None = None, horizon: float | None = None, delay: float | None = None
+) -> HFMStudy:
+    """Run the section's batch (and its COM reference) in this process; see :func:`study_doc`."""
+    doc = study_doc(v0s, horizon, delay)
+    com = {r.controller: r.outcome.record["cost"] for r in presets.run(com_doc(doc))}
+    runs = sorted(presets.run(doc), key=lambda r: (r.controller, r.episode.index))  # by controller
+    rows = [_row(r, com[r.controller]) for r in runs]
+    trajs = {
+        (row["controller"], row["v0"]): r.outcome.trajectory
+        for row, r in zip(rows, runs, strict=True)
+    }
+    first = runs[0].episode
     config = {
-        "x0": state.tolist(),
-        "v0s": [float(v) for v in v0s],
+        "batch_file": f"experiments/{BATCH_FILE}",
+        "x0": list(first.case.x0),
+        "v0s": sorted({r.episode.case.v0 for r in runs}),
         "delay": delay,
         "controllers": {
-            k: (asdict(v) if isinstance(v, ControllerSpec) else type(v).__name__)
-            for k, v in specs.items()
+            r.episode.controller.spec.kind: dataclasses.asdict(r.episode.controller.spec)
+            for r in runs
         },
-        "episode_s": params.episode_s,
+        "episode_s": first.params.episode_s,
     }
-    return HFMStudy(rows, trajs, config)
+    return HFMStudy(rows, trajs, config)  # type: ignore[arg-type]

@@ -1,5 +1,9 @@
 """``sumo-acc hfm-speeds``: docs/experiments.md section 4.4 (HFM, constant-speed lead).
 
+Runs the batch file ``experiments/sec4_4_hfm_speeds.toml`` (the one ``sumo-acc reproduce``
+runs; its controllers are MPC h = 5 s and DRL) in this process, with the speeds, MPC horizon and
+delay given here, through :mod:`sumo_acc.hfm_study`.
+
 Prints the cost table; with ``--out DIR`` writes ``DIR/hfm_speeds.json`` (rows, config,
 provenance) and one per-step trajectory CSV per run (``DIR/<controller>_v0_<v0>.csv``), which
 ``analysis/hfm_speeds_figure.py`` plots.
@@ -48,7 +52,8 @@ def trajectory_name(controller: str, v0: float) -> str:
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the sub-command."""
     p = sub.add_parser(
-        "hfm-speeds", help="docs/experiments.md section 4.4: MPC on the Prius HFM, v0 = 0..25 m/s"
+        "hfm-speeds",
+        help="docs/experiments.md section 4.4: MPC and DRL on the Prius HFM, v0 = 0..25 m/s",
     )
     p.add_argument(
         "--v0",
@@ -58,7 +63,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="ego initial speeds [m/s], 0..95 (lead at v0 + 5 m/s; default the paper's "
         "0, 5, ..., 25)",
     )
-    p.add_argument("--horizon", type=positive_float, default=5.0, help="MPC horizon [s]")
+    p.add_argument(
+        "--horizon",
+        type=positive_float,
+        default=None,
+        help="MPC horizon [s] (default: the batch file's, 5)",
+    )
     p.add_argument(
         "--delay",
         type=finite_float,
@@ -80,7 +90,8 @@ def validate(args: argparse.Namespace) -> None:
         for v in args.v0:
             check_speed(v + lead, f"--v0 {v:g} (lead at v0 + {lead:g} m/s)")
             check_speed(v, "--v0")
-    check_spec(ControllerSpec("mpc", horizon=args.horizon), params)
+    if args.horizon is not None:
+        check_spec(ControllerSpec("mpc", horizon=args.horizon), params)
     check_plant(PlantSpec("hfm", args.delay), params, "--delay")
     if args.out is not None:
         check_output_dir(args.out, "--out")
@@ -90,14 +101,10 @@ def run(args: argparse.Namespace) -> int:
     """Run the study, print the table, write the files."""
     validate(args)
     from sumo_acc.fileio import atomic_write_text
-    from sumo_acc.hfm_study import V0S, run_hfm_speeds
+    from sumo_acc.hfm_study import run_hfm_speeds
     from sumo_acc.provenance import provenance
 
-    study = run_hfm_speeds(
-        {"mpc": ControllerSpec("mpc", horizon=args.horizon)},
-        v0s=V0S if args.v0 is None else args.v0,
-        delay=args.delay,
-    )
+    study = run_hfm_speeds(args.v0, args.horizon, args.delay)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         for (name, v0), traj in study.trajectories.items():

@@ -68,3 +68,41 @@ def line_plot(
     ax.grid(alpha=0.3)
     ax.legend()
     return save(fig, out, name)
+
+
+HFM_COLUMNS = ("t", "e", "v_ego", "v_lead", "u", "a", "u_applied", "engine_on")
+
+
+def hfm_episode(traj: pd.DataFrame, title: str) -> Any:
+    """The figure of one HFM episode (docs/experiments.md section 4.4).
+
+    Gap error; ego and lead speeds; the command against the applied (delayed) command and the
+    acceleration, with the engine's running time shaded. The one figure of a section 4.4
+    episode: the report and ``analysis/hfm_speeds_figure.py`` both draw it. Returns the figure
+    (the caller saves it).
+    """
+    missing = [c for c in HFM_COLUMNS if c not in traj.columns]
+    if missing:
+        raise ValueError(f"trajectory lacks columns {missing}: is it an HFM run?")
+    t = traj["t"]
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.5), sharex=True)
+    axes[0].plot(t, traj["e"], color="C0")
+    axes[0].axhline(0.0, color="0.6", lw=0.8)
+    axes[0].set_ylabel("gap error e [m]")
+    axes[1].plot(t, traj["v_lead"], color="0.3", ls="--", label="lead")
+    axes[1].plot(t, traj["v_ego"], color="C0", label="ego (HFM)")
+    axes[1].set_ylabel("speed [m/s]")
+    axes[1].legend(loc="lower right")
+    ax = axes[2]
+    ax.step(t, traj["u"], where="post", color="C1", label="command u")
+    ax.step(t, traj["u_applied"], where="post", color="C1", alpha=0.4, ls=":", label="applied u")
+    ax.plot(t, traj["a"], color="C0", label="acceleration a")
+    on = traj["engine_on"].to_numpy() > 0.5
+    lo, hi = ax.get_ylim()
+    ax.fill_between(t, lo, hi, where=on, color="C2", alpha=0.12, step="post", label="engine on")
+    ax.set_ylim(lo, hi)
+    ax.set_ylabel("[m/s$^2$]")
+    ax.set_xlabel("time t [s]")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.suptitle(title)
+    return fig

@@ -67,9 +67,13 @@ def section(ctx: Context) -> str:
         ("HFM cost vs speed", figures.line_plot(series, labels, ctx.out, "sec4_4_cost_vs_speed"))
     ]
     vmax = df["v0"].max()
-    trajs = ctx.res.trajectories("4.4", df[df["v0"] == vmax])
-    if trajs:
-        title = ctx.title(f"Section 4.4: HFM, v0 = {vmax:g} m/s, lead + 5 m/s")
-        path = figures.timeseries(trajs, title, ctx.out, "sec4_4_timeseries_fast", speeds=True)
-        figs.append((f"HFM at {vmax:g} m/s", path))
+    for method, traj in ctx.res.trajectories("4.4", df[df["v0"] == vmax]).items():
+        title = ctx.title(f"Section 4.4: HFM, {method.label}, v0 = {vmax:g} m/s, lead + 5 m/s")
+        name = f"sec4_4_{method.kind}_fast"
+        figs.append(
+            (
+                f"{method.label} at {vmax:g} m/s",
+                figures.save(figures.hfm_episode(traj, title), ctx.out, name),
+            )
+        )
     return paper + md_table(rows, nd=3) + links(figs)

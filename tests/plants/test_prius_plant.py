@@ -184,14 +184,16 @@ def test_cli_hfm_speeds_writes_table_and_trajectories(tmp_path, capsys):
     code = main(["hfm-speeds", "--v0", "25", "--out", str(tmp_path), "--json"])
     assert code == 0
     out = json.loads(capsys.readouterr().out)
-    (row,) = out["rows"]
+    # the batch file's controllers (experiments/sec4_4_hfm_speeds.toml), one row each
+    assert sorted(r["controller"] for r in out["rows"]) == ["drl", "mpc"]
+    (row,) = [r for r in out["rows"] if r["controller"] == "mpc"]
     assert row["v0"] == 25.0 and row["v_lead"] == 30.0 and row["status"] == "ok"
     # the power limit binds: the HFM cannot follow the MPC's 2 m/s^2, the cost exceeds the COM's
     assert row["u_max"] == pytest.approx(2.0, abs=1e-3) and row["a_max"] < 1.9
     assert row["cost"] > row["cost_com"]
     assert (tmp_path / "mpc_v0_25.csv").is_file()
     stored = json.loads((tmp_path / "hfm_speeds.json").read_text())
-    assert stored["rows"][0]["cost"] == pytest.approx(row["cost"])
+    assert stored["rows"] == out["rows"]
     assert "git_revision" in stored
 
 
