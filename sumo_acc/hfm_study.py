@@ -42,7 +42,7 @@ def study_doc(
     """The batch file's mapping with the given speeds [m/s], MPC horizon [s] and HFM delay [s]."""
     doc = tomllib.loads((data_dir("experiments") / BATCH_FILE).read_text(encoding="utf-8"))
     doc.pop("quick", None)
-    doc["batch"]["trajectories"] = True
+    doc["batch"]["trajectories"] = False  # run in this process: each result keeps its log
     if v0s is not None:
         doc["scenarios"][0]["v0"] = [float(v) for v in v0s]
     for table in doc["controllers"]:
@@ -64,8 +64,8 @@ def com_doc(doc: dict[str, Any]) -> dict[str, Any]:
 
 def _row(run: presets.Run, cost_com: float) -> dict[str, Any]:
     r, case = run.outcome.record, run.episode.case
-    traj = run.outcome.trajectory
-    assert traj is not None
+    assert run.outcome.result is not None
+    traj = run.outcome.result.trajectory
     return {
         "controller": run.episode.controller.spec.kind,
         "v0": case.v0,
@@ -90,7 +90,7 @@ def run_hfm_speeds(
     runs = sorted(presets.run(doc), key=lambda r: (r.controller, r.episode.index))  # by controller
     rows = [_row(r, com[r.controller]) for r in runs]
     trajs = {
-        (row["controller"], row["v0"]): r.outcome.trajectory
+        (row["controller"], row["v0"]): r.outcome.result.trajectory  # type: ignore[union-attr]
         for row, r in zip(rows, runs, strict=True)
     }
     first = runs[0].episode

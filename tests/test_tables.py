@@ -3,7 +3,7 @@
 import pytest
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.tables import Method, com_grid, com_single, default_methods, run_tasks
+from sumo_acc.tables import Method, com_grid, com_single, default_methods
 
 
 @pytest.fixture(scope="module", params=["normal", "cutin"])
@@ -27,7 +27,7 @@ def test_tables_need_the_ipo_reference():
     with pytest.raises(UserInputError, match="unknown grid"):
         com_grid("rush-hour")
     with pytest.raises(UserInputError, match="workers"):
-        run_tasks([], workers=0)
+        com_grid("normal", workers=0)
 
 
 def test_methods_are_open_for_more_controllers():

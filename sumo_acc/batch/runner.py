@@ -50,6 +50,7 @@ from sumo_acc.threads import single_threaded_blas
 
 if TYPE_CHECKING:  # pandas and the store only where tables are built (not a one-episode run)
     import pandas as pd
+    import pyarrow as pa
 
     from sumo_acc.batch.store import ResultStore
     from sumo_acc.loop import EpisodeResult
@@ -74,7 +75,7 @@ class Outcome:
     """What a worker sends back for one episode."""
 
     record: dict[str, Any]
-    trajectory: pd.DataFrame | None
+    trajectory: pa.Table | None  # the per-step log, when the batch keeps it
     # the whole result (list-valued summary entries, diagnostics): in-process runs only, never
     # sent between processes
     result: EpisodeResult | None = None
@@ -123,8 +124,10 @@ def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome
         )
         record["episode_wall_s"] = summary.get("wall_s", math.nan)
         record["error"] = ""
-        if episode.trajectory:
-            traj = result.trajectory
+        if episode.trajectory:  # Arrow, not a DataFrame: the store writes it as it comes
+            from sumo_acc.batch.store import trajectory_table
+
+            traj = trajectory_table(result.rows)
     record["attempt"] = 1  # the local pool counts runs after a worker death
     record["build_s"] = build
     record["wall_s"] = time.perf_counter() - t0
@@ -456,10 +459,11 @@ def run_batch(
         file=sys.stderr,
     )
     counts = {"ran": 0, "failed_this_run": 0}
+    saved: dict[str, dict[str, Any]] = {}  # rows stored by this run, by episode id
     bar = _progress_bar(spec.name, len(todo), progress)
     state = "interrupted"
     try:
-        _consume(stream, store, counts, on_result, bar, skipped)
+        _consume(stream, store, counts, on_result, bar, skipped, saved)
         state = "complete"
     finally:
         if own_pool is not None and state == "complete":
@@ -467,7 +471,7 @@ def run_batch(
         elif own_pool is not None:
             own_pool.restart()
         wall = time.perf_counter() - t0
-        table = store.consolidate([ep.id for ep in episodes])
+        table = store.consolidate([ep.id for ep in episodes], saved)
         manifest.update({"state": state, **counts, "worker_deaths": deaths, "wall_s": wall})
         _end_manifest(store, manifest, history, table)
         if state != "complete":
@@ -548,11 +552,13 @@ def _consume(
     on_result: Callable[[Episode, Outcome], None] | None,
     bar: Any,
     skipped: int,
+    saved: dict[str, dict[str, Any]],
 ) -> None:
-    """Store every outcome as it arrives, counting runs and failures into ``counts``."""
+    """Store every outcome as it arrives (its row also into ``saved``), counting into ``counts``."""
     try:
         for ep, outcome in stream:
             store.save(outcome.record, outcome.trajectory)
+            saved[ep.id] = outcome.record
             counts["ran"] += 1
             if outcome.record.get("status") == "failed":
                 counts["failed_this_run"] += 1

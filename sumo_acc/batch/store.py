@@ -18,13 +18,21 @@ Every file is written to a temporary name in the same folder and moved into plac
 :func:`os.replace`, so a file either exists whole or not at all: a batch killed at any moment
 (Ctrl-C or ``kill -9``) leaves only whole parts, and a rerun skips exactly the episodes that have
 one. ``episodes.parquet`` is rebuilt from the parts, so it never holds a duplicate.
+
+The per-episode files are not fsynced (that cost as much as writing them): a killed process
+loses nothing the kernel has, and after an operating-system crash a part whose data never
+reached the disk has no Parquet footer, so :meth:`ResultStore.done` does not count it and the
+rerun runs that episode again. Rows and logs go to Arrow straight from Python values, without
+a DataFrame (docs/batch.md, "Results").
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
-from collections.abc import Iterable, Mapping
+import os
+import tempfile
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +41,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.fileio import TMP_PREFIX, atomic_write, atomic_write_text
+from sumo_acc.fileio import TMP_PREFIX, _umask, atomic_write, atomic_write_text
 
 # Bump whenever the columns of a result row or of a trajectory change meaning or name.
 SCHEMA_VERSION = 2
@@ -45,10 +53,47 @@ MANIFEST = "batch.json"
 _TMP_PREFIX = TMP_PREFIX
 
 
+_FOOTER = b"PAR1"  # a Parquet file ends with its footer and these four bytes
+
+
 def write_parquet(df: pd.DataFrame, path: Path) -> None:
-    """Write ``df`` to ``path`` atomically."""
+    """Write ``df`` to ``path`` atomically (and durably: the consolidated table)."""
     table = pa.Table.from_pandas(df, preserve_index=False)
     atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+
+
+def _write_part(table: pa.Table, path: Path) -> None:
+    """Write a per-episode file atomically, without fsync (see the module docstring)."""
+    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        pq.write_table(table, tmp)
+        os.chmod(tmp, 0o666 & ~_umask())  # as fileio.atomic_write: shared results
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def trajectory_table(rows: Sequence[Mapping[str, Any]]) -> pa.Table:
+    """An episode's per-step log (one mapping per step) as an Arrow table.
+
+    Columns in order of first appearance; a column a step lacks is null there, as in a
+    DataFrame of the rows.
+    """
+    columns = dict.fromkeys(k for row in rows for k in row)
+    return pa.table({k: [row.get(k) for row in rows] for k in columns})
+
+
+def _whole(path: Path) -> bool:
+    """Whether ``path`` ends with a Parquet footer (a part written in full)."""
+    try:
+        with open(path, "rb") as fh:
+            fh.seek(-len(_FOOTER), os.SEEK_END)
+            return fh.read() == _FOOTER
+    except OSError:
+        return False
 
 
 def write_json(obj: Mapping[str, Any], path: Path) -> None:
@@ -101,25 +146,40 @@ class ResultStore:
         """Ids of the episodes that already have a result row."""
         if not self.parts.is_dir():
             return set()
-        return {p.stem for p in self.parts.glob("*.parquet") if not p.name.startswith(_TMP_PREFIX)}
+        return {
+            p.stem
+            for p in self.parts.glob("*.parquet")
+            if not p.name.startswith(_TMP_PREFIX) and _whole(p)
+        }
 
-    def save(self, record: Mapping[str, Any], trajectory: pd.DataFrame | None) -> None:
+    def save(self, record: Mapping[str, Any], trajectory: pa.Table | pd.DataFrame | None) -> None:
         """Store one finished episode: its log first, then its row (the row marks it done)."""
         eid = str(record["episode_id"])
         if trajectory is not None and len(trajectory):
-            traj = trajectory.copy()
-            traj.insert(0, "episode_id", eid)
-            write_parquet(traj, self.trajectories / f"{eid}.parquet")
-        write_parquet(pd.DataFrame([dict(record)]), self.parts / f"{eid}.parquet")
+            if not isinstance(trajectory, pa.Table):
+                trajectory = pa.Table.from_pandas(trajectory, preserve_index=False)
+            ids = pa.array([eid] * len(trajectory), pa.string())
+            traj = trajectory.add_column(0, "episode_id", ids)
+            _write_part(traj, self.trajectories / f"{eid}.parquet")
+        _write_part(pa.Table.from_pylist([dict(record)]), self.parts / f"{eid}.parquet")
 
-    def consolidate(self, ids: Iterable[str]) -> pd.DataFrame:
-        """Rebuild ``episodes.parquet`` from the parts of ``ids`` (sorted by batch index)."""
+    def consolidate(
+        self, ids: Iterable[str], known: Mapping[str, Mapping[str, Any]] | None = None
+    ) -> pd.DataFrame:
+        """Rebuild ``episodes.parquet`` from the parts of ``ids`` (sorted by batch index).
+
+        ``known``: rows already in memory by episode id (those saved by this run), which are
+        then not read back from their parts.
+        """
         # One dict per part and one DataFrame at the end: a DataFrame per part and a concat
         # of thousands of them cost ~6x the memory and time (benchmarks/batch_soak.py).
-        rows = []
+        known = known or {}
+        rows: list[dict[str, Any]] = []
         for eid in sorted(set(ids)):
             path = self.parts / f"{eid}.parquet"
-            if path.exists():
+            if eid in known:
+                rows.append(dict(known[eid]))
+            elif path.exists():
                 rows.extend(pq.ParquetFile(path).read().to_pylist())
         df = pd.DataFrame(rows)
         if len(df):
