@@ -1,0 +1,187 @@
+"""``sumo-acc reproduce`` (4.1-4.5): wall and CPU time of a baseline revision beside this tree.
+
+Issue 16, item 5 (target: under 30 s on 2 cores, the same numbers). The baseline revision
+(default ``047f0dc``) is exported with ``git archive`` into a temporary folder and run through
+``SUMO_ACC_ROOT``, in the same rounds as the working tree, so a change of machine load hits both
+alike. Each round runs each revision once; per run it prints the wall time of every section
+(``reproduce.json``), of the report, of the whole process, and the CPU time (user + sys) of the
+process and all its descendants (the batch workers), which is less sensitive to a loaded
+machine than wall time; and the load average before the run.
+
+numba's compiled kernels (the MPC's Newton, the HFM step) are cached on disk. Each revision
+gets its own empty cache folder (``NUMBA_CACHE_DIR``), so its first round includes the
+compilation ("cold") and the later rounds load the cache ("warm", the usual case after the
+first run). The results of the two revisions are compared at the end (the same numbers: every
+result column and every trajectory, timings aside).
+
+Usage: ``nice python benchmarks/reproduce_speed.py [--baseline 047f0dc] [--rounds 2]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+SECTIONS = ("4.1", "4.2", "4.3", "4.4", "4.5")
+TARGET_S = 30.0  # issue 16, item 5: 4.1-4.5 with the report, 2 cores
+# columns that hold timings, hosts or process ids, not results
+_TIMING = ("wall", "solve_s", "_us_", "build_s", "started_utc", "pid", "host", "git_revision")
+
+
+def export(revision: str, into: Path) -> Path:
+    """``git archive`` of ``revision`` unpacked into ``into`` (a project folder)."""
+    into.mkdir(parents=True)
+    archive = subprocess.run(
+        ["git", "-C", str(ROOT), "archive", revision], capture_output=True, check=True
+    ).stdout
+    subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
+    return into
+
+
+class SessionCPU:
+    """CPU time [s] of every process of one session, sampled from /proc (Linux).
+
+    The batch workers are forked by multiprocessing's fork server, which nobody waits for, so
+    their time never reaches ``RUSAGE_CHILDREN``; the command runs in a session of its own and
+    every process of it is sampled until it ends (at most one sampling interval lost each).
+    """
+
+    def __init__(self, sid: int, interval: float = 0.1) -> None:
+        self.sid, self.interval = sid, interval
+        self.seen: dict[int, float] = {}
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._thread.start()
+
+    def _sample(self) -> None:
+        tick = os.sysconf("SC_CLK_TCK")
+        for stat in Path("/proc").glob("[0-9]*/stat"):
+            try:
+                fields = stat.read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[3]) == self.sid:  # fields after the name: state ppid pgrp session
+                cpu = (int(fields[11]) + int(fields[12])) / tick  # utime stime
+                pid = int(stat.parent.name)
+                self.seen[pid] = max(self.seen.get(pid, 0.0), cpu)
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.interval):
+            self._sample()
+
+    def stop(self) -> float:
+        """Stop sampling; the session's CPU time [s]."""
+        self._stop.set()
+        self._thread.join()
+        return sum(self.seen.values())
+
+
+def run(root: Path, out: Path, cache: Path) -> dict[str, float]:
+    """One ``sumo-acc reproduce`` of sections 4.1-4.5 from ``root``: its timings [s]."""
+    env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
+    cmd = [sys.executable, "-m", "sumo_acc", "reproduce", "--out", str(out), "--no-progress"]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    load = os.getloadavg()[0]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(
+        [*cmd, "--only", *SECTIONS],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=root,
+        start_new_session=True,
+    )
+    sampler = SessionCPU(proc.pid)
+    stdout, stderr = proc.communicate()
+    wall = time.perf_counter() - t0
+    session_cpu = sampler.stop()
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        raise SystemExit(f"{root}: reproduce failed:\n{stderr[-3000:]}")
+    meta = json.loads((out / "reproduce.json").read_text())
+    times = {f"[{e['section']}]": float(e["wall_s"]) for e in meta["experiments"]}
+    report = [ln for ln in stdout.splitlines() if ln.startswith("report: ")]
+    times["report"] = float(report[-1].rsplit("(", 1)[1].split(" s)")[0]) if report else 0.0
+    main_cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return {
+        **times,
+        "process wall": wall,
+        "CPU all procs": max(session_cpu, main_cpu),
+        "CPU main proc": main_cpu,
+        "load (1 min)": load,
+    }
+
+
+def _results(folder: Path) -> dict[str, pd.DataFrame]:
+    """Every result table and trajectory under ``folder``, timing columns dropped."""
+    out = {}
+    for path in sorted(folder.glob("*/episodes.parquet")) + sorted(
+        folder.glob("*/trajectories/*.parquet")
+    ):
+        df = pd.read_parquet(path)
+        keep = [c for c in df.columns if not any(t in c for t in _TIMING)]
+        out[str(path.relative_to(folder))] = df[keep].reset_index(drop=True)
+    return out
+
+
+def same_numbers(a: Path, b: Path) -> str:
+    """Whether two results folders hold the same results (1e-12 relative), as one line."""
+    ra, rb = _results(a), _results(b)
+    if ra.keys() != rb.keys():
+        return f"DIFFERENT files: {sorted(set(ra) ^ set(rb))[:5]}"
+    for name, df in ra.items():
+        try:
+            pd.testing.assert_frame_equal(df, rb[name], check_exact=False, rtol=1e-12)
+        except AssertionError as exc:
+            return f"DIFFERENT in {name}: {str(exc).splitlines()[0]}"
+    return f"same numbers: {len(ra)} tables and trajectories equal (timings aside)"
+
+
+def _print(rows: dict[str, dict[str, float]]) -> None:
+    keys = list(next(iter(rows.values())))
+    names = list(rows)
+    print("".ljust(16) + "".join(n.rjust(22) for n in names))
+    for k in keys:
+        print(k.ljust(16) + "".join(f"{rows[n][k]:22.1f}" for n in names))
+
+
+def main() -> None:
+    """Export the baseline, run both revisions in rounds, print the table and the check."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", default="047f0dc", help="git revision to compare with")
+    ap.add_argument("--rounds", type=int, default=2, help="rounds (the first is cold)")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="reproduce-speed-") as tmp:
+        base = export(args.baseline, Path(tmp) / "baseline")
+        roots = {f"baseline {args.baseline}": base, "working tree": ROOT}
+        rows: dict[str, dict[str, float]] = {}
+        outs: dict[str, Path] = {}
+        for i in range(args.rounds):
+            kind = "cold" if i == 0 else "warm"
+            for name, root in roots.items():
+                label = f"{name.split()[0]} {kind}{i if i > 1 else ''}"
+                out = Path(tmp) / f"out-{i}-{name.split()[0]}"
+                cache = Path(tmp) / f"numba-{name.split()[0]}"
+                rows[label] = run(root, out, cache)
+                outs[name] = out
+                print(f"{label}: {rows[label]['process wall']:.1f} s", file=sys.stderr)
+        print(f"sumo-acc reproduce --only {' '.join(SECTIONS)} (with the report), seconds;")
+        print(f"target {TARGET_S:g} s wall; cold = numba compiles, warm = loads its cache")
+        _print(rows)
+        print(same_numbers(*outs.values()))
+
+
+if __name__ == "__main__":
+    main()
