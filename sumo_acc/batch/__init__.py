@@ -15,6 +15,7 @@ _WHERE = {
     "default_workers": "sumo_acc.batch.runner",
     "execute": "sumo_acc.batch.runner",
     "run_batch": "sumo_acc.batch.runner",
+    "run_batches": "sumo_acc.batch.runner",
     "run_in_memory": "sumo_acc.batch.runner",
     "SCENARIO_KINDS": "sumo_acc.batch.scenarios",
     "ScenarioCase": "sumo_acc.batch.scenarios",
@@ -45,5 +46,6 @@ __all__ = [
     "load_trajectory",
     "parse_batch",
     "run_batch",
+    "run_batches",
     "run_in_memory",
 ]

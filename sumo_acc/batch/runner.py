@@ -56,6 +56,7 @@ if TYPE_CHECKING:  # pandas and the store only where tables are built (not a one
     from sumo_acc.loop import EpisodeResult
 
 _lock = threading.Lock()
+_WARM_VAR = "SUMO_ACC_WARM"  # sumo_acc.batch._warm.KINDS_VAR (that module warms on import)
 
 
 def _scalar(value: Any) -> Any:
@@ -151,11 +152,35 @@ def _mp_context() -> multiprocessing.context.BaseContext:
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     ctx = multiprocessing.get_context("forkserver")
-    # The fork server imports the episode code once; each worker forked from it starts with
-    # numpy, pandas, CasADi and the package loaded (no simulation is started before the fork,
-    # so nothing fork-unsafe is inherited) instead of paying ~0.8 s of imports per worker.
-    ctx.set_forkserver_preload([__name__])
+    # The fork server imports the episode code once, and loads the compiled kernels the
+    # batch's episodes call (sumo_acc.batch._warm); each worker forked from it starts with
+    # them (no simulation is started before the fork, so nothing fork-unsafe is inherited)
+    # instead of paying the imports and numba's cache loads (or compiles) in every worker.
+    ctx.set_forkserver_preload([__name__, "pyarrow", "sumo_acc.batch._warm"])
     return ctx
+
+
+def warm_kinds(specs: Iterable[BatchSpec]) -> set[str]:
+    """The controller, plant and scenario kinds of ``specs`` (what a worker pool warms up)."""
+    kinds: set[str] = set()
+    for spec in specs:
+        kinds |= {c.spec.kind for c in spec.controllers} | {p.spec.kind for p in spec.plants}
+        kinds |= {kind for _, kind, _ in spec.scenarios}
+    return kinds
+
+
+@contextlib.contextmanager
+def _environ(name: str, value: str) -> Iterator[None]:
+    """``os.environ[name] = value`` inside the block (what a process started there inherits)."""
+    old = os.environ.get(name)
+    os.environ[name] = value
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ[name]
+        else:
+            os.environ[name] = old
 
 
 # ---------------------------------------------------------------- executors
@@ -216,12 +241,25 @@ class WorkerPool:
     deaths"); workers end with the batch process (:mod:`sumo_acc.batch._lifetime`).
     """
 
-    def __init__(self, workers: int) -> None:
+    def __init__(self, workers: int, warm: Iterable[str] = ()) -> None:
         if workers < 1:
             raise UserInputError(f"a worker pool needs at least 1 worker, got {workers}")
         self.workers = int(workers)
+        self.warm = ",".join(sorted(warm))  # kinds the fork server warms up (sumo_acc.batch._warm)
         self._pool: list[_Worker] = []
         self._ctx: multiprocessing.context.BaseContext | None = None
+
+    def start(self) -> None:
+        """Start every worker now (they boot while this process does other work)."""
+        while len(self._pool) < self.workers:
+            self._start_worker()
+
+    def _start_worker(self) -> _Worker:
+        if self._ctx is None:
+            self._ctx = _mp_context()
+        with _environ(_WARM_VAR, self.warm):  # read by the fork server when it starts
+            self._pool.append(_Worker(self._ctx))
+        return self._pool[-1]
 
     def running(self) -> dict[int, str]:
         """The episode id each busy worker is running, by worker pid."""
@@ -245,10 +283,7 @@ class WorkerPool:
         for w in self._pool:
             if w.episode is None:
                 return w
-        if self._ctx is None:
-            self._ctx = _mp_context()
-        self._pool.append(_Worker(self._ctx))
-        return self._pool[-1]
+        return self._start_worker()
 
     def run(
         self, episodes: Iterable[Episode], deaths: list[dict[str, Any]] | None = None
@@ -439,49 +474,190 @@ def run_batch(
     instead; ``pool`` reuses running local workers (``workers`` is then ignored). Episodes that
     already have a result are skipped (failed ones too, unless ``retry_failed``).
     """
-    from sumo_acc.batch.store import ResultStore
+    [report] = run_batches(
+        [spec], out, workers, scheduler, progress, retry_failed, on_result, pool=pool
+    )
+    return report
 
-    t0 = time.perf_counter()
-    store = ResultStore(os.fspath(out), spec.name)
-    episodes, todo = _plan(spec, store, retry_failed)
+
+def run_batches(
+    specs: list[BatchSpec],
+    out: str | os.PathLike[str],
+    workers: int | None = None,
+    scheduler: Any = None,
+    progress: bool = True,
+    retry_failed: bool = False,
+    on_result: Callable[[Episode, Outcome], None] | None = None,
+    on_batch: Callable[[BatchReport], None] | None = None,
+    pool: WorkerPool | None = None,
+) -> list[BatchReport]:
+    """Run (or resume) several batches as one stream of episodes, in order (see run_batch).
+
+    A batch's episodes go to the workers as soon as the previous batch's are all handed out,
+    so no worker waits for another batch's last episode. Each batch is stored, consolidated and
+    reported (``on_batch``) as soon as its last episode is in; its ``wall_s`` runs from the end
+    of the batch before it (the first: from the start) to its own end.
+    """
+    if len({s.name for s in specs}) != len(specs):
+        raise UserInputError("run_batches: two batches have the same name")
+    runs = [_BatchRun(s, out, retry_failed) for s in specs]
+    todo = [ep for r in runs for ep in r.todo]
     workers = _n_workers(workers, pool, len(todo))
-    skipped = len(episodes) - len(todo)
-    manifest = _start_manifest(spec, len(episodes), skipped, workers, scheduler)
-    history = store.read_manifest().get("runs", [])
-    manifest["runs"] = history
-    store.write_manifest(manifest)
-    own_pool = WorkerPool(workers) if pool is None and scheduler is None and workers else None
+    for r in runs:
+        r.start_manifest(workers, scheduler)
+    own_pool = (
+        WorkerPool(workers, warm_kinds(specs))
+        if pool is None and scheduler is None and workers
+        else None
+    )
     deaths: list[dict[str, Any]] = []
     stream, where = _stream(todo, workers, scheduler, pool or own_pool, deaths)
-    print(
-        f"{spec.name}: {len(episodes)} episodes, {skipped} already done, "
-        f"running {len(todo)} on {where}",
-        file=sys.stderr,
-    )
-    counts = {"ran": 0, "failed_this_run": 0}
-    saved: dict[str, dict[str, Any]] = {}  # rows stored by this run, by episode id
-    bar = _progress_bar(spec.name, len(todo), progress)
+    for r in runs:
+        print(
+            f"{r.spec.name}: {len(r.episodes)} episodes, {r.skipped} already done, "
+            f"running {len(r.todo)} on {where}",
+            file=sys.stderr,
+        )
+    names = " + ".join(s.name for s in specs)
+    bar = _progress_bar(names, len(todo), progress)
+    feed = _Feed(runs, deaths, on_result, on_batch, bar)
     state = "interrupted"
     try:
-        _consume(stream, store, counts, on_result, bar, skipped, saved)
+        feed.consume(stream)
         state = "complete"
     finally:
         if own_pool is not None and state == "complete":
             own_pool.close()
         elif own_pool is not None:
             own_pool.restart()
-        wall = time.perf_counter() - t0
-        table = store.consolidate([ep.id for ep in episodes], saved)
-        manifest.update({"state": state, **counts, "worker_deaths": deaths, "wall_s": wall})
-        _end_manifest(store, manifest, history, table)
+        feed.finish_all(state)
+    return [r.report for r in runs if r.report is not None]
+
+
+class _BatchRun:
+    """One batch of a run: its store, its plan, its manifest and what it has stored so far."""
+
+    def __init__(self, spec: BatchSpec, out: str | os.PathLike[str], retry_failed: bool) -> None:
+        from sumo_acc.batch.store import ResultStore
+
+        self.t0 = time.perf_counter()
+        self.spec = spec
+        self.store = ResultStore(os.fspath(out), spec.name)
+        self.episodes, self.todo = _plan(spec, self.store, retry_failed)
+        self.skipped = len(self.episodes) - len(self.todo)
+        self.counts = {"ran": 0, "failed_this_run": 0}
+        self.saved: dict[str, dict[str, Any]] = {}  # rows stored by this run, by episode id
+        self.history: list[Any] = []
+        self.manifest: dict[str, Any] = {}
+        self.report: BatchReport | None = None
+
+    def start_manifest(self, workers: int, scheduler: Any) -> None:
+        """Write the manifest of the run as it starts (``state = "running"``)."""
+        planned = len(self.episodes)
+        self.manifest = _start_manifest(self.spec, planned, self.skipped, workers, scheduler)
+        self.history = self.store.read_manifest().get("runs", [])
+        self.manifest["runs"] = self.history
+        self.store.write_manifest(self.manifest)
+
+    def save(self, outcome: Outcome) -> None:
+        """Store one outcome (its row also kept for the consolidation)."""
+        self.store.save(outcome.record, outcome.trajectory)
+        self.saved[str(outcome.record["episode_id"])] = outcome.record
+        self.counts["ran"] += 1
+        if outcome.record.get("status") == "failed":
+            self.counts["failed_this_run"] += 1
+
+    @property
+    def complete(self) -> bool:
+        """Whether every episode still to run has been stored."""
+        return self.counts["ran"] >= len(self.todo)
+
+    def finish(self, state: str, deaths: list[dict[str, Any]]) -> BatchReport:
+        """Consolidate, write the final manifest, and report (``state``: complete/interrupted)."""
+        wall = time.perf_counter() - self.t0
+        table = self.store.consolidate([ep.id for ep in self.episodes], self.saved)
+        ids = {ep.id for ep in self.todo}
+        mine = [d for d in deaths if d["episode_id"] in ids]
+        self.manifest.update({"state": state, **self.counts, "worker_deaths": mine, "wall_s": wall})
+        _end_manifest(self.store, self.manifest, self.history, table)
         if state != "complete":
             print(
-                f"{spec.name}: stopped with {len(table)} of {len(episodes)} episodes stored; "
-                "run the same command again to resume",
+                f"{self.spec.name}: stopped with {len(table)} of {len(self.episodes)} episodes "
+                "stored; run the same command again to resume",
                 file=sys.stderr,
             )
-    ran, failed = counts["ran"], counts["failed_this_run"]
-    return BatchReport(spec.name, len(episodes), skipped, ran, failed, wall, table, str(store.dir))
+        c = self.counts
+        self.report = BatchReport(
+            self.spec.name,
+            len(self.episodes),
+            self.skipped,
+            c["ran"],
+            c["failed_this_run"],
+            wall,
+            table,
+            str(self.store.dir),
+        )
+        return self.report
+
+
+class _Feed:
+    """Outcomes of a stream routed to their batches; each batch finished when complete."""
+
+    def __init__(
+        self,
+        runs: list[_BatchRun],
+        deaths: list[dict[str, Any]],
+        on_result: Callable[[Episode, Outcome], None] | None,
+        on_batch: Callable[[BatchReport], None] | None,
+        bar: Any,
+    ) -> None:
+        self.runs = {r.spec.name: r for r in runs}
+        self.order = runs
+        self.deaths, self.on_result, self.on_batch, self.bar = deaths, on_result, on_batch, bar
+        self.done = sum(r.skipped for r in runs)
+        self.failed = 0
+        self._finish_ready()
+
+    def _finish_ready(self) -> None:
+        """Finish, in order, every batch whose episodes are all in; the next one's clock starts."""
+        for r in self.order:
+            if r.report is not None:
+                continue
+            if not r.complete:
+                return
+            self._finish(r, "complete")
+
+    def _finish(self, run: _BatchRun, state: str) -> None:
+        report = run.finish(state, self.deaths)
+        later = self.order[self.order.index(run) + 1 :]
+        if later:
+            later[0].t0 = time.perf_counter()
+        if self.on_batch is not None and state == "complete":
+            self.on_batch(report)
+
+    def consume(self, stream: Iterator[tuple[Episode, Outcome]]) -> None:
+        """Store every outcome as it arrives; finish batches as they complete."""
+        try:
+            for ep, outcome in stream:
+                self.runs[ep.batch].save(outcome)
+                self.done += 1
+                self.failed += outcome.record.get("status") == "failed"
+                if self.on_result is not None:
+                    self.on_result(ep, outcome)
+                if self.bar is not None:
+                    self.bar.set_postfix(done=self.done, failed=self.failed, refresh=False)
+                    self.bar.update(1)
+                self._finish_ready()
+        finally:
+            if self.bar is not None:
+                self.bar.close()
+            stream.close()  # type: ignore[attr-defined]
+
+    def finish_all(self, state: str) -> None:
+        """Finish the batches not finished yet (after an interruption: as interrupted)."""
+        for r in self.order:
+            if r.report is None:
+                self._finish(r, state if not r.complete else "complete")
 
 
 def run_in_memory(
@@ -543,35 +719,6 @@ def _stream(
     if workers == 0 or pool is None:
         return _serial(todo), "this process"
     return pool.run(todo, deaths), f"{workers} worker" + ("s" if workers > 1 else "")
-
-
-def _consume(
-    stream: Iterator[tuple[Episode, Outcome]],
-    store: ResultStore,
-    counts: dict[str, int],
-    on_result: Callable[[Episode, Outcome], None] | None,
-    bar: Any,
-    skipped: int,
-    saved: dict[str, dict[str, Any]],
-) -> None:
-    """Store every outcome as it arrives (its row also into ``saved``), counting into ``counts``."""
-    try:
-        for ep, outcome in stream:
-            store.save(outcome.record, outcome.trajectory)
-            saved[ep.id] = outcome.record
-            counts["ran"] += 1
-            if outcome.record.get("status") == "failed":
-                counts["failed_this_run"] += 1
-            if on_result is not None:
-                on_result(ep, outcome)
-            if bar is not None:
-                done = skipped + counts["ran"]
-                bar.set_postfix(done=done, failed=counts["failed_this_run"], refresh=False)
-                bar.update(1)
-    finally:
-        if bar is not None:
-            bar.close()
-        stream.close()  # type: ignore[attr-defined]
 
 
 def _start_manifest(

@@ -25,7 +25,7 @@ from sumo_acc.fileio import check_output_dir
 from sumo_acc.paths import data_dir
 
 if TYPE_CHECKING:
-    from sumo_acc.batch import WorkerPool
+    from sumo_acc.batch import BatchReport, BatchSpec, WorkerPool
 
 
 @dataclass(frozen=True)
@@ -110,23 +110,41 @@ def run_experiments(
     only: list[str] | None = None,
     progress: bool = True,
 ) -> list[dict[str, Any]]:
-    """Run every available section; return one status row per section."""
+    """Run every available section; return one status row per section.
+
+    The sections' batches run as one stream on one pool (:func:`sumo_acc.batch.run_batches`):
+    its workers start first and boot (warming up what the batches compile) while the batch
+    files are checked, and no worker waits for the last episode of a section.
+    """
     from sumo_acc.batch import WorkerPool, default_workers
 
     _check_sections(only)
     folder = data_dir("experiments")
-    rows: list[dict[str, Any]] = []
+    chosen = [e for e in EXPERIMENTS if not only or e.section in only]
     n = default_workers() if workers is None else workers
-    # One pool for every section: workers start once and keep their built controllers.
     with contextlib.ExitStack() as stack:
-        pool = stack.enter_context(WorkerPool(n)) if scheduler is None and n > 0 else None
-        for exp in EXPERIMENTS:
-            if only and exp.section not in only:
-                continue
-            rows.append(_run_one(exp, folder, out, quick, workers, scheduler, pool, progress))
+        pool = None
+        if scheduler is None and n > 0:
+            pool = stack.enter_context(WorkerPool(n, _file_kinds(folder, chosen)))
+            pool.start()
+        rows, specs = _load_all(chosen, folder, quick)
+        _run_all(rows, specs, out, workers, scheduler, pool, progress)
     if not quick and (not only or HORIZON_STUDY in only):
         rows.append(_run_horizon_study(out, max(n, 1)))
     return rows
+
+
+def _file_kinds(folder: Path, chosen: list[Experiment]) -> set[str]:
+    """Controller, plant and scenario kinds the chosen batch files name (read, not checked)."""
+    import tomllib
+
+    kinds: set[str] = set()
+    for exp in chosen:
+        with contextlib.suppress(OSError, tomllib.TOMLDecodeError):
+            doc = tomllib.loads((folder / exp.file).read_text(encoding="utf-8"))
+            for key in ("controllers", "plants", "scenarios"):
+                kinds |= {str(t.get("kind")) for t in doc.get(key, []) if isinstance(t, dict)}
+    return kinds
 
 
 def _status_row(section: str, title: str, file: str = "", **fields: Any) -> dict[str, Any]:
@@ -179,58 +197,82 @@ def _run_horizon_study(out: Path, workers: int) -> dict[str, Any]:
     )
 
 
-def _run_one(
-    exp: Experiment,
-    folder: Path,
+def _load_all(
+    chosen: list[Experiment], folder: Path, quick: bool
+) -> tuple[list[dict[str, Any]], dict[str, BatchSpec]]:
+    """Each section's status row, and the runnable batch of each section (by section)."""
+    from sumo_acc.batch import load_batch
+
+    rows, specs = [], {}
+    for exp in chosen:
+        row = _status_row(exp.section, exp.title, exp.file)
+        rows.append(row)
+        try:
+            spec = load_batch(folder / exp.file, strict=False)
+        except UserInputError as exc:
+            row["state"] = "skipped"
+            row["skipped_parts"] = [str(exc)]
+            print(f"[{exp.section}] skipped: {exc}")
+            continue
+        row["batch"] = spec.name
+        if quick:
+            spec = spec.reduced()
+        missing = spec.unavailable()
+        for msg in missing:
+            print(f"[{exp.section}] skipping {msg}")
+        row["skipped_parts"] = missing
+        runnable = spec.available_only()
+        if runnable is None:
+            row["state"] = "skipped"
+            print(f"[{exp.section}] skipped: nothing of {exp.file} is available yet")
+            continue
+        print(f"[{exp.section}] {exp.title}: {len(runnable.episodes())} episodes")
+        specs[exp.section] = runnable
+    return rows, specs
+
+
+def _run_all(
+    rows: list[dict[str, Any]],
+    specs: dict[str, BatchSpec],
     out: Path,
-    quick: bool,
     workers: int | None,
     scheduler: str | None,
     pool: WorkerPool | None,
     progress: bool,
-) -> dict[str, Any]:
-    """Run one section (or say why it is skipped); its status row."""
-    from sumo_acc.batch import load_batch, run_batch
+) -> None:
+    """Run the sections' batches as one stream; fill in each row as its batch completes."""
+    from sumo_acc.batch import run_batches
 
-    row = _status_row(exp.section, exp.title, exp.file)
-    try:
-        spec = load_batch(folder / exp.file, strict=False)
-    except UserInputError as exc:
-        row["state"] = "skipped"
-        row["skipped_parts"] = [str(exc)]
-        print(f"[{exp.section}] skipped: {exc}")
-        return row
-    row["batch"] = spec.name
-    if quick:
-        spec = spec.reduced()
-    missing = spec.unavailable()
-    for msg in missing:
-        print(f"[{exp.section}] skipping {msg}")
-    row["skipped_parts"] = missing
-    runnable = spec.available_only()
-    if runnable is None:
-        row["state"] = "skipped"
-        print(f"[{exp.section}] skipped: nothing of {exp.file} is available yet")
-        return row
-    print(f"[{exp.section}] {exp.title}: {len(runnable.episodes())} episodes")
-    t0 = time.perf_counter()
-    report = run_batch(
-        runnable, out, workers=workers, scheduler=scheduler, progress=progress, pool=pool
-    )
-    row.update(
-        {
-            "episodes": report.planned,
-            "ran": report.ran,
-            "failed": int((report.table["status"] == "failed").sum()),
-            "wall_s": time.perf_counter() - t0,
-            "state": "partial" if missing else "complete",
-        }
-    )
-    print(
-        f"[{exp.section}] done in {row['wall_s']:.1f} s "
-        f"({report.ran} run, {report.skipped} already stored, {row['failed']} failed)"
-    )
-    return row
+    by_batch = {
+        spec.name: row for row in rows for spec in specs.values() if row["batch"] == spec.name
+    }
+
+    def done(report: BatchReport) -> None:
+        row = by_batch[report.name]
+        row.update(
+            {
+                "episodes": report.planned,
+                "ran": report.ran,
+                "failed": int((report.table["status"] == "failed").sum()),
+                "wall_s": report.wall_s,
+                "state": "partial" if row["skipped_parts"] else "complete",
+            }
+        )
+        print(
+            f"[{row['section']}] done in {row['wall_s']:.1f} s "
+            f"({report.ran} run, {report.skipped} already stored, {row['failed']} failed)"
+        )
+
+    if specs:
+        run_batches(
+            list(specs.values()),
+            out,
+            workers=workers,
+            scheduler=scheduler,
+            progress=progress,
+            on_batch=done,
+            pool=pool,
+        )
 
 
 def run(args: argparse.Namespace) -> int:

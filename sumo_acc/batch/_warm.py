@@ -1,0 +1,65 @@
+"""Warm-up of a batch's worker processes: what their episodes compile, loaded once.
+
+Imported by the local pool's fork server (multiprocessing ``forkserver`` preload) before it
+forks any worker, so every worker starts with numba imported and the compiled kernels its
+episodes call loaded from numba's disk cache (or, the first time, compiled once for all
+workers instead of once in each). :data:`KINDS_VAR` lists what to warm (controller, plant and
+scenario kinds, comma separated), set by :class:`sumo_acc.batch.runner.WorkerPool` from its
+batches; nothing else is warmed, so a batch that compiles nothing pays nothing. No simulation is
+started here: a forked worker must not inherit one (see docs/batch.md, "Workers").
+
+A warm-up that fails is skipped: the worker then loads or compiles on first use, as it would
+without a warm-up, and the episode reports any real error itself.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+
+import numpy as np
+
+KINDS_VAR = "SUMO_ACC_WARM"
+_X0 = np.array([5.0, 5.0, 0.0])  # any state: one solve loads the kernel's one signature
+
+
+def _newton(method: str) -> None:
+    from sumo_acc.controllers._shooting import NewtonShooting
+    from sumo_acc.params import ACCParams
+
+    NewtonShooting(5, ACCParams(), method=method, compiled=True).solve(_X0)
+
+
+def _hfm() -> None:
+    from sumo_acc.params import ACCParams
+    from sumo_acc.plants import PlantSpec, make_plant
+    from sumo_acc.plants.base import EgoState
+
+    plant = make_plant(PlantSpec("hfm"), ACCParams())
+    plant.reset(EgoState(0.0, 10.0, 0.0))
+    plant.step(0.5)
+
+
+def _imports(*modules: str) -> None:
+    for name in modules:
+        __import__(name)
+
+
+# kind -> warm-up: the MPC's default Newton method is the dense one (compiled once it pays),
+# IPO's the Riccati recursion (docs/mpc.md, "Choosing a method")
+WARMUPS = {
+    "mpc": lambda: _newton("dense"),
+    "ipo": lambda: _newton("riccati"),
+    "hfm": _hfm,
+    "sumo": lambda: _imports("sumo_acc.traffic", "libsumo"),
+}
+
+
+def warm(kinds: set[str]) -> None:
+    """Run the warm-up of each kind in ``kinds`` (unknown kinds have none)."""
+    for kind in sorted(kinds & set(WARMUPS)):
+        with contextlib.suppress(Exception):
+            WARMUPS[kind]()
+
+
+warm(set(os.environ.get(KINDS_VAR, "").split(",")))
