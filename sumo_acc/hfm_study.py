@@ -88,11 +88,11 @@ def run_hfm_speeds(
     doc = study_doc(v0s, horizon, delay)
     com = {r.controller: r.outcome.record["cost"] for r in presets.run(com_doc(doc))}
     runs = sorted(presets.run(doc), key=lambda r: (r.controller, r.episode.index))  # by controller
-    rows = [_row(r, com[r.controller]) for r in runs]
-    trajs = {
-        (row["controller"], row["v0"]): r.outcome.result.trajectory  # type: ignore[union-attr]
-        for row, r in zip(rows, runs, strict=True)
-    }
+    rows, trajs = [], {}
+    for r in runs:
+        rows.append(_row(r, com[r.controller]))
+        assert r.outcome.result is not None  # run in this process: the result is kept
+        trajs[(rows[-1]["controller"], rows[-1]["v0"])] = r.outcome.result.trajectory
     first = runs[0].episode
     config = {
         "batch_file": f"experiments/{BATCH_FILE}",
@@ -105,4 +105,4 @@ def run_hfm_speeds(
         },
         "episode_s": first.params.episode_s,
     }
-    return HFMStudy(rows, trajs, config)  # type: ignore[arg-type]
+    return HFMStudy(rows, trajs, config)

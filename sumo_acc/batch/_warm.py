@@ -6,7 +6,7 @@ episodes call loaded from numba's disk cache (or, the first time, compiled once 
 workers instead of once in each). :data:`KINDS_VAR` lists what to warm (controller, plant and
 scenario kinds, comma separated), set by :class:`sumo_acc.batch.runner.WorkerPool` from its
 batches; nothing else is warmed, so a batch that compiles nothing pays nothing. No simulation is
-started here: a forked worker must not inherit one (see docs/batch.md, "Workers").
+started here: a forked worker must not inherit one (see docs/runner.md, "Workers").
 
 A warm-up that fails is skipped: the worker then loads or compiles on first use, as it would
 without a warm-up, and the episode reports any real error itself.

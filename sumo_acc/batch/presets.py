@@ -2,7 +2,7 @@
 
 The commands ``episode``, ``sumo``, ``table`` and ``hfm-speeds`` describe their runs as such a
 mapping and check it with :func:`sumo_acc.batch.spec.parse_batch`, the path a TOML file takes,
-so a command line and a batch file mean the same episodes (docs/batch.md). Light imports: the
+so a command line and a batch file mean the same episodes (docs/runner.md). Light imports: the
 batch engine is imported when a batch runs.
 """
 

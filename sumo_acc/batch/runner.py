@@ -496,7 +496,7 @@ def run_batches(
     A batch's episodes go to the workers as soon as the previous batch's are all handed out,
     so no worker waits for another batch's last episode. Each batch is stored, consolidated and
     reported (``on_batch``) as soon as its last episode is in; its ``wall_s`` runs from the end
-    of the batch before it (the first: from the start) to its own end.
+    of the batch before it (the first: from the start) to its own end (docs/runner.md).
     """
     if len({s.name for s in specs}) != len(specs):
         raise UserInputError("run_batches: two batches have the same name")

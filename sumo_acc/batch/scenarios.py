@@ -224,7 +224,7 @@ def point_lead_episode(
     """One episode of ``controller`` on ``plant`` behind a point lead starting at ``v0 + x0[1]``.
 
     The one implementation of a point-lead episode: the ``com`` kind's episodes and
-    :func:`sumo_acc.experiment.com_episode` both run through it (docs/batch.md).
+    :func:`sumo_acc.experiment.com_episode` both run through it (docs/runner.md).
     """
     with ControlLoop(PointLeadScene(lead_accel), make_plant(plant, params), params) as loop:
         return run_episode(controller, loop, x0, v0)

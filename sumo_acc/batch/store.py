@@ -23,7 +23,7 @@ The per-episode files are not fsynced (that cost as much as writing them): a kil
 loses nothing the kernel has, and after an operating-system crash a part whose data never
 reached the disk has no Parquet footer, so :meth:`ResultStore.done` does not count it and the
 rerun runs that episode again. Rows and logs go to Arrow straight from Python values, without
-a DataFrame (docs/batch.md, "Results").
+a DataFrame (docs/runner.md, "Results").
 """
 
 from __future__ import annotations

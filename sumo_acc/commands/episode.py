@@ -1,7 +1,7 @@
 """``sumo-acc episode``: one episode without SUMO, summary as a table or JSON.
 
 The episode is a one-episode batch (the mapping a batch file would hold, checked by
-:func:`sumo_acc.batch.spec.parse_batch`) run by the batch engine in this process (docs/batch.md).
+:func:`sumo_acc.batch.spec.parse_batch`) run by the batch engine in this process (docs/runner.md).
 """
 
 from __future__ import annotations

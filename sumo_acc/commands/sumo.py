@@ -1,7 +1,7 @@
 """``sumo-acc sumo``: one episode in a SUMO scenario (a route file), summary as a table or JSON.
 
 Like ``sumo-acc episode``, a one-episode batch (scenario kind ``sumo``, the episode length the
-scenario's) run by the batch engine in this process (docs/batch.md).
+scenario's) run by the batch engine in this process (docs/runner.md).
 """
 
 from __future__ import annotations
