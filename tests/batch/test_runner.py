@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from sumo_acc.batch import load_batch, load_episodes, load_trajectory, run_batch
+from sumo_acc.batch import WorkerPool, load_batch, load_episodes, load_trajectory, run_batch
 from sumo_acc.batch.cache import cached_controller
+from sumo_acc.batch.runner import run_batches
 from sumo_acc.cli import main
 from sumo_acc.controllers import ControllerSpec
 from sumo_acc.experiment import com_episode
@@ -103,7 +106,7 @@ def test_process_pool_equals_serial(small_batch: Path, tmp_path: Path, stable) -
     serial = run_batch(spec, tmp_path / "a", workers=0, progress=False).table
     pooled = run_batch(spec, tmp_path / "b", workers=2, progress=False).table
     pd.testing.assert_frame_equal(stable(pooled), stable(serial))
-    assert pooled["pid"].nunique() >= 1
+    assert os.getpid() not in set(pooled["pid"]) and pooled["pid"].nunique() <= 2  # workers ran
     # controllers are built once per process: the other rows of a process report build_s = 0
     built = pooled.groupby(["pid", "controller"])["build_s"].apply(lambda s: int((s > 0).sum()))
     assert (built <= 1).all()
@@ -157,3 +160,22 @@ def test_lead_acceleration_matches_closed_form(write, tmp_path: Path) -> None:
     assert row["cost"] == pytest.approx(res.summary["cost"], rel=1e-12)
     traj = load_trajectory(rep.out_dir, row["episode_id"])
     np.testing.assert_allclose(traj["v_lead"], 20.0 - 1.0 * traj["t"], atol=1e-12)
+
+
+def test_batches_in_one_stream_equal_separate_runs(small_batch: Path, tmp_path: Path, stable):
+    a = load_batch(small_batch)
+    b = dataclasses.replace(a, name="small_b", params=ACCParams(episode_s=0.5))
+    finished: list[str] = []
+    with WorkerPool(2) as pool:
+        reports = run_batches(
+            [a, b],
+            tmp_path / "stream",
+            pool=pool,
+            progress=False,
+            on_batch=lambda r: finished.append(r.name),
+        )
+    assert finished == ["small", "small_b"] and [r.ran for r in reports] == [8, 8]
+    for spec, rep in zip((a, b), reports, strict=True):
+        alone = run_batch(spec, tmp_path / "alone", workers=0, progress=False).table
+        pd.testing.assert_frame_equal(stable(rep.table), stable(alone))
+        assert load_episodes(rep.out_dir)["episode_id"].tolist() == alone["episode_id"].tolist()
