@@ -14,7 +14,9 @@ compilation ("cold") and the later rounds load the cache ("warm", the usual case
 first run). The results of the two revisions are compared at the end (the same numbers: every
 result column and every trajectory, timings aside).
 
-Usage: ``nice python benchmarks/reproduce_speed.py [--baseline 047f0dc] [--rounds 2]``
+Usage: ``nice python benchmarks/reproduce_speed.py [--baseline 047f0dc] [--rounds 2] [--tree DIR]``
+(``--tree``: measure another copy of the project, e.g. a ``git archive`` of a branch, instead
+of this working tree).
 """
 
 from __future__ import annotations
@@ -162,10 +164,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default="047f0dc", help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=2, help="rounds (the first is cold)")
+    ap.add_argument(
+        "--tree",
+        type=Path,
+        default=ROOT,
+        help="project folder to measure against the baseline (default: this working tree)",
+    )
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="reproduce-speed-") as tmp:
         base = export(args.baseline, Path(tmp) / "baseline")
-        roots = {f"baseline {args.baseline}": base, "working tree": ROOT}
+        roots = {f"baseline {args.baseline}": base, "working tree": args.tree.resolve()}
         rows: dict[str, dict[str, float]] = {}
         outs: dict[str, Path] = {}
         for i in range(args.rounds):
