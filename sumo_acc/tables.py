@@ -58,7 +58,8 @@ def default_methods(
     ]
 
 
-def _pct(cost: float, ref: float) -> float:
+def _pct(cost: Any, ref: Any) -> Any:
+    """Increase of ``cost`` over ``ref`` [%] (numbers or arrays)."""
     return 100.0 * (cost - ref) / ref
 
 
@@ -170,6 +171,23 @@ def grid_runs(
     return out
 
 
+def _grid_row(
+    label: str, rows: list[dict[str, Any]], ref: np.ndarray, paper_pct: float | None
+) -> dict[str, Any]:
+    """A method's summary over a grid; ``ref``: IPO's cost per state."""
+    c = np.array([r["cost"] for r in rows])
+    return {
+        "method": label,
+        "mean_cost": float(c.mean()),
+        "solver_failures": int(sum(r["solver_failures"] for r in rows)),
+        "episode_s_total": float(sum(r["wall_s"] for r in rows)),
+        "vs_ipo_pct": _pct(float(c.mean()), float(ref.mean())),
+        "mean_state_vs_ipo_pct": float(np.mean(_pct(c, ref))),
+        "worst_state_vs_ipo_pct": float(np.max(_pct(c, ref))),
+        "paper_vs_ipo_pct": paper_pct,
+    }
+
+
 def com_grid(
     scenario: str,
     methods: Sequence[Method] | None = None,
@@ -194,39 +212,16 @@ def com_grid(
     t0 = time.perf_counter()
     results = grid_runs(scenario, methods, params, delay, n_workers)
     wall = time.perf_counter() - t0
-    costs = {
-        m.label: np.array([r["cost"] for r in rows])
-        for m, rows in zip(methods, results, strict=True)
-    }
-    ref = costs["IPO"]
+    ref = np.array([r["cost"] for r in results[[m.label for m in methods].index("IPO")]])
     summary, per_state = [], []
     for m, rows in zip(methods, results, strict=True):
-        c = costs[m.label]
-        summary.append(
-            {
-                "method": m.label,
-                "mean_cost": float(c.mean()),
-                "solver_failures": int(sum(r["solver_failures"] for r in rows)),
-                "episode_s_total": float(sum(r["wall_s"] for r in rows)),
-                "vs_ipo_pct": _pct(float(c.mean()), float(ref.mean())),
-                "mean_state_vs_ipo_pct": float(np.mean(100.0 * (c - ref) / ref)),
-                "worst_state_vs_ipo_pct": float(np.max(100.0 * (c - ref) / ref)),
-                "paper_vs_ipo_pct": (
-                    paper.COM_GRID.get(scenario, {}).get(m.paper_key) if delay is None else None
-                ),
-            }
-        )
-        for k, (x0, r) in enumerate(zip(states, rows, strict=True)):
-            per_state.append(
-                {
-                    "method": m.label,
-                    "e0": x0[0],
-                    "e_v0": x0[1],
-                    "a0": x0[2],
-                    **r,
-                    "vs_ipo_pct": _pct(r["cost"], float(ref[k])),
-                }
-            )
+        paper_pct = paper.COM_GRID.get(scenario, {}).get(m.paper_key) if delay is None else None
+        summary.append(_grid_row(m.label, rows, ref, paper_pct))
+        per_state += [
+            {"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **r}
+            | {"vs_ipo_pct": _pct(r["cost"], float(ref[k]))}
+            for k, (x0, r) in enumerate(zip(states, rows, strict=True))
+        ]
     return {
         "scenario": scenario,
         "delay": delay,
