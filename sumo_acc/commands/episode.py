@@ -120,6 +120,10 @@ def validate(args: argparse.Namespace) -> Plan:
     only_with(args, "--agent", "agent", ("drl",))
     only_with(args, "--solver", "solver", ("mpc", "ipo"))
     check_speed(args.v0, "--v0")
+    from sumo_acc.batch.scenarios import SCENARIO_KINDS  # the batch's own scenario checks
+
+    scenario = {"name": "episode", "x0": x0.tolist(), "v0": args.v0}
+    SCENARIO_KINDS["com"].expand(scenario, "--x0/--v0", Path.cwd(), params)
     plant = PlantSpec(args.plant, args.delay)
     check_plant(plant, params, "--delay")
     spec = ControllerSpec(
