@@ -86,7 +86,9 @@ def execute(episode: Episode, keep_result: bool = False, raise_errors: bool = Fa
     """Run one episode in this process and return its row.
 
     An episode's error is recorded in its row (``status = "failed"``), or raised with
-    ``raise_errors`` (a one-episode command reports it as the command's error). BLAS runs
+    ``raise_errors`` (a one-episode command reports it as the command's error).
+    ``keep_result`` keeps the whole result in the outcome, for a caller in this process, whose
+    row then has no provenance columns (the caller records provenance once). BLAS runs
     single-threaded inside (parallelism is by processes; see sumo_acc.threads).
     """
     with _lock, single_threaded_blas():
@@ -135,8 +137,9 @@ def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome
     record["started_utc"] = started
     record["pid"] = os.getpid()
     record["host"] = platform.node()
-    record["git_revision"] = git_revision()
-    record["versions"] = json.dumps(versions(), sort_keys=True)
+    if not keep_result:  # a stored row; in-process runs' callers record provenance themselves
+        record["git_revision"] = git_revision()  # (reading the versions takes ~0.1-0.8 s)
+        record["versions"] = json.dumps(versions(), sort_keys=True)
     return Outcome(record, traj, result if keep_result else None)
 
 
@@ -666,8 +669,9 @@ def run_in_memory(
     """Every episode of ``spec``, in batch order, with no results folder (the CLI's tables).
 
     Without ``pool`` the episodes run in this process (no pool start-up: a one-episode command
-    costs its episode) and each outcome keeps its whole result; ``raise_errors`` then raises an
-    episode's error instead of recording it. With ``pool`` they run on its workers.
+    costs its episode) and each outcome keeps its whole result (rows without provenance
+    columns: see :func:`execute`); ``raise_errors`` then raises an episode's error instead of
+    recording it. With ``pool`` they run on its workers.
     """
     missing = spec.unavailable()
     if missing:
