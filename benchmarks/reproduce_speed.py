@@ -89,6 +89,29 @@ class SessionCPU:
         return sum(self.seen.values())
 
 
+# Compiles (or loads) the numba kernels a reproduce run calls, with the API both revisions have.
+_PRECOMPILE = """
+import numpy as np
+from sumo_acc.controllers._shooting import NewtonShooting
+from sumo_acc.params import ACCParams
+from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants.base import EgoState
+for method in ("dense", "riccati"):
+    NewtonShooting(5, ACCParams(), method=method, compiled=True).solve(np.array([5.0, 5.0, 0.0]))
+plant = make_plant(PlantSpec("hfm"), ACCParams())
+plant.reset(EgoState(0.0, 10.0, 0.0))
+plant.step(0.5)
+"""
+
+
+def precompile(root: Path, cache: Path) -> float:
+    """Fill ``root``'s numba cache (untimed rounds then start warm); the wall time [s]."""
+    env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", _PRECOMPILE], env=env, check=True, cwd=root)
+    return time.perf_counter() - t0
+
+
 def run(root: Path, out: Path, cache: Path) -> dict[str, float]:
     """One ``sumo-acc reproduce`` of sections 4.1-4.5 from ``root``: its timings [s]."""
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
@@ -165,6 +188,11 @@ def main() -> None:
     ap.add_argument("--baseline", default="047f0dc", help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=2, help="rounds (the first is cold)")
     ap.add_argument(
+        "--precompile",
+        action="store_true",
+        help="compile each revision's kernels first (untimed): every round is warm",
+    )
+    ap.add_argument(
         "--tree",
         type=Path,
         default=ROOT,
@@ -176,10 +204,13 @@ def main() -> None:
         roots = {f"baseline {args.baseline}": base, "working tree": args.tree.resolve()}
         rows: dict[str, dict[str, float]] = {}
         outs: dict[str, Path] = {}
+        for name, root in roots.items() if args.precompile else ():
+            wall = precompile(root, Path(tmp) / f"numba-{name.split()[0]}")
+            print(f"{name}: kernels compiled in {wall:.1f} s (untimed)", file=sys.stderr)
         for i in range(args.rounds):
-            kind = "cold" if i == 0 else "warm"
+            kind = "cold" if i == 0 and not args.precompile else "warm"
             for name, root in roots.items():
-                label = f"{name.split()[0]} {kind}{i if i > 1 else ''}"
+                label = f"{name.split()[0]} {kind}{i if i > 1 or args.precompile else ''}"
                 out = Path(tmp) / f"out-{i}-{name.split()[0]}"
                 cache = Path(tmp) / f"numba-{name.split()[0]}"
                 rows[label] = run(root, out, cache)

@@ -498,12 +498,15 @@ def run_batches(
 
     A batch's episodes go to the workers as soon as the previous batch's are all handed out,
     so no worker waits for another batch's last episode. Each batch is stored, consolidated and
-    reported (``on_batch``) as soon as its last episode is in; its ``wall_s`` runs from the end
-    of the batch before it (the first: from the start) to its own end (docs/runner.md).
+    reported (``on_batch``) as soon as its last episode is in (in order); its ``wall_s`` runs
+    from its first episode's start (the first batch: from the start of the run) to its last
+    episode's end, so the batches' times overlap where their episodes did (docs/runner.md).
     """
     if len({s.name for s in specs}) != len(specs):
         raise UserInputError("run_batches: two batches have the same name")
     runs = [_BatchRun(s, out, retry_failed) for s in specs]
+    for r in runs[1:]:  # timed from their first episode's start, not from the run's
+        r.t0 = math.inf
     todo = [ep for r in runs for ep in r.todo]
     workers = _n_workers(workers, pool, len(todo))
     for r in runs:
@@ -553,6 +556,7 @@ class _BatchRun:
         self.history: list[Any] = []
         self.manifest: dict[str, Any] = {}
         self.report: BatchReport | None = None
+        self.first_start = math.inf  # when its first episode started (perf_counter) [s]
 
     def start_manifest(self, workers: int, scheduler: Any) -> None:
         """Write the manifest of the run as it starts (``state = "running"``)."""
@@ -564,6 +568,9 @@ class _BatchRun:
 
     def save(self, outcome: Outcome) -> None:
         """Store one outcome (its row also kept for the consolidation)."""
+        # the episode started its own wall time before it arrived (a worker's clock is not ours)
+        started = time.perf_counter() - float(outcome.record.get("wall_s", 0.0) or 0.0)
+        self.first_start = min(self.first_start, started)
         self.store.save(outcome.record, outcome.trajectory)
         self.saved[str(outcome.record["episode_id"])] = outcome.record
         self.counts["ran"] += 1
@@ -577,7 +584,8 @@ class _BatchRun:
 
     def finish(self, state: str, deaths: list[dict[str, Any]]) -> BatchReport:
         """Consolidate, write the final manifest, and report (``state``: complete/interrupted)."""
-        wall = time.perf_counter() - self.t0
+        start = min(self.t0, self.first_start)
+        wall = time.perf_counter() - start if math.isfinite(start) else 0.0
         table = self.store.consolidate([ep.id for ep in self.episodes], self.saved)
         ids = {ep.id for ep in self.todo}
         mine = [d for d in deaths if d["episode_id"] in ids]
@@ -632,9 +640,6 @@ class _Feed:
 
     def _finish(self, run: _BatchRun, state: str) -> None:
         report = run.finish(state, self.deaths)
-        later = self.order[self.order.index(run) + 1 :]
-        if later:
-            later[0].t0 = time.perf_counter()
         if self.on_batch is not None and state == "complete":
             self.on_batch(report)
 

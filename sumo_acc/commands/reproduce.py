@@ -231,16 +231,6 @@ def _load_all(
     return rows, specs
 
 
-def _long_first(spec: BatchSpec) -> tuple[bool, bool]:
-    """Sort key: batches of long episodes (SUMO drive cycles, then the HFM) run first.
-
-    The many short COM episodes then fill the workers at the end of the stream, instead of one
-    worker running the last drive cycle alone (the order changes no result).
-    """
-    sumo = any(kind == "sumo" for _, kind, _ in spec.scenarios)
-    return (not sumo, not any(p.spec.kind == "hfm" for p in spec.plants))
-
-
 def _run_all(
     rows: list[dict[str, Any]],
     specs: dict[str, BatchSpec],
@@ -275,7 +265,7 @@ def _run_all(
 
     if specs:
         run_batches(
-            sorted(specs.values(), key=_long_first),
+            list(specs.values()),  # the file order: see docs/runner.md, "Order"
             out,
             workers=workers,
             scheduler=scheduler,
