@@ -42,7 +42,7 @@ from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import GRIDS, MAX_SPEED, PARAM_RANGES, STATE_BOUND, ACCParams, validate_state
 from sumo_acc.paths import project_root
 from sumo_acc.plants import make_plant
-from sumo_acc.scene import PointLeadScene
+from sumo_acc.scene import LeadAccel, PointLeadScene
 from sumo_acc.validation import number, numbers
 
 
@@ -60,6 +60,9 @@ class ScenarioCase:
     lead_accel: float | tuple[float, ...] | None = None  # lead acceleration [m/s^2]
     duration_s: float | None = None  # episode length [s]; None = the scene's or episode_s
     sumo_options: tuple[tuple[str, str], ...] = ()  # SUMO's own options (name, value), checked
+    sumo_backend: str = "auto"  # libsumo, traci or auto (docs/traffic.md, "Backends")
+    sumo_quiet: bool = False  # SUMO's warnings off
+    sumo_gui: bool = False  # run it live in sumo-gui (traci; needs a display)
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns); absent = None."""
@@ -202,13 +205,29 @@ def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
     return lambda t: const
 
 
+def point_lead_episode(
+    controller: Controller,
+    x0: np.ndarray,
+    plant: Any,
+    v0: float,
+    params: ACCParams,
+    lead_accel: LeadAccel = None,
+) -> EpisodeResult:
+    """One episode of ``controller`` on ``plant`` behind a point lead starting at ``v0 + x0[1]``.
+
+    The one implementation of a point-lead episode: the ``com`` kind's episodes and
+    :func:`sumo_acc.experiment.com_episode` both run through it (docs/runner.md).
+    """
+    with ControlLoop(PointLeadScene(lead_accel), make_plant(plant, params), params) as loop:
+        return run_episode(controller, loop, x0, v0)
+
+
 def com_episode_fn(
     case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
     """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
-    scene = PointLeadScene(_lead_accel_fn(case.lead_accel))
-    with ControlLoop(scene, make_plant(plant, params), params) as loop:
-        return run_episode(controller, loop, np.array(case.x0), case.v0)
+    lead = _lead_accel_fn(case.lead_accel)
+    return point_lead_episode(controller, np.array(case.x0), plant, case.v0, params, lead)
 
 
 # ---------------------------------------------------------------- kind "sumo"
@@ -270,6 +289,7 @@ def _expand_sumo(
         duration = number(table["duration_s"], where, "duration_s", params.dt, longest)
         params.steps(duration, f"{where}: duration_s")
     options = _sumo_options(table, where)
+    run = _sumo_run(table, where)
     return [
         ScenarioCase(
             table["name"],
@@ -280,10 +300,33 @@ def _expand_sumo(
             route=str(path),
             duration_s=duration,
             sumo_options=options,
+            **run,
         )
         for path in paths
         for x0, i, v0 in _sumo_cases(path, where, states, speeds, duration, params)
     ]
+
+
+def _sumo_run(table: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """How SUMO runs: ``sumo_backend``, ``quiet`` and ``gui`` (checked as the CLI checks them)."""
+    backend = table.get("sumo_backend", "auto")
+    if backend not in ("auto", "libsumo", "traci"):
+        raise UserInputError(
+            f"{where}: sumo_backend must be one of 'auto', 'libsumo', 'traci', got {backend!r}"
+        )
+    flags = {}
+    for key in ("quiet", "gui"):
+        value = table.get(key, False)
+        if not isinstance(value, bool):
+            raise UserInputError(f"{where}: {key} must be true or false, got {value!r}")
+        flags[key] = value
+    if flags["gui"]:
+        if backend == "libsumo":
+            raise UserInputError(f"{where}: gui runs sumo-gui through traci, not libsumo")
+        from sumo_acc.traffic.session import check_display
+
+        check_display(f"{where}: gui")
+    return {"sumo_backend": backend, "sumo_quiet": flags["quiet"], "sumo_gui": flags["gui"]}
 
 
 def _sumo_options(table: Mapping[str, Any], where: str) -> tuple[tuple[str, str], ...]:
@@ -309,9 +352,9 @@ def sumo_episode_fn(
     scenario = traffic.load_scenario(Path(case.route))
     if case.duration_s is not None and case.duration_s < scenario.duration:
         scenario = dataclasses.replace(scenario, duration=case.duration_s)
-    setup = {"sumo": traffic.SumoSetup(options=case.sumo_options)} if case.sumo_options else {}
+    setup = traffic.SumoSetup(case.sumo_backend, case.sumo_gui, case.sumo_options, case.sumo_quiet)
     return traffic.sumo_episode(
-        controller, scenario, plant, np.array(case.x0), case.v0, params, seed, **setup
+        controller, scenario, plant, np.array(case.x0), case.v0, params, seed, sumo=setup
     )
 
 
@@ -326,7 +369,9 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
         episode=com_episode_fn,
     ),
     "sumo": ScenarioKind(
-        keys=frozenset({"route", "x0", "v0", "duration_s", "sumo_options"}),
+        keys=frozenset(
+            {"route", "x0", "v0", "duration_s", "sumo_options", "sumo_backend", "quiet", "gui"}
+        ),
         expand=_expand_sumo,
         episode=sumo_episode_fn,
     ),

@@ -1,13 +1,16 @@
-"""``sumo-acc episode``: one episode without SUMO, summary as a table or JSON."""
+"""``sumo-acc episode``: one episode without SUMO, summary as a table or JSON.
+
+The episode is a one-episode batch (the mapping a batch file would hold, checked by
+:func:`sumo_acc.batch.spec.parse_batch`) run by the batch engine in this process (docs/runner.md).
+"""
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -26,6 +29,9 @@ from sumo_acc.fileio import check_output_file
 from sumo_acc.params import DEFAULT_V0, ACCParams, check_speed, validate_state
 from sumo_acc.plants import PLANTS, PlantSpec
 from sumo_acc.plants import check_spec as check_plant
+
+if TYPE_CHECKING:
+    from sumo_acc.loop import EpisodeResult
 
 SUMMARY_KEYS = (
     "cost",
@@ -140,6 +146,10 @@ def validate(args: argparse.Namespace) -> Plan:
     only_with(args, "--mpc-delay", "mpc_delay", ("mpc",))
     only_with(args, "--mpc-tau", "mpc_tau", ("mpc",))
     check_speed(args.v0, "--v0")
+    from sumo_acc.batch.scenarios import SCENARIO_KINDS  # the batch's own scenario checks
+
+    scenario = {"name": "episode", "x0": x0.tolist(), "v0": args.v0}
+    SCENARIO_KINDS["com"].expand(scenario, "--x0/--v0", Path.cwd(), params)
     plant = PlantSpec(args.plant, args.delay)
     check_plant(plant, params, "--delay")
     spec = ControllerSpec(
@@ -157,18 +167,40 @@ def validate(args: argparse.Namespace) -> Plan:
     return Plan(params, x0, spec, plant)
 
 
+def one_episode(
+    args: argparse.Namespace, scenario: dict[str, Any], plan: Any, params: dict[str, Any]
+) -> tuple[EpisodeResult, float]:
+    """Run the one-episode batch the arguments describe, in this process.
+
+    ``scenario`` is its ``[[scenarios]]`` table, ``params`` its ``[params]``; returns the result
+    and the controller's build time [s].
+    """
+    from sumo_acc.batch import presets
+
+    build_s = presets.build_first(plan.controller, plan.params)
+    doc = presets.batch_doc(
+        args.command,
+        [{"name": args.command, **scenario}],
+        [presets.controller_table(plan.controller)],
+        [presets.plant_table(plan.plant)],
+        seeds=(args.seed,),
+        trajectories=args.trajectory is not None,
+    )
+    doc["params"] = params
+    [run] = presets.run(doc, raise_errors=True)
+    assert run.outcome.result is not None
+    return run.outcome.result, build_s
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run the episode and print its summary."""
+    """Run the episode (a one-episode batch, in this process) and print its summary."""
     plan = validate(args)
-    from sumo_acc.controllers import make_controller
-    from sumo_acc.experiment import com_episode
     from sumo_acc.fileio import atomic_write_text
 
     params, x0 = plan.params, plan.x0
-    t0 = time.perf_counter()
-    ctrl = make_controller(plan.controller, params)
-    build_s = time.perf_counter() - t0
-    res = com_episode(ctrl, x0, plan.plant, v0=args.v0, params=params)
+    scenario = {"kind": "com", "x0": x0.tolist(), "v0": args.v0}
+    given = dataclasses.asdict(params) if args.params else {}
+    res, build_s = one_episode(args, scenario, plan, given)
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:

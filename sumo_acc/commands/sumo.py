@@ -1,9 +1,13 @@
-"""``sumo-acc sumo``: one episode in a SUMO scenario (a route file), summary as a table or JSON."""
+"""``sumo-acc sumo``: one episode in a SUMO scenario (a route file), summary as a table or JSON.
+
+Like ``sumo-acc episode``, a one-episode batch (scenario kind ``sumo``, the episode length the
+scenario's) run by the batch engine in this process (docs/runner.md).
+"""
 
 from __future__ import annotations
 
 import argparse
-import time
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,6 +23,7 @@ from sumo_acc.commands._common import (
     seed_int,
 )
 from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
+from sumo_acc.commands.episode import one_episode
 from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import ACCParams, check_speed, validate_state
@@ -151,17 +156,23 @@ def validate(args: argparse.Namespace) -> Plan:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the episode and print its summary."""
+    """Run the episode (a one-episode batch, in this process) and print its summary."""
     plan = validate(args)
-    from sumo_acc.controllers import make_controller
     from sumo_acc.fileio import atomic_write_text
-    from sumo_acc.traffic.runner import sumo_episode
 
     x0, v0 = plan.x0, plan.v0
-    t0 = time.perf_counter()
-    ctrl = make_controller(plan.controller, plan.params)
-    build_s = time.perf_counter() - t0
-    res = sumo_episode(ctrl, plan.scenario, plan.plant, x0, v0, plan.params, args.seed, plan.sumo)
+    setup = plan.sumo
+    scenario = {
+        "kind": "sumo",
+        "route": str(args.route),
+        "x0": x0.tolist(),
+        "v0": v0,
+        "sumo_options": dict(setup.options),
+        "sumo_backend": setup.backend,
+        "quiet": setup.quiet,
+        "gui": setup.gui,
+    }
+    res, build_s = one_episode(args, scenario, plan, dataclasses.asdict(plan.params))
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
