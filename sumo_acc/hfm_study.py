@@ -67,7 +67,7 @@ def _row(run: presets.Run, cost_com: float) -> dict[str, Any]:
     assert run.outcome.result is not None
     traj = run.outcome.result.trajectory
     return {
-        "controller": run.episode.controller.spec.kind,
+        "controller": run.episode.controller.kind,
         "v0": case.v0,
         "v_lead": case.v0 + case.x0[1],
         "cost": r["cost"],
@@ -100,8 +100,7 @@ def run_hfm_speeds(
         "v0s": sorted({r.episode.case.v0 for r in runs}),
         "delay": delay,
         "controllers": {
-            r.episode.controller.spec.kind: dataclasses.asdict(r.episode.controller.spec)
-            for r in runs
+            r.episode.controller.kind: dataclasses.asdict(r.episode.controller.config) for r in runs
         },
         "episode_s": first.params.episode_s,
     }

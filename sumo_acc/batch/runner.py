@@ -167,7 +167,7 @@ def warm_kinds(specs: Iterable[BatchSpec]) -> set[str]:
     """The controller, plant and scenario kinds of ``specs`` (what a worker pool warms up)."""
     kinds: set[str] = set()
     for spec in specs:
-        kinds |= {c.spec.kind for c in spec.controllers} | {p.spec.kind for p in spec.plants}
+        kinds |= {c.kind for c in spec.controllers} | {p.kind for p in spec.plants}
         kinds |= {kind for _, kind, _ in spec.scenarios}
     return kinds
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from sumo_acc import controllers, plants
 from sumo_acc.batch import load_batch, presets
 from sumo_acc.controllers import ControllerSpec
 from sumo_acc.experiment import com_episode
@@ -50,7 +51,8 @@ def test_a_mapping_is_the_batch_file_it_writes(spec, plant, tmp_path: Path):
     assert tomllib.loads(path.read_text()) == doc
     from_code, from_file = presets.parse(doc), load_batch(path)
     assert [e.id for e in from_code.episodes()] == [e.id for e in from_file.episodes()]
-    assert from_code.controllers[0].spec == spec and from_code.plants[0].spec == plant
+    assert from_code.controllers[0].config == controllers.as_config(spec)
+    assert from_code.plants[0].config == plants.as_config(plant)
 
 
 @pytest.mark.parametrize("spec, plant", SPECS, ids=IDS)
