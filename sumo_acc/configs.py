@@ -232,7 +232,15 @@ def from_flags(
     try:
         return cls(**{**start, **values})
     except UserInputError as exc:
-        raise UserInputError(f"command line: {exc}") from None
+        raise UserInputError(flag_message(str(exc), cls, prefix)) from None
+
+
+def flag_message(text: str, cls: type, prefix: str = "") -> str:
+    """An error about a field of ``cls`` (``delay must be ...``) as one about its flag."""
+    name = text.split(" ", 1)[0]
+    if name in field_types(cls):
+        return flag_name(name, prefix) + text[len(name) :]
+    return text
 
 
 def columns(obj: Any, prefix: str = "") -> dict[str, Any]:

@@ -12,11 +12,12 @@ import dataclasses
 import json
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from sumo_acc.configs import add_field_flag, field_types, flag_name, from_flags
+from sumo_acc.configs import add_field_flag, field_types, flag_message, flag_name, from_flags
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import MAX_SEED
 from sumo_acc.registry import Registry
@@ -37,6 +38,14 @@ def _clean(value: Any) -> Any:
 def dump_json(obj: Any) -> str:
     """JSON text of ``obj`` with numpy scalars converted and NaN/inf as null."""
     return json.dumps(_clean(obj), indent=2, sort_keys=False, default=str)
+
+
+def config_json(config: Any) -> dict[str, Any]:
+    """A component config's fields as JSON values (paths as text)."""
+    return {
+        f.name: str(v) if isinstance(v := getattr(config, f.name), Path) else v
+        for f in dataclasses.fields(config)
+    }
 
 
 def format_table(rows: Sequence[Mapping[str, Any]], columns: Iterable[str]) -> str:
@@ -91,14 +100,6 @@ def seed_int(text: str) -> int:
     if not 0 <= value <= MAX_SEED:
         raise argparse.ArgumentTypeError(f"expected an integer in [0, {MAX_SEED}], got {text!r}")
     return value
-
-
-def only_with(args: argparse.Namespace, option: str, attr: str, allowed: Sequence[str]) -> None:
-    """Raise if ``option`` was given but the chosen controller does not use it (never ignore)."""
-    if getattr(args, attr) is not None and args.controller not in allowed:
-        raise UserInputError(
-            f"{option} applies to --controller {' or '.join(allowed)} only, not {args.controller}"
-        )
 
 
 def check_passed(args: argparse.Namespace) -> int:
@@ -160,6 +161,14 @@ def add_component_flags(
         f = next(f for f in dataclasses.fields(cls) if f.name == name)
         note = f" [{role} {' or '.join(kinds)}]"
         add_field_flag(group, f, field_types(cls)[name], prefix, note)
+
+
+def check_component(registry: Registry, config: Any, params: Any, prefix: str = "") -> None:
+    """Run the config's check against ``params``; an error about a field names its flag."""
+    try:
+        registry.check(config, params)
+    except UserInputError as exc:
+        raise UserInputError(flag_message(str(exc), type(config), prefix)) from None
 
 
 def component_from_args(

@@ -15,20 +15,21 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sumo_acc.commands._common import (
+    add_component_flags,
+    check_component,
+    component_from_args,
+    config_json,
     dump_json,
     finite_float,
     format_table,
-    only_with,
-    positive_float,
     seed_int,
 )
 from sumo_acc.config import load_params
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec, with_plant_delay
+from sumo_acc.controllers import CONTROLLERS, with_plant_delay
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import DEFAULT_V0, ACCParams, check_speed, validate_state
-from sumo_acc.plants import PLANTS, PlantSpec
-from sumo_acc.plants import check_spec as check_plant
+from sumo_acc.plants import PLANTS
 
 if TYPE_CHECKING:
     from sumo_acc.loop import EpisodeResult
@@ -50,26 +51,9 @@ SUMMARY_KEYS = (
 )
 
 
-def _delay_or_auto(text: str) -> float | str:
-    if text == "auto":
-        return text
-    value = finite_float(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected 'auto' or seconds >= 0, got {text!r}")
-    return value
-
-
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the sub-command."""
     p = sub.add_parser("episode", help="run one episode without SUMO (COM or HFM plant)")
-    p.add_argument("--controller", required=True, choices=sorted(CONTROLLERS))
-    p.add_argument(
-        "--horizon",
-        type=positive_float,
-        default=None,
-        help="MPC horizon [s], a multiple of dt, at most the episode (default 5)",
-    )
-    p.add_argument("--agent", type=Path, default=None, help="DRL agent (.zip; .npz beside it)")
     p.add_argument(
         "--x0",
         type=finite_float,
@@ -78,28 +62,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="X",
         help="initial state e [m] e_v [m/s] a [m/s^2] (negative values as --x0 -14 0 0)",
     )
-    p.add_argument("--plant", choices=sorted(PLANTS), default="com")
     p.add_argument(
         "--v0",
         type=finite_float,
         default=DEFAULT_V0,
         help="ego initial speed [m/s], 0..100 (the COM's cost does not depend on it)",
-    )
-    p.add_argument(
-        "--delay",
-        type=finite_float,
-        default=None,
-        help="actuation delay [s] (IPO plans for it: the delayed optimum)",
-    )
-    p.add_argument(
-        "--mpc-delay",
-        type=_delay_or_auto,
-        default=None,
-        metavar="auto|SECONDS",
-        help="delay-aware MPC: the delay its prediction assumes [s]; auto = --delay",
-    )
-    p.add_argument(
-        "--mpc-tau", type=positive_float, default=None, help="the lag the MPC's model assumes [s]"
     )
     p.add_argument(
         "--params",
@@ -108,16 +75,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="TOML file with an [acc] table overriding paper Table I parameters",
     )
     p.add_argument(
-        "--solver",
-        choices=("newton", "ipopt"),
-        default=None,
-        help="MPC/IPO solver (newton: tailored, default; ipopt: CasADi nlpsol)",
-    )
-    p.add_argument(
         "--seed", type=seed_int, default=0, help="seed (recorded; COM runs are deterministic)"
     )
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
     p.add_argument("--json", action="store_true", help="print JSON")
+    # the controller's and the plant's flags come from their configs (docs/cli.md)
+    add_component_flags(p, CONTROLLERS, default=None)
+    add_component_flags(p, PLANTS, default="com")
     p.set_defaults(run=run, validate=validate)
 
 
@@ -128,7 +92,7 @@ class Plan:
     params: ACCParams
     x0: np.ndarray
     controller: Any  # the controller's registered config
-    plant: PlantSpec
+    plant: Any  # the plant's registered config
 
 
 def validate(args: argparse.Namespace) -> Plan:
@@ -140,28 +104,18 @@ def validate(args: argparse.Namespace) -> Plan:
             "controller 'sumo-acc' is SUMO's own ACC model and needs a SUMO scenario: use "
             "'sumo-acc sumo --route routes/<file>.rou.xml --controller sumo-acc'"
         )
-    only_with(args, "--horizon", "horizon", ("mpc",))
-    only_with(args, "--agent", "agent", ("drl",))
-    only_with(args, "--solver", "solver", ("mpc", "ipo"))
-    only_with(args, "--mpc-delay", "mpc_delay", ("mpc",))
-    only_with(args, "--mpc-tau", "mpc_tau", ("mpc",))
     check_speed(args.v0, "--v0")
     from sumo_acc.batch.scenarios import SCENARIO_KINDS  # the batch's own scenario checks
 
     scenario = {"name": "episode", "x0": x0.tolist(), "v0": args.v0}
     SCENARIO_KINDS["com"].expand(scenario, "--x0/--v0", Path.cwd(), params)
-    plant = PlantSpec(args.plant, args.delay)
-    check_plant(plant, params, "--delay")
-    spec = ControllerSpec(
-        args.controller,
-        horizon=5.0 if args.horizon is None else args.horizon,
-        agent=args.agent,
-        solver=args.solver or "newton",
-        model_delay=args.delay if args.controller == "ipo" else args.mpc_delay,
-        model_tau=args.mpc_tau,
-    )
-    spec = with_plant_delay(spec, args.delay)
-    check_spec(spec, params)
+    plant = component_from_args(args, PLANTS)
+    check_component(PLANTS, plant, params)
+    spec = component_from_args(args, CONTROLLERS)
+    if args.controller == "ipo" and args.model_delay is None:
+        spec = dataclasses.replace(spec, model_delay="auto")  # IPO plans for the plant's delay
+    spec = with_plant_delay(spec, plant.delay)
+    check_component(CONTROLLERS, spec, params)
     if args.trajectory is not None:
         check_output_file(args.trajectory, "--trajectory")
     return Plan(params, x0, spec, plant)
@@ -212,16 +166,13 @@ def run(args: argparse.Namespace) -> int:
             **summary,
             "config": {
                 "controller": args.controller,
-                **{
-                    k: str(v) if isinstance(v, Path) else v
-                    for k, v in dataclasses.asdict(plan.controller).items()
-                },
+                **config_json(plan.controller),
                 "plant": args.plant,
+                "plant_config": config_json(plan.plant),
                 "x0": x0.tolist(),
                 "v0": args.v0,
-                "delay": args.delay,
+                "delay": plan.plant.delay,
                 "seed": args.seed,
-                "agent": str(args.agent) if args.agent else None,
                 "params": dataclasses.asdict(params),
             },
             "diagnostics": res.diagnostics,

@@ -15,20 +15,21 @@ from typing import Any
 import numpy as np
 
 from sumo_acc.commands._common import (
+    add_component_flags,
+    check_component,
+    component_from_args,
+    config_json,
     dump_json,
     finite_float,
     format_table,
-    only_with,
-    positive_float,
     seed_int,
 )
 from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
 from sumo_acc.commands.episode import one_episode
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec, check_spec
+from sumo_acc.controllers import CONTROLLERS, with_plant_delay
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import ACCParams, check_speed, validate_state
-from sumo_acc.plants import PLANTS, PlantSpec
-from sumo_acc.plants import check_spec as check_plant
+from sumo_acc.plants import PLANTS
 
 SUMMARY_KEYS = (*EPISODE_KEYS, "collision")
 
@@ -39,16 +40,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--route", required=True, type=Path, help="route file, e.g. routes/cutin.rou.xml"
     )
-    p.add_argument("--controller", required=True, choices=sorted(CONTROLLERS))
-    p.add_argument(
-        "--horizon",
-        type=positive_float,
-        default=None,
-        help="MPC horizon [s], a multiple of dt, at most the scenario (default 5)",
-    )
-    p.add_argument("--agent", type=Path, default=None, help="DRL agent (.zip)")
-    p.add_argument("--plant", choices=sorted(PLANTS), default="com")
-    p.add_argument("--delay", type=finite_float, default=None, help="actuation delay [s]")
     p.add_argument(
         "--x0",
         type=finite_float,
@@ -64,17 +55,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="ego initial speed [m/s] (default: the ego's departSpeed, or for a lead "
         "cycle its first speed - e_v0)",
     )
-    p.add_argument(
-        "--replan-tol",
-        type=positive_float,
-        default=None,
-        help="IPO only: re-solve the rest of the episode when the observed state leaves the "
-        "plan by more than this [m, m/s, m/s^2] (e.g. 0.5 for a cut-in); default: never",
-    )
     p.add_argument("--seed", type=seed_int, default=0, help="SUMO's random seed (recorded)")
     p.add_argument("--trajectory", type=Path, default=None, help="write the per-step log (CSV)")
     p.add_argument("--json", action="store_true", help="print JSON")
     add_sumo_flags(p)
+    # the controller's and the plant's flags come from their configs (docs/cli.md)
+    add_component_flags(p, CONTROLLERS, default=None)
+    add_component_flags(p, PLANTS, default="com")
     p.set_defaults(run=run, validate=validate)
 
 
@@ -119,8 +106,8 @@ class Plan:
     params: ACCParams
     x0: np.ndarray
     v0: float
-    controller: ControllerSpec
-    plant: PlantSpec
+    controller: Any  # the controller's registered config
+    plant: Any  # the plant's registered config
     sumo: Any = None  # sumo_acc.traffic.SumoSetup: backend, SUMO options, gui
 
 
@@ -129,9 +116,6 @@ def validate(args: argparse.Namespace) -> Plan:
     from sumo_acc.traffic.runner import initial_speed, scenario_params
     from sumo_acc.traffic.scenario import load_scenario
 
-    only_with(args, "--horizon", "horizon", ("mpc",))
-    only_with(args, "--agent", "agent", ("drl",))
-    only_with(args, "--replan-tol", "replan_tol", ("ipo",))
     if args.v0 is not None:
         check_speed(args.v0, "--v0")
     if args.x0 is not None:
@@ -141,15 +125,10 @@ def validate(args: argparse.Namespace) -> Plan:
     x0 = validate_state(scenario.x0 if args.x0 is None else args.x0, "--x0")
     v0 = initial_speed(scenario, x0, args.v0)
     scenario.check(params, (float(x0[0]), float(x0[1]), float(x0[2])), v0)
-    plant = PlantSpec(args.plant, args.delay)
-    check_plant(plant, params, "--delay")
-    spec = ControllerSpec(
-        args.controller,
-        horizon=5.0 if args.horizon is None else args.horizon,
-        agent=args.agent,
-        replan_tol=args.replan_tol,
-    )
-    check_spec(spec, params)
+    plant = component_from_args(args, PLANTS)
+    check_component(PLANTS, plant, params)
+    spec = with_plant_delay(component_from_args(args, CONTROLLERS), plant.delay)
+    check_component(CONTROLLERS, spec, params)
     if args.trajectory is not None:
         check_output_file(args.trajectory, "--trajectory")
     return Plan(scenario, params, x0, v0, spec, plant, sumo_setup(args))
@@ -185,14 +164,13 @@ def run(args: argparse.Namespace) -> int:
             "config": {
                 "route": str(args.route),
                 "controller": args.controller,
-                "horizon": plan.controller.horizon,
+                **config_json(plan.controller),
                 "plant": args.plant,
+                "plant_config": config_json(plan.plant),
                 "x0": x0.tolist(),
                 "v0": v0,
-                "delay": args.delay,
-                "replan_tol": args.replan_tol,
+                "delay": plan.plant.delay,
                 "seed": args.seed,
-                "agent": str(args.agent) if args.agent else None,
                 "sumo_backend": args.sumo_backend,
                 "sumo_options": dict(plan.sumo.options),
                 "quiet": args.quiet,

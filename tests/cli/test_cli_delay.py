@@ -23,10 +23,10 @@ def test_ipo_with_a_delay_plans_for_it():
 
 def test_mpc_delay_auto_is_the_plant_delay():
     auto = _json(
-        "--controller", "mpc", "--delay", "0.2", "--mpc-delay", "auto", "--x0", "2", "1", "0"
+        "--controller", "mpc", "--delay", "0.2", "--model-delay", "auto", "--x0", "2", "1", "0"
     )
     given = _json(
-        "--controller", "mpc", "--delay", "0.2", "--mpc-delay", "0.2", "--x0", "2", "1", "0"
+        "--controller", "mpc", "--delay", "0.2", "--model-delay", "0.2", "--x0", "2", "1", "0"
     )
     assert auto["cost"] == given["cost"] and auto["config"]["model_delay"] == 0.2
 
@@ -34,10 +34,10 @@ def test_mpc_delay_auto_is_the_plant_delay():
 @pytest.mark.parametrize(
     "args",
     [
-        ("--controller", "drl", "--mpc-delay", "0.2"),
-        ("--controller", "ipo", "--mpc-tau", "0.2"),
-        ("--controller", "mpc", "--mpc-delay", "soon"),
-        ("--controller", "mpc", "--mpc-tau", "0"),
+        ("--controller", "drl", "--model-delay", "0.2"),
+        ("--controller", "ipo", "--model-tau", "0.2"),
+        ("--controller", "mpc", "--model-delay", "soon"),
+        ("--controller", "mpc", "--model-tau", "0"),
     ],
 )
 def test_bad_delay_options_are_one_line_errors(args):
