@@ -219,13 +219,3 @@ class BatchSpec:
         from sumo_acc.batch.reduction import reduced
 
         return reduced(self)
-
-    # Compatibility for commands/reproduce.py and batch/runner.py until their rewrite lands:
-    # every kind is registered and parsing checks everything, so nothing is ever unavailable.
-    def unavailable(self) -> list[str]:
-        """Always empty (kept for callers written when parts could be missing)."""
-        return []
-
-    def available_only(self) -> BatchSpec:
-        """This batch (kept for callers written when parts could be missing)."""
-        return self

@@ -176,11 +176,8 @@ def _components(
     return tuple(out)
 
 
-def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> BatchSpec:
-    """Validate a parsed TOML document (docs/batch.md, "The file"); builds no component.
-
-    ``strict`` is accepted and ignored (kept for callers written when parts could be missing).
-    """
+def parse_batch(doc: Mapping[str, Any], source: Path) -> BatchSpec:
+    """Validate a parsed TOML document (docs/batch.md, "The file"); builds no component."""
     src = str(source)
     check_keys(doc, _TOP, src)
     name, description, seeds, traj = _header(doc, src)
@@ -207,11 +204,8 @@ def parse_batch(doc: Mapping[str, Any], source: Path, strict: bool = True) -> Ba
     )
 
 
-def load_batch(path: str | Path, strict: bool = True) -> BatchSpec:
-    """Read and validate a batch file, or raise a one-line error naming the file and key.
-
-    ``strict``: see :func:`parse_batch`.
-    """
+def load_batch(path: str | Path) -> BatchSpec:
+    """Read and validate a batch file, or raise a one-line error naming the file and key."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -223,4 +217,4 @@ def load_batch(path: str | Path, strict: bool = True) -> BatchSpec:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise UserInputError(f"{path}: not valid TOML: {exc}") from None
-    return parse_batch(doc, path.resolve(), strict=strict)
+    return parse_batch(doc, path.resolve())

@@ -678,9 +678,6 @@ def run_in_memory(
     columns: see :func:`execute`); ``raise_errors`` then raises an episode's error instead of
     recording it. With ``pool`` they run on its workers.
     """
-    missing = spec.unavailable()
-    if missing:
-        raise UserInputError(f"{spec.source}: cannot run: {missing[0]}")
     episodes = spec.episodes()
     if pool is None:
         return [execute(ep, keep_result=True, raise_errors=raise_errors) for ep in episodes]
@@ -692,9 +689,6 @@ def _plan(
     spec: BatchSpec, store: ResultStore, retry_failed: bool
 ) -> tuple[list[Episode], list[Episode]]:
     """Every episode of ``spec`` and those still to run (no result yet, or a retried failure)."""
-    missing = spec.unavailable()
-    if missing:
-        raise UserInputError(f"{spec.source}: cannot run: {missing[0]}")
     store.prepare()
     episodes = spec.episodes()
     ids = [ep.id for ep in episodes]

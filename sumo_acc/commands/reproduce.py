@@ -160,7 +160,6 @@ def _status_row(section: str, title: str, file: str = "", **fields: Any) -> dict
         "failed": 0,
         "wall_s": 0.0,
         "state": "",
-        "skipped_parts": [],
     }
     row.update(fields)
     return row
@@ -208,27 +207,12 @@ def _load_all(
     for exp in chosen:
         row = _status_row(exp.section, exp.title, exp.file)
         rows.append(row)
-        try:
-            spec = load_batch(folder / exp.file, strict=False)
-        except UserInputError as exc:
-            row["state"] = "skipped"
-            row["skipped_parts"] = [str(exc)]
-            print(f"[{exp.section}] skipped: {exc}")
-            continue
+        spec = load_batch(folder / exp.file)  # a bad file is a one-line error before any run
         row["batch"] = spec.name
         if quick:
             spec = spec.reduced()
-        missing = spec.unavailable()
-        for msg in missing:
-            print(f"[{exp.section}] skipping {msg}")
-        row["skipped_parts"] = missing
-        runnable = spec.available_only()
-        if runnable is None:
-            row["state"] = "skipped"
-            print(f"[{exp.section}] skipped: nothing of {exp.file} is available yet")
-            continue
-        print(f"[{exp.section}] {exp.title}: {len(runnable.episodes())} episodes")
-        specs[exp.section] = runnable
+        print(f"[{exp.section}] {exp.title}: {len(spec.episodes())} episodes")
+        specs[exp.section] = spec
     return rows, specs
 
 
@@ -256,7 +240,7 @@ def _run_all(
                 "ran": report.ran,
                 "failed": int((report.table["status"] == "failed").sum()),
                 "wall_s": report.wall_s,
-                "state": "partial" if row["skipped_parts"] else "complete",
+                "state": "complete",
             }
         )
         print(
@@ -314,11 +298,8 @@ def run(args: argparse.Namespace) -> int:
     print()
     print(
         format_table(
-            [
-                {**r, "wall [s]": r["wall_s"], "skipped parts": len(r["skipped_parts"])}
-                for r in rows
-            ],
-            ["section", "title", "state", "episodes", "ran", "failed", "wall [s]", "skipped parts"],
+            [{**r, "wall [s]": r["wall_s"]} for r in rows],
+            ["section", "title", "state", "episodes", "ran", "failed", "wall [s]"],
         )
     )
     print(f"total wall time: {total:.1f} s")

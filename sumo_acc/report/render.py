@@ -29,7 +29,6 @@ RUN_COLUMNS = [
     "failed",
     "wall now [s]",
     "wall, all runs [s]",
-    "skipped parts",
 ]
 
 
@@ -88,7 +87,6 @@ def header(res: Results) -> list[str]:
             "failed": e["failed"],
             "wall now [s]": e["wall_s"],
             "wall, all runs [s]": by_batch.get(e["batch"], {}).get("wall_s_all_runs"),
-            "skipped parts": "; ".join(e.get("skipped_parts", [])) or "-",
         }
         for e in meta.get("experiments", [])
     ]

@@ -1,4 +1,4 @@
-"""The paper suite: shipped batch files load, unavailable parts are skipped, the report builds."""
+"""The paper suite: shipped batch files load and reduce, the report builds."""
 
 from __future__ import annotations
 
