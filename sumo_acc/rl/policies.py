@@ -29,7 +29,8 @@ Everything here plugs into stable-baselines3 through its documented extension po
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any, cast
 
 import numpy as np
@@ -137,13 +138,57 @@ class PinnedMLP(nn.Module):
         return th.tanh(z + self.offset)
 
 
-class RewardCritic(ContinuousCritic):
-    """SB3's critic plus the known stage reward: Q(s, a) = -min(c(s, u(a)), 1) + N(s, a).
+@contextmanager
+def batch_norm_eval(module: nn.Module) -> Iterator[None]:
+    """Every batch-norm layer of ``module`` in eval mode (running statistics) inside the block."""
+    layers = [m for m in module.modules() if isinstance(m, nn.modules.batchnorm._BatchNorm)]
+    modes = [m.training for m in layers]
+    for m in layers:
+        m.eval()
+    try:
+        yield
+    finally:
+        for m, mode in zip(layers, modes, strict=True):
+            m.train(mode)
+
+
+class ObjectiveCritic(ContinuousCritic):
+    """SB3's critic whose actor objective ``q1_forward`` uses its running BN statistics.
+
+    SB3's ``TD3.train`` (DDPG too) computes the actor loss ``-mean Q(s, mu(s))`` with the critic
+    in train mode. A batch-norm layer after the first ``Linear`` of [s, a] then subtracts the
+    batch mean of ``W_a a``, so the loss is blind to any shift of all the batch's actions alike:
+    the per-sample action gradients sum to zero and the actor's output level is never learned
+    (docs/rl.md, "Batch normalisation"). In eval mode the normalisation is a fixed affine map and
+    the gradient is that of Q. Nothing else in SB3 calls ``q1_forward``, and the running
+    statistics are not updated by it (the actor's batches of ``mu(s)`` are not replay data).
 
     Args:
         *args: As for ``ContinuousCritic``.
-        reward_params: Problem parameters of the cost (and the action -> u map).
+        objective_bn_eval: Evaluate ``q1_forward`` with running statistics (the fix); ``False``
+            is SB3's behaviour, kept to measure the difference.
         **kwargs: As for ``ContinuousCritic``.
+    """
+
+    def __init__(self, *args: Any, objective_bn_eval: bool = True, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.objective_bn_eval = bool(objective_bn_eval)
+
+    def q1_forward(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """Q-value of the first head (the actor's objective)."""
+        if not self.objective_bn_eval:
+            return super().q1_forward(obs, actions)
+        with batch_norm_eval(self):
+            return super().q1_forward(obs, actions)
+
+
+class RewardCritic(ObjectiveCritic):
+    """The critic plus the known stage reward: Q(s, a) = -min(c(s, u(a)), 1) + N(s, a).
+
+    Args:
+        *args: As for :class:`ObjectiveCritic`.
+        reward_params: Problem parameters of the cost (and the action -> u map).
+        **kwargs: As for :class:`ObjectiveCritic`.
     """
 
     def __init__(self, *args: Any, reward_params: ACCParams, **kwargs: Any) -> None:
@@ -177,6 +222,8 @@ class BNTD3Policy(TD3Policy):
         pin_action: If set, the actor's action at observation 0 (see :class:`PinnedMLP`).
         dead_zone: Soft-threshold half-width of a pinned actor (pre-activation units).
         reward_params: If set, the critic is a :class:`RewardCritic` for this cost.
+        objective_bn_eval: The actor's objective uses the critic's running BN statistics
+            (:class:`ObjectiveCritic`); ``False`` is SB3's train-mode objective.
         **kwargs: As for ``TD3Policy``.
     """
 
@@ -188,9 +235,11 @@ class BNTD3Policy(TD3Policy):
         pin_action: float | None = None,
         dead_zone: float = 0.0,
         reward_params: ACCParams | None = None,
+        objective_bn_eval: bool = True,
         **kwargs: Any,
     ):
         self.reward_params = reward_params
+        self.objective_bn_eval = bool(objective_bn_eval)
         self.batch_norm = bool(batch_norm)
         self.actor_lr_scale = float(actor_lr_scale)
         self.pin_action = None if pin_action is None else float(pin_action)
@@ -215,12 +264,14 @@ class BNTD3Policy(TD3Policy):
     def make_critic(
         self, features_extractor: BaseFeaturesExtractor | None = None
     ) -> ContinuousCritic:
-        """SB3's critic or a :class:`RewardCritic`; Q networks rebuilt with optional batch norm."""
+        """An :class:`ObjectiveCritic` or a :class:`RewardCritic`; Q nets with optional BN."""
+        kwargs = self._update_features_extractor(self.critic_kwargs, features_extractor)
+        kwargs["objective_bn_eval"] = self.objective_bn_eval
         if self.reward_params is None:
-            critic = super().make_critic(features_extractor)
+            critic: ObjectiveCritic = ObjectiveCritic(**kwargs)
         else:
-            kwargs = self._update_features_extractor(self.critic_kwargs, features_extractor)
-            critic = RewardCritic(**kwargs, reward_params=self.reward_params).to(self.device)
+            critic = RewardCritic(**kwargs, reward_params=self.reward_params)
+        critic = critic.to(self.device)
         first = critic.q_networks[0]
         assert isinstance(first, nn.Sequential) and isinstance(first[0], nn.Linear)
         n_in = first[0].in_features  # features + action
@@ -249,5 +300,6 @@ class BNTD3Policy(TD3Policy):
             pin_action=self.pin_action,
             dead_zone=self.dead_zone,
             reward_params=self.reward_params,
+            objective_bn_eval=self.objective_bn_eval,
         )
         return data

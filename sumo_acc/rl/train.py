@@ -87,8 +87,14 @@ def build_model(
     env: DummyVecEnv,
     params: ACCParams | None = None,
     tensorboard_log: str | None = None,
+    policy_overrides: dict[str, Any] | None = None,
 ) -> BaseAlgorithm:
-    """SB3's algorithm with the configured hyper-parameters (paper defaults, section 3)."""
+    """SB3's algorithm with the configured hyper-parameters (paper defaults, section 3).
+
+    ``policy_overrides`` are extra :class:`BNTD3Policy` arguments (ddpg/td3), e.g.
+    ``objective_bn_eval=False`` for SB3's train-mode actor objective (docs/rl.md, "Batch
+    normalisation"); they are not part of :class:`TrainConfig`.
+    """
     params = params or ACCParams()
     policy_kwargs: dict[str, Any] = {
         "net_arch": list(config.hidden),
@@ -128,6 +134,7 @@ def build_model(
         policy_kwargs["dead_zone"] = config.dead_zone
     if config.reward_critic:
         policy_kwargs["reward_params"] = params
+    policy_kwargs.update(policy_overrides or {})
     noise = exploration_noise(config, sigma, n_act, params.dt)
     algo = TD3_FAMILY[config.algo]  # SAC returned above
     return algo(BNTD3Policy, env, action_noise=noise, policy_kwargs=policy_kwargs, **common)

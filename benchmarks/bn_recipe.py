@@ -1,0 +1,118 @@
+"""The paper's batch-norm recipe (``sumo-acc train`` defaults) before and after the BN fix.
+
+Trains the same configuration, steps and seeds with SB3's train-mode actor objective
+(``sb3``, the divergence) and with :class:`sumo_acc.rl.policies.ObjectiveCritic` (``fixed``),
+and optionally the other candidates of docs/rl.md, "Batch normalisation":
+
+* ``soft-stats``: SB3's objective, but the target networks' BN statistics soft-updated with
+  ``tau`` like their weights instead of hard-copied every update;
+* ``no-bn``: the paper's settings without batch norm.
+
+Every ``--eval-every`` transitions it prints the mean validation cost (the 20 fixed states of
+``train``), the fraction of saturated actions (|a| > 0.99) and the mean Q of the critic on a
+replay sample (rewards lie in [-1, 0], so Q must lie in [-1 / (1 - gamma), 0]). Usage::
+
+    nice python benchmarks/bn_recipe.py --steps 40000 --seeds 0 1 --jobs 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+import numpy as np
+
+VARIANTS = ("sb3", "fixed", "soft-stats", "no-bn")
+SATURATED = 0.99  # |action| above this is at the tanh bound
+
+
+def _markers(model: Any) -> tuple[float, float]:
+    """Saturated-action fraction and mean eval-mode Q on a replay sample (divergence markers)."""
+    import torch as th
+
+    data = model.replay_buffer.sample(1000)
+    model.policy.set_training_mode(False)
+    with th.no_grad():
+        act = model.actor(data.observations)
+        q = model.critic.q1_forward(data.observations, act)
+    return float((act.abs() > SATURATED).float().mean()), float(q.mean())
+
+
+def _soft_stats_callback(model: Any, tau: float) -> Any:
+    """Turn off SB3's hard copy of BN statistics; soft-update them with ``tau`` per step."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.utils import polyak_update
+
+    pairs = [
+        (model.actor_batch_norm_stats, model.actor_batch_norm_stats_target),
+        (model.critic_batch_norm_stats, model.critic_batch_norm_stats_target),
+    ]
+    model.actor_batch_norm_stats_target, model.critic_batch_norm_stats_target = [], []
+    model.actor_batch_norm_stats, model.critic_batch_norm_stats = [], []
+
+    class SoftStats(BaseCallback):
+        def _on_step(self) -> bool:
+            if self.num_timesteps > model.learning_starts:
+                for online, target in pairs:
+                    polyak_update(online, target, tau)
+            return True
+
+    return SoftStats()
+
+
+def run(variant: str, seed: int, steps: int, eval_every: int) -> dict[str, Any]:
+    """Train one variant and seed; the validation curve and markers at every evaluation."""
+    import torch as th
+
+    from sumo_acc.params import ACCParams
+    from sumo_acc.rl.config import TrainConfig
+    from sumo_acc.rl.evaluation import episode_costs, sb3_batch_policy, validation_states
+    from sumo_acc.rl.train import build_model, make_env
+
+    th.set_num_threads(1)
+    config = TrainConfig(total_steps=steps, seed=seed, batch_norm=variant != "no-bn")
+    params = ACCParams()
+    env = make_env(params, 1, None, seed)
+    overrides = {"objective_bn_eval": variant in ("fixed", "no-bn")}
+    model = build_model(config, env, params, policy_overrides=overrides)
+    callback = _soft_stats_callback(model, config.tau) if variant == "soft-stats" else None
+    states = validation_states(config.n_val)
+    curve: list[tuple[int, float, float, float]] = []
+    t0 = time.perf_counter()
+    while model.num_timesteps < steps:
+        model.learn(eval_every, callback=callback, reset_num_timesteps=False)
+        cost = float(np.mean(episode_costs(sb3_batch_policy(model), states, params)))
+        curve.append((int(model.num_timesteps), cost, *_markers(model)))
+    env.close()
+    return {"variant": variant, "seed": seed, "curve": curve, "wall": time.perf_counter() - t0}
+
+
+def main() -> None:
+    """Run the variants and seeds, print each curve and the per-step mean over the seeds."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=40_000)
+    ap.add_argument("--eval-every", type=int, default=5_000)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    ap.add_argument("--variants", nargs="+", choices=VARIANTS, default=["sb3", "fixed"])
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (one thread each)")
+    a = ap.parse_args()
+    jobs = [(v, s, a.steps, a.eval_every) for v in a.variants for s in a.seeds]
+    with ProcessPoolExecutor(max_workers=a.jobs) as pool:
+        results = list(pool.map(run, *zip(*jobs, strict=True)))
+    print("variant     seed   steps  val_cost  saturated  mean_Q")
+    for r in results:
+        for step, cost, sat, q in r["curve"]:
+            print(f"{r['variant']:<11} {r['seed']:>4} {step:>7} {cost:9.2f} {sat:10.3f} {q:7.2f}")
+        print(f"{r['variant']:<11} {r['seed']:>4}  wall {r['wall']:.0f} s")
+    print("\nmean validation cost over seeds (min-max)")
+    for v in a.variants:
+        rows = [r["curve"] for r in results if r["variant"] == v]
+        for k, (step, *_rest) in enumerate(rows[0]):
+            costs = [c[k][1] for c in rows]
+            print(f"{v:<11} {step:>7} {np.mean(costs):9.2f} ({min(costs):.2f}-{max(costs):.2f})")
+
+
+if __name__ == "__main__":
+    main()
