@@ -14,7 +14,9 @@ Everything here plugs into stable-baselines3 through its documented extension po
   optimizer before each update; :class:`ScaledAdam` applies the factor at step time).
   SB3 already copies BN running statistics into the target networks (TD3.train) and switches the
   policy between train mode (updates) and eval mode (rollouts, prediction), and ``save``/``load``
-  keep the running statistics, which live in the modules' state dicts.
+  keep the running statistics, which live in the modules' state dicts. The critic is an
+  :class:`ObjectiveCritic`: the actor's objective goes through its BN layers in eval mode, without
+  which the paper's recipe diverges (docs/rl.md, "Batch normalisation").
 * ``pin_action`` (off by default) makes the actor ``tanh(h(x) - h(0) + atanh(a_eq))``
   (:class:`PinnedMLP`): its action at the equilibrium x = 0 is exactly ``a_eq``, the action
   for u = 0. With the lead at constant speed x = 0, u = 0 is the equilibrium of the optimal
