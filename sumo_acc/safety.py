@@ -124,3 +124,66 @@ def safety_metrics(
         "iso_decel_excess": decel_excess,
         "iso_jerk_excess": jerk_excess,
     }
+
+
+# ---------------------------------------------------------------- the lead's predicted motion
+
+LEAD_MODELS = ("constant", "braking", "measured")  # docs/safety.md section 4
+
+
+def stopping_accel(v0: float, accel: np.ndarray, dt: float) -> np.ndarray:
+    """Per-step accelerations [m/s^2] of a lead that never reverses.
+
+    Each step's value of ``accel`` is held over the step, except that a deceleration which would
+    take the lead below standstill within the step is cut to stop it exactly at the step's end
+    (-v/dt), and a stopped lead stays stopped under a negative value (docs/safety.md section 4).
+    """
+    out = np.empty(len(accel))
+    v = float(v0)
+    for k, a in enumerate(accel):
+        out[k] = max(float(a), -v / dt)
+        v = max(0.0, v + out[k] * dt)
+    return out
+
+
+def lead_offsets(v0: float, accel: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """The lead's deviation from constant speed after each of the steps of ``accel``.
+
+    Returns (ds, dv): ds_k = s_k - s_0 - v0 k dt [m] and dv_k = v_k - v0 [m/s] for k = 1..n,
+    with the per-step accelerations already the effective ones (:func:`stopping_accel`) and
+    integrated exactly (constant acceleration over a step, as the COM scene moves its lead).
+    """
+    a = np.asarray(accel, dtype=float)
+    dv_end = np.cumsum(a) * dt
+    dv_start = np.concatenate([[0.0], dv_end[:-1]])
+    ds = np.cumsum(dv_start * dt + 0.5 * a * dt * dt)
+    return ds, dv_end
+
+
+def lead_model_accel(
+    model: str, v_lead: float, a_lead: float, b_lead: float, dt: float, n: int
+) -> np.ndarray:
+    """The n per-step lead accelerations [m/s^2] a constrained MPC assumes (docs/safety.md 4).
+
+    ``constant``: zero; ``braking``: the worst case, -``b_lead`` down to standstill;
+    ``measured``: the measured ``a_lead`` held (down to standstill when negative).
+    """
+    if model not in LEAD_MODELS:
+        raise ValueError(f"unknown lead model {model!r}; choose one of {', '.join(LEAD_MODELS)}")
+    raw = {"constant": 0.0, "braking": -b_lead, "measured": a_lead}[model]
+    if not math.isfinite(raw):
+        raw = 0.0  # no measured acceleration: the constant-speed model
+    return stopping_accel(v_lead, np.full(n, raw), dt)
+
+
+def braking_profile(
+    v_lead: float, decel: float, t_start: float, dt: float, n: int
+) -> tuple[float, ...]:
+    """A lead that cruises until ``t_start`` [s], then brakes at ``decel`` [m/s^2] to standstill.
+
+    One acceleration per control step (n steps of ``dt`` [s]); the braking step that reaches
+    standstill is cut so the lead stops exactly at its end (:func:`stopping_accel`).
+    """
+    k0 = round(t_start / dt)
+    raw = np.concatenate([np.zeros(min(k0, n)), np.full(max(0, n - k0), -float(decel))])
+    return tuple(float(a) for a in stopping_accel(v_lead, raw, dt))

@@ -34,6 +34,14 @@ CONTROLLERS = Registry(
         "linear": Component(
             "sumo_acc.controllers.linear:LinearACCConfig", "sumo_acc.controllers.linear:LinearACC"
         ),
+        "mpc-safe": Component(
+            "sumo_acc.controllers.safe_config:SafeMPCConfig",
+            "sumo_acc.controllers.safe_config:build_mpc",
+        ),
+        "ipo-safe": Component(
+            "sumo_acc.controllers.safe_config:SafeIPOConfig",
+            "sumo_acc.controllers.safe_config:build_ipo",
+        ),
         "sumo-acc": Component(
             "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
             "sumo_acc.controllers.sumo_builtin:build",

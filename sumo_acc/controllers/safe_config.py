@@ -1,0 +1,132 @@
+"""Configs of the hard-constrained MPC and IPO (light: no solver imported; docs/safety.md 4).
+
+:func:`build_mpc` and :func:`build_ipo` are the only places that import
+:mod:`sumo_acc.controllers.safe_mpc` (CasADi).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
+
+from sumo_acc.controllers.mpc_config import (
+    Delay,
+    check_delay,
+    check_horizon,
+    check_tau,
+    resolved_delay,
+)
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.safety import SafetyParams
+
+if TYPE_CHECKING:
+    from sumo_acc.controllers.base import Controller
+
+LeadModel = Literal["constant", "braking", "measured"]
+
+
+def _safety(d_min: float, t_min: float) -> SafetyParams:
+    return SafetyParams(d_min=d_min, t_min=t_min)
+
+
+@dataclass(frozen=True)
+class SafeMPCConfig:
+    """MPC with the safety gap as a hard constraint under a lead model (docs/safety.md 4)."""
+
+    horizon: float = field(
+        default=5.0, metadata={"help": "prediction horizon", "unit": "s", "abbrev": "h"}
+    )
+    lead_model: LeadModel = field(
+        default="braking",
+        metadata={"help": "lead the constraint holds against: constant, braking or measured"},
+    )
+    b_lead: float = field(
+        default=6.0,
+        metadata={"help": "the braking lead model's deceleration", "unit": "m/s^2"},
+    )
+    d_min: float = field(default=2.0, metadata={"help": "safety gap at standstill", "unit": "m"})
+    t_min: float = field(default=0.5, metadata={"help": "safety gap's time part", "unit": "s"})
+    model_delay: Delay = field(
+        default=None,
+        metadata={
+            "help": "actuation delay the prediction carries: seconds, auto (the plant's) or none",
+            "unit": "s",
+        },
+    )
+    model_tau: float | None = field(
+        default=None,
+        metadata={"help": "actuator lag the model assumes; none = the problem's", "unit": "s"},
+    )
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.horizon) and self.horizon > 0):
+            raise UserInputError(
+                f"horizon must be a positive number of seconds, got {self.horizon!r}"
+            )
+        if not (math.isfinite(self.b_lead) and self.b_lead > 0):
+            raise UserInputError(f"b_lead must be a positive number of m/s^2, got {self.b_lead!r}")
+        _safety(self.d_min, self.t_min)
+        if self.model_delay != "auto":
+            check_delay(self.model_delay, "model_delay")
+        check_tau(self.model_tau)
+
+    def check(self, params: ACCParams) -> None:
+        """The horizon is a multiple of ``dt`` and at most the episode."""
+        check_horizon(self.horizon, params)
+
+
+@dataclass(frozen=True)
+class SafeIPOConfig:
+    """The whole-episode optimum under the hard safety constraint (docs/safety.md 4)."""
+
+    lead_brake: tuple[float, float] | None = field(
+        default=None,
+        metadata={
+            "help": "the known lead: [t_start s, decel m/s^2] braking to standstill; none = cruise"
+        },
+    )
+    d_min: float = field(default=2.0, metadata={"help": "safety gap at standstill", "unit": "m"})
+    t_min: float = field(default=0.5, metadata={"help": "safety gap's time part", "unit": "s"})
+    n_steps: int | None = field(
+        default=None,
+        metadata={"help": "plan length; none = the episode length", "unit": "steps"},
+    )
+
+    def __post_init__(self) -> None:
+        _safety(self.d_min, self.t_min)
+        if self.n_steps is not None and self.n_steps < 1:
+            raise UserInputError(f"n_steps must be >= 1, got {self.n_steps}")
+        lb = self.lead_brake
+        if lb is not None and not (len(lb) == 2 and lb[0] >= 0 and lb[1] > 0):
+            raise UserInputError(
+                f"lead_brake must be [t_start >= 0 s, decel > 0 m/s^2], got {list(lb)!r}"
+            )
+
+
+def build_mpc(params: ACCParams, config: SafeMPCConfig) -> Controller:
+    """The constrained MPC of ``config``."""
+    from sumo_acc.controllers.safe_mpc import SafeMPC
+
+    return SafeMPC(
+        params,
+        horizon=config.horizon,
+        lead_model=config.lead_model,
+        b_lead=config.b_lead,
+        sp=_safety(config.d_min, config.t_min),
+        delay=resolved_delay(config.model_delay),
+        tau=config.model_tau,
+    )
+
+
+def build_ipo(params: ACCParams, config: SafeIPOConfig) -> Controller:
+    """The constrained IPO of ``config``."""
+    from sumo_acc.controllers.safe_mpc import SafeIPO
+
+    return SafeIPO(
+        params,
+        n_steps=config.n_steps,
+        lead_brake=config.lead_brake,
+        sp=_safety(config.d_min, config.t_min),
+    )
