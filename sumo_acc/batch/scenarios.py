@@ -8,7 +8,10 @@ a check that what it needs is installed, and the episode function. Kinds:
     A point lead on an empty road (docs/experiments.md sections 4.1-4.4): ``grid`` (a name of
     :data:`sumo_acc.params.GRIDS`) or ``x0`` (one state [e, e_v, a] or a list of them), ``v0``
     (ego initial speed [m/s], one value or a list; the lead starts at ``v0 + e_v``), and an optional
-    ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step.
+    ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step, or
+    ``lead_brake = [t_start, decel]`` [s, m/s^2]: the lead brakes from t_start to standstill
+    (docs/safety.md section 5). ``collisions = true`` ends an episode at a negative gap and
+    records the impact speed (by default the COM only records the gap).
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
     batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults: the
@@ -60,6 +63,8 @@ class ScenarioCase:
     lead_accel: float | tuple[float, ...] | None = None  # lead acceleration [m/s^2]
     duration_s: float | None = None  # episode length [s]; None = the scene's or episode_s
     sumo_options: tuple[tuple[str, str], ...] = ()  # SUMO's own options (name, value), checked
+    collisions: bool = False  # COM: end the episode at a negative gap
+    lead_brake: tuple[float, float] | None = None  # COM: [t_start s, decel m/s^2] to standstill
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns); absent = None."""
@@ -80,12 +85,22 @@ class ScenarioCase:
             if la is None
             else (f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"),
             "duration_s": self.duration_s,
+            "collisions": self.collisions or None,
+            "scenario_brake": brake_key(self.lead_brake),
         }
 
     @staticmethod
     def columns() -> tuple[str, ...]:
         """The names :meth:`config` returns."""
         return tuple(ScenarioCase("", "", (0.0, 0.0, 0.0), 0.0).config())
+
+
+def brake_key(lead_brake: Any) -> str | None:
+    """A braking lead [t_start s, decel m/s^2] as one cell ("2/6"); None for none."""
+    if lead_brake is None:
+        return None
+    t_start, decel = lead_brake
+    return f"{float(t_start):g}/{float(decel):g}"
 
 
 # (case, controller, plant config, params, seed) -> result
@@ -99,7 +114,15 @@ class ScenarioKind:
 
     keys: frozenset[str]  # keys allowed in its [[scenarios]] table besides name and kind
     expand: ExpandFn  # table -> cases; raises UserInputError naming the key
-    episode: EpisodeFn  # (case, controller, plant config, params, seed) -> result
+    episode: EpisodeFn  def brake_key(lead_brake: Any) -> str | None:
+    """A braking lead [t_start s, decel m/s^2] as one cell ("2/6"); None for none."""
+    if lead_brake is None:
+        return None
+    t_start, decel = lead_brake
+    return f"{float(t_start):g}/{float(decel):g}"
+
+
+# (case, controller, plant config, params, seed) -> result
 
 
 # ---------------------------------------------------------------- value parsing helpers
@@ -159,6 +182,11 @@ def _expand_com(
     else:
         states = initial_states(table["x0"], where)
     speeds = numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
+    collisions = table.get("collisions", False)
+    if not isinstance(collisions, bool):
+        raise UserInputError(f"{where}: collisions must be true or false, got {collisions!r}")
+    if "lead_brake" in table:
+        return _expand_braking(table, where, states, speeds, grid, collisions, params)
     lead: float | tuple[float, ...] | None = None
     if "lead_accel" in table:
         la = table["lead_accel"]
@@ -189,10 +217,54 @@ def _expand_com(
                     f"{where}: x0 e {e:g} with v0 {v0:g} puts the lead behind the ego"
                 )
     return [
-        ScenarioCase(name, "com", x0, v0, i, grid=grid, lead_accel=lead)
+        ScenarioCase(name, "com", x0, v0, i, grid=grid, lead_accel=lead, collisions=collisions)
         for v0 in speeds
         for i, x0 in enumerate(states)
     ]
+
+
+def _expand_braking(
+    table: Mapping[str, Any],
+    where: str,
+    states: list[tuple[float, float, float]],
+    speeds: list[float],
+    grid: str,
+    collisions: bool,
+    params: ACCParams,
+) -> list[ScenarioCase]:
+    """Cases of a lead braking to standstill: ``lead_brake = [t_start s, decel m/s^2]``."""
+    from sumo_acc.safety import braking_profile
+
+    if "lead_accel" in table:
+        raise UserInputError(f"{where}: give at most one of lead_accel or lead_brake")
+    lb = table["lead_brake"]
+    if not (isinstance(lb, list) and len(lb) == 2):
+        raise UserInputError(f"{where}: lead_brake must be [t_start s, decel m/s^2], got {lb!r}")
+    t_start = number(lb[0], where, "lead_brake[0]", 0.0, params.episode_s)
+    decel = number(lb[1], where, "lead_brake[1]", 1e-9, STATE_BOUND[2])
+    out = []
+    for v0 in speeds:
+        for i, (e, ev, a) in enumerate(states):
+            if v0 + ev < 0 or e + params.d0 + params.t_g * v0 < 0:
+                raise UserInputError(
+                    f"{where}: x0 {[e, ev, a]} with v0 {v0:g} puts the lead behind the ego or "
+                    "gives it a negative speed"
+                )
+            prof = braking_profile(v0 + ev, decel, t_start, params.dt, params.n_steps)
+            out.append(
+                ScenarioCase(
+                    table["name"],
+                    "com",
+                    (e, ev, a),
+                    v0,
+                    i,
+                    grid=grid,
+                    lead_accel=prof,
+                    collisions=collisions,
+                    lead_brake=(t_start, decel),
+                )
+            )
+    return out
 
 
 def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
@@ -206,7 +278,7 @@ def com_episode_fn(
     case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
     """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
-    scene = PointLeadScene(_lead_accel_fn(case.lead_accel))
+    scene = PointLeadScene(_lead_accel_fn(case.lead_accel), detect_collisions=case.collisions)
     with ControlLoop(scene, make_plant(plant, params), params) as loop:
         return run_episode(controller, loop, np.array(case.x0), case.v0)
 
@@ -321,7 +393,7 @@ def _highway_kind() -> Any:
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
-        keys=frozenset({"grid", "x0", "v0", "lead_accel"}),
+        keys=frozenset({"grid", "x0", "v0", "lead_accel", "lead_brake", "collisions"}),
         expand=_expand_com,
         episode=com_episode_fn,
     ),
