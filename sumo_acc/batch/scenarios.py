@@ -114,15 +114,7 @@ class ScenarioKind:
 
     keys: frozenset[str]  # keys allowed in its [[scenarios]] table besides name and kind
     expand: ExpandFn  # table -> cases; raises UserInputError naming the key
-    episode: EpisodeFn  def brake_key(lead_brake: Any) -> str | None:
-    """A braking lead [t_start s, decel m/s^2] as one cell ("2/6"); None for none."""
-    if lead_brake is None:
-        return None
-    t_start, decel = lead_brake
-    return f"{float(t_start):g}/{float(decel):g}"
-
-
-# (case, controller, plant config, params, seed) -> result
+    episode: EpisodeFn  # (case, controller, plant config, params, seed) -> result
 
 
 # ---------------------------------------------------------------- value parsing helpers
