@@ -81,11 +81,15 @@ class SafeMPCConfig:
 class SafeIPOConfig:
     """The whole-episode optimum under the hard safety constraint (docs/safety.md 4)."""
 
-    lead_brake: tuple[float, float] | None = field(
+    brake_decel: float | None = field(
         default=None,
         metadata={
-            "help": "the known lead: [t_start s, decel m/s^2] braking to standstill; none = cruise"
+            "help": "the known lead brakes to standstill at this; none = it cruises",
+            "unit": "m/s^2",
         },
+    )
+    brake_start: float = field(
+        default=0.0, metadata={"help": "when the known lead starts braking", "unit": "s"}
     )
     d_min: float = field(default=2.0, metadata={"help": "safety gap at standstill", "unit": "m"})
     t_min: float = field(default=0.5, metadata={"help": "safety gap's time part", "unit": "s"})
@@ -98,11 +102,17 @@ class SafeIPOConfig:
         _safety(self.d_min, self.t_min)
         if self.n_steps is not None and self.n_steps < 1:
             raise UserInputError(f"n_steps must be >= 1, got {self.n_steps}")
-        lb = self.lead_brake
-        if lb is not None and not (len(lb) == 2 and lb[0] >= 0 and lb[1] > 0):
-            raise UserInputError(
-                f"lead_brake must be [t_start >= 0 s, decel > 0 m/s^2], got {list(lb)!r}"
-            )
+        d = self.brake_decel
+        if d is not None and not (math.isfinite(d) and d > 0):
+            raise UserInputError(f"brake_decel must be none or a number > 0, got {d!r}")
+        if not (math.isfinite(self.brake_start) and self.brake_start >= 0):
+            raise UserInputError(f"brake_start must be a number >= 0, got {self.brake_start!r}")
+
+    @property
+    def lead_brake(self) -> tuple[float, float] | None:
+        """(t_start [s], decel [m/s^2]) of the known lead, or None for a cruising one."""
+        d = self.brake_decel
+        return None if d is None else (self.brake_start, d)
 
 
 def build_mpc(params: ACCParams, config: SafeMPCConfig) -> Controller:
