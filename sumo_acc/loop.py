@@ -246,6 +246,11 @@ def summarize_columns(
     return out
 
 
+# How a hard-constrained controller met its constraint (docs/safety.md section 4): summary
+# columns of the controllers that report them, absent for the others.
+CONSTRAINT_COLUMNS = ("constraint_active_steps", "infeasible_steps", "slack_max")
+
+
 def run_episode(
     controller: Controller,
     loop: ControlLoop,
@@ -303,6 +308,7 @@ def run_episode(
     summary.update(loop.plant.summary())
     diag = controller.diagnostics()
     summary["solver_failures"] = int(diag.get("solver_failures", 0))
+    summary.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
     return EpisodeResult(rows, summary, diag)
 
 

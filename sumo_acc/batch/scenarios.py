@@ -10,7 +10,7 @@ a check that what it needs is installed, and the episode function. Kinds:
     (ego initial speed [m/s], one value or a list; the lead starts at ``v0 + e_v``), and an optional
     ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step, or
     ``lead_brake = [t_start, decel]`` [s, m/s^2]: the lead brakes from t_start to standstill
-    (docs/safety.md section 5). ``collisions = true`` ends an episode at a negative gap and
+    (docs/safety.md section 5). ``stop_at_collision = true`` ends an episode at a negative gap and
     records the impact speed (by default the COM only records the gap).
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
@@ -85,7 +85,7 @@ class ScenarioCase:
             if la is None
             else (f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"),
             "duration_s": self.duration_s,
-            "collisions": self.collisions or None,
+            "stop_at_collision": self.collisions or None,
             "scenario_brake": brake_key(self.lead_brake),
         }
 
@@ -174,9 +174,11 @@ def _expand_com(
     else:
         states = initial_states(table["x0"], where)
     speeds = numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
-    collisions = table.get("collisions", False)
+    collisions = table.get("stop_at_collision", False)
     if not isinstance(collisions, bool):
-        raise UserInputError(f"{where}: collisions must be true or false, got {collisions!r}")
+        raise UserInputError(
+            f"{where}: stop_at_collision must be true or false, got {collisions!r}"
+        )
     if "lead_brake" in table:
         return _expand_braking(table, where, states, speeds, grid, collisions, params)
     lead: float | tuple[float, ...] | None = None
@@ -385,7 +387,7 @@ def _highway_kind() -> Any:
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
-        keys=frozenset({"grid", "x0", "v0", "lead_accel", "lead_brake", "collisions"}),
+        keys=frozenset({"grid", "x0", "v0", "lead_accel", "lead_brake", "stop_at_collision"}),
         expand=_expand_com,
         episode=com_episode_fn,
     ),
