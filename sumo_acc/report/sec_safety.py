@@ -71,14 +71,8 @@ def hard_constraint_table(df: pd.DataFrame) -> pd.DataFrame:
     how |= {"impact_speed": "max"}
     agg = {c: how.get(c, "mean") for c in cols}
     out = df.groupby(keys, sort=True, dropna=False).agg(agg).reset_index()
-    out.insert(
-        1,
-        "controller",
-        [
-            controller_label(k, m)
-            for k, m in zip(out["controller_kind"], out["lead_model"], strict=True)
-        ],
-    )
+    pairs = zip(out["controller_kind"], out["lead_model"], strict=True)
+    out.insert(1, "controller", [controller_label(k, m) for k, m in pairs])
     return out.rename(columns=COLUMNS)
 
 
