@@ -13,6 +13,7 @@ from typing import Any
 import pandas as pd
 
 from sumo_acc.batch.scenarios import brake_key
+from sumo_acc.batch.store import EPISODES, load_episodes
 from sumo_acc.report.context import Context
 from sumo_acc.report.markdown import md_table
 
@@ -24,7 +25,7 @@ COLUMNS = {  # result column -> table heading
     "safety_violations": "violations [steps]",
     "ttc_min": "min TTC [s]",
     "gap_min": "min gap [m]",
-    "collision": "collision",
+    "collisions": "collision",
     "impact_speed": "impact speed [m/s]",
     "infeasible_steps": "infeasible steps",
 }
@@ -67,7 +68,7 @@ def hard_constraint_table(df: pd.DataFrame) -> pd.DataFrame:
         return pd.DataFrame(columns=[*keys, "controller", *COLUMNS.values()])
     df = df.assign(lead_model=_col(df, "lead_model"))
     cols = [c for c in COLUMNS if c in df]
-    how = {"safety_violations": "sum", "ttc_min": "min", "gap_min": "min", "collision": "max"}
+    how = {"safety_violations": "sum", "ttc_min": "min", "gap_min": "min", "collisions": "max"}
     how |= {"impact_speed": "max"}
     agg = {c: how.get(c, "mean") for c in cols}
     out = df.groupby(keys, sort=True, dropna=False).agg(agg).reset_index()
@@ -82,7 +83,7 @@ def c4_verdict(table: pd.DataFrame) -> tuple[str, str]:
     Supported when the worst-case (braking) constrained MPC has no violation and no collision
     in any scenario and DRL violates the constraint in at least one; "not tested" without both.
     """
-    viol, coll = COLUMNS["safety_violations"], COLUMNS["collision"]
+    viol, coll = COLUMNS["safety_violations"], COLUMNS["collisions"]
     kind = table["controller_kind"]
     safe = table[(kind == "mpc-safe") & (table["lead_model"] == "braking")]
     drl = table[kind == "drl"]
@@ -102,12 +103,22 @@ def c4_verdict(table: pd.DataFrame) -> tuple[str, str]:
     )
 
 
-def section(ctx: Context, df: pd.DataFrame) -> str:
-    """Markdown: the hard-constraint table and c4's verdict (``df``: the batch's episodes)."""
+def load(ctx: Context) -> pd.DataFrame:
+    """The batch's episodes that ran (empty when it was not run)."""
+    folder = ctx.res.root / BATCH
+    if not (folder / EPISODES).is_file():
+        return pd.DataFrame()
+    df = load_episodes(folder)
+    return df[df["status"] != "failed"] if len(df) else df
+
+
+def section(ctx: Context) -> str:
+    """Markdown: the hard-constraint table and c4's verdict."""
+    df = load(ctx)
     if df.empty:
         return "_not run_ (`sumo-acc batch experiments/beyond_safety.toml`)\n\n"
     table = hard_constraint_table(df)
     state, evidence = c4_verdict(table)
     intro = "Smoke test (reduced run): numbers shown, not conclusions.\n\n" if ctx.quick else ""
-    rows = table.to_dict("records")
+    ctx.write_table(rows := table.to_dict("records"), BATCH)
     return intro + md_table(rows, nd=3) + f"\n**c4** ({state}): {evidence}\n"
