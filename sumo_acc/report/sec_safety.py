@@ -25,7 +25,7 @@ COLUMNS = {  # result column -> table heading
     "safety_violations": "violations [steps]",
     "ttc_min": "min TTC [s]",
     "gap_min": "min gap [m]",
-    "collisions": "collision",
+    "collided": "collision",
     "impact_speed": "impact speed [m/s]",
     "infeasible_steps": "infeasible steps",
 }
@@ -66,9 +66,10 @@ def hard_constraint_table(df: pd.DataFrame) -> pd.DataFrame:
     df = matched(df)
     if df.empty:
         return pd.DataFrame(columns=[*keys, "controller", *COLUMNS.values()])
-    df = df.assign(lead_model=_col(df, "lead_model"))
+    # impact_speed is set exactly when the ego collided (sumo_acc.loop)
+    df = df.assign(lead_model=_col(df, "lead_model"), collided=_col(df, "impact_speed").notna())
     cols = [c for c in COLUMNS if c in df]
-    how = {"safety_violations": "sum", "ttc_min": "min", "gap_min": "min", "collisions": "max"}
+    how = {"safety_violations": "sum", "ttc_min": "min", "gap_min": "min", "collided": "max"}
     how |= {"impact_speed": "max"}
     agg = {c: how.get(c, "mean") for c in cols}
     out = df.groupby(keys, sort=True, dropna=False).agg(agg).reset_index()
@@ -80,26 +81,32 @@ def hard_constraint_table(df: pd.DataFrame) -> pd.DataFrame:
 def c4_verdict(table: pd.DataFrame) -> tuple[str, str]:
     """Claim c4 from the table: the braking-model MPC keeps the constraint, DRL breaks it.
 
-    Supported when the worst-case (braking) constrained MPC has no violation and no collision
-    in any scenario and DRL violates the constraint in at least one; "not tested" without both.
+    Judged on the scenarios where the constraint can be kept at all: those where the
+    constrained optimum (``ipo-safe``, knowing the lead) has no violation. Supported when there
+    the worst-case (braking) constrained MPC has no violation and no collision and DRL violates
+    it in at least one; "not tested" without the three controllers.
     """
-    viol, coll = COLUMNS["safety_violations"], COLUMNS["collisions"]
+    viol, coll = COLUMNS["safety_violations"], COLUMNS["collided"]
     kind = table["controller_kind"]
     safe = table[(kind == "mpc-safe") & (table["lead_model"] == "braking")]
-    drl = table[kind == "drl"]
-    if safe.empty or drl.empty:
-        return "not tested", "needs mpc-safe (braking) and DRL in the safety batch"
-    both = safe[["scenario", viol]].merge(drl[["scenario", viol]], on="scenario")
-    safe_v, drl_v = int(both[f"{viol}_x"].sum()), int(both[f"{viol}_y"].sum())
-    safe_c = int(safe[coll].fillna(False).astype(bool).sum())
+    drl, opt = table[kind == "drl"], table[kind == "ipo-safe"]
+    if safe.empty or drl.empty or opt.empty:
+        return "not tested", "needs mpc-safe (braking), ipo-safe and DRL in the safety batch"
+    both = safe[["scenario", viol, coll]].merge(drl[["scenario", viol]], on="scenario")
+    both = both.merge(opt[["scenario", viol]].rename(columns={viol: "opt"}), on="scenario")
+    keep = both[both["opt"] == 0]
+    if keep.empty:
+        return "not tested", "no scenario where the constrained optimum keeps the constraint"
+    safe_v, drl_v = int(keep[f"{viol}_x"].sum()), int(keep[f"{viol}_y"].sum())
+    safe_c = int(keep[coll].astype(bool).sum())
     state = "supported" if safe_v == 0 and safe_c == 0 and drl_v > 0 else "not supported"
     per = "; ".join(
-        f"{r['scenario']}: {int(r[f'{viol}_x'])} vs {int(r[f'{viol}_y'])}"
+        f"{r['scenario']}: {int(r[f'{viol}_x'])} vs {int(r[f'{viol}_y'])} (optimum {int(r['opt'])})"
         for _, r in both.iterrows()
     )
     return state, (
-        f"violation steps, braking-model safe MPC vs DRL, per scenario: {per}; "
-        f"safe MPC collisions {safe_c}"
+        f"violation steps, braking-model safe MPC vs DRL (constrained optimum): {per}; judged "
+        f"where the optimum has none; safe MPC collisions there {safe_c}"
     )
 
 
