@@ -46,6 +46,32 @@ def discrete_matrices(params: ACCParams, h: float | None = None) -> tuple[np.nda
     return a_d, b_d
 
 
+@functools.cache
+def lead_column(params: ACCParams, h: float | None = None) -> np.ndarray:
+    """B_w (3,): how one RK4/ZOH step of ``h`` [s] (default ``params.dt``) takes a_lead in.
+
+    The COM is affine in the lead acceleration (e_v' = a_lead - a), so a step is
+    A_d x + B_d u + B_w a_lead (docs/mpc.md section "Lead-acceleration preview").
+    """
+    x = ca.SX.sym("x", 3)
+    w = ca.SX.sym("w")
+    f = com_step(x, 0.0, params, a_lead=w, h=h)
+    return np.array(ca.evalf(ca.jacobian(f, w)), dtype=float).reshape(3)
+
+
+@functools.cache
+def delayed_lead_column(params: ACCParams, delay: float) -> np.ndarray:
+    """The lead column of the buffered step of :func:`delayed_matrices` (zero on the buffer)."""
+    _m, r = delay_split(delay, params.dt)
+    col = np.zeros(3 + buffer_length(delay, params.dt))
+    if r:  # a_lead is held over the whole step, across the split
+        a_l, _b_l = discrete_matrices(params, params.dt - r)
+        col[:3] = a_l @ lead_column(params, r) + lead_column(params, params.dt - r)
+    else:
+        col[:3] = lead_column(params)
+    return col
+
+
 def buffer_length(delay: float, dt: float) -> int:
     """Commands a delay of ``delay`` [s] keeps in flight: m, plus one if it splits a step."""
     m, r = delay_split(delay, dt)
@@ -145,9 +171,34 @@ class CondensedProblem:
         self.lb = np.full(n, p.u_min)
         self.ub = np.full(n, p.u_max)
 
-    def predict(self, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
-        """Predicted states x_0..x_{n-1}, shape (n, nx) (nx = 3 without a delay)."""
-        return self.phi @ x0 + self.g @ u
+    def predict(self, u: np.ndarray, x0: np.ndarray, lead: np.ndarray | None = None) -> np.ndarray:
+        """Predicted states x_0..x_{n-1}, shape (n, nx) (nx = 3 without a delay).
+
+        ``lead``: the lead accelerations a_lead,0..a_lead,n-1 the prediction assumes [m/s^2]
+        (default none: zero, the paper's model).
+        """
+        x = self.phi @ x0 + self.g @ u
+        return x if lead is None else x + self._lead_g @ np.asarray(lead, dtype=float)
+
+    @functools.cached_property
+    def _lead_g(self) -> np.ndarray:
+        """H (n, nx, n): x_k's response to the lead accelerations, as g's to the inputs."""
+        n, p = self.n, self.params
+        col = delayed_lead_column(p, self.delay) if self.delay else lead_column(p)
+        a_d = delayed_matrices(p, self.delay)[0] if self.delay else discrete_matrices(p)[0]
+        h = np.zeros((n, self.nx, n))
+        for k in range(1, n):
+            h[k] = a_d @ h[k - 1]
+            h[k][:, k - 1] = col
+        return h
+
+    @functools.cached_property
+    def lead_matrix(self) -> np.ndarray:
+        """E (3n, n): the cost terms' offset z = M U + C x0 + E W for lead accelerations W."""
+        h, p = self._lead_g, self.params
+        jerk_scale = 1.0 / (p.tau * p.j_max)
+        zero = np.zeros((self.n, self.n))
+        return np.vstack([h[:, 0, :] / p.e_nmax, zero, -h[:, 2, :] * jerk_scale])
 
     def cost(self, u: np.ndarray, x0: np.ndarray) -> float:
         """Episode cost sum_{k<n} c(x_k, u_k)."""
@@ -195,6 +246,7 @@ class CondensedProblem:
         tol: float = 1e-9,
         max_iter: int = 100,
         eps: float | None = None,
+        offset: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, SolveInfo]:
         """Minimise the cost over lb <= U <= ub from ``u0`` (default 0); returns (U, y, info).
 
@@ -204,11 +256,14 @@ class CondensedProblem:
         across the kinks where plain Newton crawls. Bounds by projected Newton (Bertsekas 1982)
         with an Armijo search on the cost along the projection arc. ``y0`` warm-starts the
         duals. Stops when the projected gradient's largest entry is below ``tol``, a first-order
-        KKT residual.
+        KKT residual. ``offset`` (shape (3n,)) is added to z = M U + C x0: a known
+        disturbance, E W for lead accelerations W (:attr:`lead_matrix`).
         """
         eps = self.params.eps if eps is None else eps
         lb, ub, w, M = self.lb, self.ub, self.w, self.M
         c = self.C @ np.asarray(x0, dtype=float)
+        if offset is not None:
+            c = c + offset
         u = np.zeros(self.n) if u0 is None else np.clip(np.asarray(u0, dtype=float), lb, ub)
         z = M @ u + c
         r = np.sqrt(z * z + eps)

@@ -125,16 +125,20 @@ class NewtonSolver:
         tol: float = 1e-9,
         max_iter: int = 100,
         eps: float | None = None,
+        offset: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, SolveInfo]:
         """Minimise the cost over the input box from ``u0`` (default 0); returns (U, y, info).
 
         ``x0`` [m, m/s, m/s^2] (with a delay, the buffered state of length :attr:`nx`),
-        ``y0`` the cost-term duals to warm-start from (shape (3n,)).
+        ``y0`` the cost-term duals to warm-start from (shape (3n,)), ``offset`` a known
+        disturbance's term in the cost (CondensedProblem.solve; the dense method only).
         """
         eps = float(self.params.eps if eps is None else eps)
         x0 = np.ascontiguousarray(x0, dtype=float)
+        if offset is not None and self.method != "dense":
+            raise ValueError("a disturbance offset needs the dense Newton method")
         if self.method == "dense" and not self.compiled:
-            return self.problem.solve(x0, u0, y0, tol, max_iter, eps)
+            return self.problem.solve(x0, u0, y0, tol, max_iter, eps, offset)
         u0 = self._zeros if u0 is None else np.ascontiguousarray(u0, dtype=float)
         have_y = y0 is not None
         y0 = np.ascontiguousarray(y0, dtype=float) if have_y else _NO_DUALS
@@ -146,6 +150,8 @@ class NewtonSolver:
         else:
             pr = self.problem
             c = pr.C @ x0
+            if offset is not None:
+                c = c + offset
             dense = (pr._m_dense, pr._dense_rows, pr._u_scale2)
             out = self._kernel(pr.M, c, *args[:3], *dense, *args[3:], self._lib)
         u, y, code, iterations, f = out

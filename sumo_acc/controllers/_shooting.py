@@ -232,9 +232,12 @@ class NewtonShooting:
         """The condensed matrices (cost, gradient and prediction; built on first use)."""
         return CondensedProblem(self.n, self.params, self.delay)
 
-    def solve(self, x0: np.ndarray, warm: Solution | None = None) -> Solution:
+    def solve(
+        self, x0: np.ndarray, warm: Solution | None = None, offset: np.ndarray | None = None
+    ) -> Solution:
         """Solve from state ``x0``, warm-started from ``warm`` (a shifted previous solution).
 
+        ``offset``: a known disturbance's term in the cost terms (CondensedProblem.solve).
         Without a warm start the smoothing eps is first taken large and lowered in stages
         (each stage warm-starting the next) down to the problem's own eps: the same final
         problem, reached in about a third of the Newton iterations of a direct cold start.
@@ -247,9 +250,9 @@ class NewtonShooting:
             for eps in _CONTINUATION_EPS:
                 if eps <= self.params.eps:
                     break
-                u0, y0, info = self.newton.solve(x0, u0, y0, 1e-6, self.max_iter, eps=eps)
+                u0, y0, info = self.newton.solve(x0, u0, y0, 1e-6, self.max_iter, eps, offset)
                 iterations += info.iterations
-        u, y, info = self.newton.solve(x0, u0, y0, self.tol, self.max_iter)
+        u, y, info = self.newton.solve(x0, u0, y0, self.tol, self.max_iter, offset=offset)
         wall = time.perf_counter() - t0
         if not self.compiled:
             self._solving_s += wall

@@ -10,7 +10,7 @@ import numpy as np
 
 from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
-from sumo_acc.controllers.mpc_config import check_delay, check_tau
+from sumo_acc.controllers.mpc_config import check_delay, check_preview, check_tau
 from sumo_acc.errors import UserInputError
 from sumo_acc.observation import EMPTY, Observation
 from sumo_acc.params import ACCParams
@@ -38,6 +38,13 @@ class MPC:
     initial acceleration, as the plant assumes). ``tau`` [s] (default None: ``params.tau``) is
     the lag its model assumes. Both are what the controller *assumes*; the plant's own values
     may differ (a mismatch). With neither set the MPC is the paper's.
+
+    ``preview`` (default ``"none"``: the paper's a_lead = 0) makes the prediction use the lead's
+    acceleration as a known disturbance (docs/mpc.md section "Lead-acceleration preview"):
+    ``"measured"`` the observation's ``a_lead``, ``"v2v"`` the one the predecessor's last V2V
+    message reports (none received: 0), held over the horizon, or decaying as
+    exp(-t / ``preview_decay``) when that [s] is set. It needs the dense Newton method; the
+    IPOPT retry of a failed Newton solve predicts without it.
     """
 
     name = "mpc"
@@ -52,12 +59,22 @@ class MPC:
         compiled: bool | None = None,
         delay: float | None = None,
         tau: float | None = None,
+        preview: str = "none",
+        preview_decay: float | None = None,
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
             raise UserInputError(
                 f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}"
             )
+        check_preview(preview, preview_decay)
+        if preview != "none" and (solver != "newton" or newton_method != "dense"):
+            raise UserInputError(
+                f"MPC preview {preview!r} needs solver newton with the dense method, "
+                f"got solver {solver!r}, method {newton_method!r}"
+            )
+        self.preview = preview
+        self.preview_decay = preview_decay
         self.delay = check_delay(delay, "MPC delay")
         self.tau = check_tau(tau)
         # The model the MPC predicts with: the problem's, with the lag it assumes.
@@ -100,6 +117,7 @@ class MPC:
         self._sent: list[float] = []  # commands sent this episode [m/s^2] (a delay's buffer)
         self._a0 = 0.0  # the episode's initial acceleration [m/s^2]
         self._x0 = np.zeros(3 + self._buffer)  # the (buffered) state of the last solve
+        self._lead: np.ndarray | None = None  # the lead accelerations of the last solve
 
     def _model_state(self, state: np.ndarray) -> np.ndarray:
         """The state the prediction starts from: ``state``, plus the commands in flight."""
@@ -120,7 +138,28 @@ class MPC:
         """The last plan's predicted (buffered) states x_0..x_{n-1}, shape (n, 3 + buffer)."""
         if self.last is None:
             return np.zeros((0, 3 + self._buffer))
-        return self._condensed.predict(self.last.u, self._x0)
+        return self._condensed.predict(self.last.u, self._x0, self._lead)
+
+    @functools.cached_property
+    def _lead_shape(self) -> np.ndarray:
+        """The preview's lead accelerations per unit a_lead: 1, or exp(-k dt / decay)."""
+        k = np.arange(self.n, dtype=float)
+        if self.preview_decay is None:
+            return np.ones(self.n)
+        return np.exp(-k * self.params.dt / self.preview_decay)
+
+    def _lead_offset(self, obs: Observation) -> np.ndarray | None:
+        """The cost-term offset E W of the previewed lead accelerations W (None: no preview)."""
+        if self.preview == "none":
+            return None
+        if self.preview == "measured":
+            a = obs.a_lead
+        else:
+            a = obs.v2v.a if obs.v2v is not None else 0.0
+        a = float(a) if np.isfinite(a) else 0.0  # a scene that reports none: the paper's 0
+        self._lead = a * self._lead_shape
+        offset: np.ndarray = self._condensed.lead_matrix @ self._lead
+        return offset
 
     @functools.cached_property
     def _condensed(self) -> CondensedProblem:
@@ -129,7 +168,12 @@ class MPC:
     def act(self, obs: Observation) -> float:
         """Solve the horizon problem from the measured state and return its first input [m/s^2]."""
         x0 = self._model_state(obs.state)
-        sol = self._primary.solve(x0, self._warm)
+        offset = self._lead_offset(obs)
+        if offset is None:
+            sol = self._primary.solve(x0, self._warm)
+        else:
+            assert isinstance(self._primary, NewtonShooting)  # checked in __init__
+            sol = self._primary.solve(x0, self._warm, offset)
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
         ok = sol.success and bool(np.isfinite(sol.u).all())
@@ -167,4 +211,5 @@ class MPC:
             "last_solve_s": last.wall_s if last else 0.0,
             "assumed_delay": self.delay,
             "assumed_tau": self.model.tau,
+            "preview": self.preview,
         }

@@ -20,6 +20,9 @@ Solver = Literal["newton", "ipopt"]  # tailored Newton or IPOPT (docs/mpc.md)
 # A delay a controller is told [s]: a number, "auto" (the plant's, bound where the controller
 # meets its plant) or None (none); docs/mpc.md "Actuation delay"
 Delay = float | Literal["auto"] | None
+# Where the prediction's lead acceleration comes from (docs/mpc.md "Lead-acceleration preview")
+Preview = Literal["none", "measured", "v2v"]
+PREVIEWS = ("none", "measured", "v2v")
 
 
 def check_horizon(horizon: float, params: ACCParams, what: str = "MPC horizon") -> int:
@@ -57,6 +60,17 @@ def check_tau(tau: float | None) -> float | None:
     return tau
 
 
+def check_preview(preview: str, decay: float | None) -> None:
+    """A preview source of :data:`PREVIEWS` and a decay time [s]: None (held) or > 0."""
+    if preview not in PREVIEWS:
+        raise UserInputError(f"MPC preview must be one of {', '.join(PREVIEWS)}, got {preview!r}")
+    ok = decay is None or (isinstance(decay, (int, float)) and math.isfinite(decay) and decay > 0)
+    if not ok:
+        raise UserInputError(
+            f"MPC preview_decay must be None or a number of seconds > 0, got {decay!r}"
+        )
+
+
 @dataclass(frozen=True)
 class MPCConfig:
     """Receding-horizon MPC on the COM (docs/formulation.md section 3, docs/mpc.md)."""
@@ -78,6 +92,17 @@ class MPCConfig:
         default=None,
         metadata={"help": "actuator lag the model assumes; none = the problem's", "unit": "s"},
     )
+    preview: Preview = field(
+        default="none",
+        metadata={"help": "lead acceleration in the prediction: none, measured or v2v"},
+    )
+    preview_decay: float | None = field(
+        default=None,
+        metadata={
+            "help": "decay time of the previewed lead acceleration; none = held",
+            "unit": "s",
+        },
+    )
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):
@@ -87,6 +112,11 @@ class MPCConfig:
         if self.model_delay != "auto":
             check_delay(self.model_delay, "model_delay")
         check_tau(self.model_tau)
+        check_preview(self.preview, self.preview_decay)
+        if self.preview != "none" and self.solver != "newton":
+            raise UserInputError(
+                f"preview {self.preview!r} needs solver newton, got {self.solver!r}"
+            )
 
     def check(self, params: ACCParams) -> None:
         """The horizon is a multiple of ``dt`` and at most the episode."""
@@ -103,6 +133,8 @@ def build(params: ACCParams, config: MPCConfig) -> Controller:
         solver=config.solver,
         delay=resolved_delay(config.model_delay),
         tau=config.model_tau,
+        preview=config.preview,
+        preview_decay=config.preview_decay,
     )
 
 
