@@ -8,7 +8,10 @@ a check that what it needs is installed, and the episode function. Kinds:
     A point lead on an empty road (docs/experiments.md sections 4.1-4.4): ``grid`` (a name of
     :data:`sumo_acc.params.GRIDS`) or ``x0`` (one state [e, e_v, a] or a list of them), ``v0``
     (ego initial speed [m/s], one value or a list; the lead starts at ``v0 + e_v``), and an optional
-    ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step.
+    ``lead_accel``: a constant lead acceleration [m/s^2] or one value per control step, or
+    ``lead_ou = {std = 0.5, tau = 2.0}``: a seeded Ornstein-Uhlenbeck lead acceleration
+    (stationary std [m/s^2], correlation time [s]; drawn from the episode seed, docs/mpc.md
+    section "Robust MPC").
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
     batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults: the
@@ -60,6 +63,7 @@ class ScenarioCase:
     lead_accel: float | tuple[float, ...] | None = None  # lead acceleration [m/s^2]
     duration_s: float | None = None  # episode length [s]; None = the scene's or episode_s
     sumo_options: tuple[tuple[str, str], ...] = ()  # SUMO's own options (name, value), checked
+    lead_ou: tuple[float, float] | None = None  # OU lead acceleration (std [m/s^2], tau [s])
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns); absent = None."""
@@ -76,9 +80,7 @@ class ScenarioCase:
             "ev0": self.x0[1],
             "a0": self.x0[2],
             "v0": self.v0,
-            "lead_accel": None
-            if la is None
-            else (f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"),
+            "lead_accel": _lead_label(la, self.lead_ou),
             "duration_s": self.duration_s,
         }
 
@@ -86,6 +88,15 @@ class ScenarioCase:
     def columns() -> tuple[str, ...]:
         """The names :meth:`config` returns."""
         return tuple(ScenarioCase("", "", (0.0, 0.0, 0.0), 0.0).config())
+
+
+def _lead_label(la: float | tuple[float, ...] | None, ou: tuple[float, float] | None) -> Any:
+    """The lead_accel column: a number, ``profile[n]``, ``ou(std=..,tau=..)`` or None."""
+    if ou is not None:
+        return f"ou(std={ou[0]:g},tau={ou[1]:g})"
+    if la is None:
+        return None
+    return f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"
 
 
 # (case, controller, plant config, params, seed) -> result
@@ -167,6 +178,7 @@ def _expand_com(
             if isinstance(la, list)
             else number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
         )
+    ou = _lead_ou(table, where)
     if lead is None:
         dv_lead = 0.0
     elif isinstance(lead, tuple):
@@ -189,10 +201,28 @@ def _expand_com(
                     f"{where}: x0 e {e:g} with v0 {v0:g} puts the lead behind the ego"
                 )
     return [
-        ScenarioCase(name, "com", x0, v0, i, grid=grid, lead_accel=lead)
+        ScenarioCase(name, "com", x0, v0, i, grid=grid, lead_accel=lead, lead_ou=ou)
         for v0 in speeds
         for i, x0 in enumerate(states)
     ]
+
+
+def _lead_ou(table: Mapping[str, Any], where: str) -> tuple[float, float] | None:
+    """``lead_ou = {std, tau}`` checked (the OU lead; exclusive with lead_accel)."""
+    if "lead_ou" not in table:
+        return None
+    value = table["lead_ou"]
+    if "lead_accel" in table:
+        raise UserInputError(f"{where}: give at most one of lead_accel or lead_ou")
+    if not isinstance(value, Mapping) or set(value) - {"std", "tau"}:
+        raise UserInputError(f"{where}: lead_ou must be a table with keys std, tau, got {value!r}")
+    from sumo_acc.disturbance import OUConfig
+
+    try:
+        cfg = OUConfig(**dict(value))
+    except UserInputError as exc:
+        raise UserInputError(f"{where}: {exc}") from None
+    return (cfg.std, cfg.tau)
 
 
 def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
@@ -205,8 +235,14 @@ def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
 def com_episode_fn(
     case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
-    """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
-    scene = PointLeadScene(_lead_accel_fn(case.lead_accel))
+    """A point-lead episode (deterministic unless an OU lead draws from ``seed``)."""
+    lead = _lead_accel_fn(case.lead_accel)
+    if case.lead_ou is not None:
+        from sumo_acc.disturbance import OUConfig, ou_lead_profile
+
+        ou = OUConfig(*case.lead_ou)
+        lead = ou_lead_profile(ou, params.n_steps, params.dt, seed, case.v0 + case.x0[1])
+    scene = PointLeadScene(lead)
     with ControlLoop(scene, make_plant(plant, params), params) as loop:
         return run_episode(controller, loop, np.array(case.x0), case.v0)
 
@@ -321,7 +357,7 @@ def _highway_kind() -> Any:
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
-        keys=frozenset({"grid", "x0", "v0", "lead_accel"}),
+        keys=frozenset({"grid", "x0", "v0", "lead_accel", "lead_ou"}),
         expand=_expand_com,
         episode=com_episode_fn,
     ),
