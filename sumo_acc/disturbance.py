@@ -50,14 +50,17 @@ def ou_paths(
 
     ``a0`` (default: one path drawn from the stationary law) are the accelerations now.
     """
-    phi = config.phi(dt)
     start = rng.normal(0.0, config.std, 1) if a0 is None else np.asarray(a0, dtype=float)
-    xi = rng.standard_normal((start.size, max(n - 1, 0)))
-    out = np.empty((start.size, n))
-    if n:
-        out[:, 0] = start
+    return ou_from_noise(config, dt, start, rng.standard_normal((start.size, max(n - 1, 0))))
+
+
+def ou_from_noise(config: OUConfig, dt: float, a0: np.ndarray, xi: np.ndarray) -> np.ndarray:
+    """OU paths from ``a0`` (S,) [m/s^2] driven by standard normal innovations ``xi`` (S, n-1)."""
+    phi = config.phi(dt)
+    out = np.empty((xi.shape[0], xi.shape[1] + 1))
+    out[:, 0] = a0
     kick = config.std * math.sqrt(1.0 - phi * phi)
-    for k in range(1, n):
+    for k in range(1, out.shape[1]):
         out[:, k] = phi * out[:, k - 1] + kick * xi[:, k - 1]
     return out
 

@@ -34,6 +34,10 @@ CONTROLLERS = Registry(
         "linear": Component(
             "sumo_acc.controllers.linear:LinearACCConfig", "sumo_acc.controllers.linear:LinearACC"
         ),
+        "scenario-mpc": Component(
+            "sumo_acc.controllers.robust_mpc_config:ScenarioMPCConfig",
+            "sumo_acc.controllers.robust_mpc_config:build",
+        ),
         "sumo-acc": Component(
             "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
             "sumo_acc.controllers.sumo_builtin:build",
