@@ -75,7 +75,9 @@ def main() -> None:
                 out[f"{name}/{label}"] = {k: s[k] for k in FIGURES}
                 cells = [name, label, f"{s['cost']:.2f}", f"{s['cost'] / base:.3f}"]
                 cells += [f"{s['safety_violations']}", f"{s['gap_min']:.2f}", f"{s['ttc_min']:.2f}"]
-                rows.append(dict(zip(HEAD, [*cells, f"{1e3 * s['solve_s_median']:.2f}"])))
+                rows.append(
+                    dict(zip(HEAD, [*cells, f"{1e3 * s['solve_s_median']:.2f}"], strict=True))
+                )
     print(format_table(rows, HEAD))
     print(f"load average {os.getloadavg()[0]:.2f}")
     if args.json:

@@ -1,0 +1,106 @@
+"""Scenario MPC against the nominal and the preview MPC on the same seeds, in one run.
+
+Behind a COM point lead whose acceleration is a seeded Ornstein-Uhlenbeck process (the batch
+option ``lead_ou``, drawn from the episode seed: sumo_acc.disturbance), from the steady state
+at 20 m/s, over the same ``--seeds`` episodes (default 20), under two disturbances:
+
+- ``assumed``: the OU lead the scenario MPC samples its scenarios from (std 1.0 m/s^2, 2 s);
+- ``unassumed``: a lead twice as agitated (std 2.0 m/s^2, 2 s) and measurement noise on gap
+  and relative speed (0.5 m, 0.3 m/s; the sensor stage, docs/observation.md section 2) that
+  none of the controllers models.
+
+Controllers: the paper's MPC (h = 5 s), the preview MPC (the measured lead acceleration
+decaying over the OU's correlation time, docs/mpc.md "Lead-acceleration preview") and the
+scenario MPC (K scenarios, docs/mpc.md "Robust MPC"). Printed per controller and condition:
+mean and 95 % confidence interval (Student t over the seeds) of the episode cost and of the
+safety-constraint violations (docs/safety.md), the minimum gap over all seeds, and the median
+time per control step. The cost always uses the true state.
+
+Usage: ``nice python benchmarks/robust_mpc.py [--seeds 20] [--scenarios 4] [--json]``.
+Times are measured on whatever else the machine runs: compare the columns of one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+
+import numpy as np
+from scipy import stats
+
+from sumo_acc.commands._common import format_table
+from sumo_acc.controllers import MPC, Controller
+from sumo_acc.controllers.robust_mpc import ScenarioMPC
+from sumo_acc.controllers.robust_mpc_config import ScenarioMPCConfig
+from sumo_acc.disturbance import OUConfig, ou_lead_profile
+from sumo_acc.loop import ControlLoop, run_episode
+from sumo_acc.params import ACCParams
+from sumo_acc.plants import make_plant
+from sumo_acc.plants.com import COMConfig
+from sumo_acc.scene import PointLeadScene
+from sumo_acc.sensor import PERFECT, SensorConfig
+from sumo_acc.threads import single_threaded_blas
+
+V0 = 20.0  # ego (and lead) initial speed [m/s]
+ASSUMED = OUConfig(1.0, 2.0)
+CONDITIONS = {
+    "assumed": (ASSUMED, PERFECT),
+    "unassumed": (OUConfig(2.0, 2.0), SensorConfig(noise_gap=0.5, noise_rel_speed=0.3)),
+}
+HEAD = ("condition", "controller", "cost", "cost 95% CI", "violations", "viol. 95% CI")
+HEAD += ("gap_min m", "ms/step")
+
+
+def controllers(params: ACCParams, k: int) -> dict[str, Controller]:
+    """The three controllers compared (built once, reset per episode)."""
+    cfg = ScenarioMPCConfig(5.0, k, ASSUMED.std, ASSUMED.tau)
+    return {
+        "paper MPC": MPC(params, 5.0),
+        "preview MPC": MPC(params, 5.0, preview="measured", preview_decay=ASSUMED.tau),
+        f"scenario MPC K={k}": ScenarioMPC(params, cfg),
+    }
+
+
+def episode(ctrl: Controller, ou: OUConfig, sensor: SensorConfig, seed: int, p: ACCParams) -> dict:
+    """One seeded episode; its summary."""
+    lead = ou_lead_profile(ou, p.n_steps, p.dt, seed, V0)
+    with ControlLoop(PointLeadScene(lead), make_plant(COMConfig(), p), p, sensor=sensor) as loop:
+        return run_episode(ctrl, loop, np.zeros(3), V0, seed=seed).summary
+
+
+def interval(x: np.ndarray) -> tuple[float, float]:
+    """Mean and the half-width of its 95 % Student-t confidence interval."""
+    half = stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1) / np.sqrt(x.size) if x.size > 1 else 0.0
+    return float(x.mean()), float(half)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--scenarios", type=int, default=4)
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    params = ACCParams()
+    rows, out = [], {}
+    with single_threaded_blas():
+        ctrls = controllers(params, args.scenarios)
+        for cond, (ou, sensor) in CONDITIONS.items():
+            for label, ctrl in ctrls.items():
+                runs = [episode(ctrl, ou, sensor, s, params) for s in range(args.seeds)]
+                cost, ci = interval(np.array([r["cost"] for r in runs]))
+                viol, vci = interval(np.array([float(r["safety_violations"]) for r in runs]))
+                gap = min(r["gap_min"] for r in runs)
+                ms = 1e3 * float(np.median([r["solve_s_median"] for r in runs]))
+                out[f"{cond}/{label}"] = {"cost": cost, "cost_ci": ci, "violations": viol}
+                out[f"{cond}/{label}"].update({"violations_ci": vci, "gap_min": gap, "ms": ms})
+                cells = [cond, label, f"{cost:.3f}", f"+-{ci:.3f}", f"{viol:.2f}", f"+-{vci:.2f}"]
+                rows.append(dict(zip(HEAD, [*cells, f"{gap:.2f}", f"{ms:.2f}"], strict=True)))
+    print(format_table(rows, HEAD))
+    print(f"seeds 0..{args.seeds - 1}; load average {os.getloadavg()[0]:.2f}")
+    if args.json:
+        print(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()
