@@ -39,6 +39,10 @@ def test_preview_off_is_bit_identical(params):
     b = _run(build(params, MPCConfig(horizon=2.0)), params, lead, 60)[0]
     c = _run(MPC(params, 2.0, preview="none", preview_decay=3.0), params, lead, 60)[0]
     assert np.array_equal(a, b) and np.array_equal(a, c)
+    # behind a constant-speed lead the preview's offset is zero: the same iterates, bitwise
+    d = _run(MPC(params, 2.0), params, None, 60)[0]
+    e = _run(MPC(params, 2.0, preview="measured"), params, None, 60)[0]
+    assert np.array_equal(d, e)
 
 
 @pytest.mark.parametrize("delay", [0.0, 0.3, 0.25])
