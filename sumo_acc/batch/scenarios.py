@@ -12,6 +12,9 @@ a check that what it needs is installed, and the episode function. Kinds:
     ``lead_brake = [t_start, decel]`` [s, m/s^2]: the lead brakes from t_start to standstill
     (docs/safety.md section 5). ``stop_at_collision = true`` ends an episode at a negative gap and
     records the impact speed (by default the COM only records the gap).
+    ``lead_ou = {std = 0.5, tau = 2.0}``: a seeded Ornstein-Uhlenbeck lead acceleration
+    (stationary std [m/s^2], correlation time [s]; drawn from the episode seed, docs/mpc.md
+    section "Robust MPC").
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
     batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults: the
@@ -68,6 +71,7 @@ class ScenarioCase:
     sumo_gui: bool = False  # run it live in sumo-gui (traci; needs a display)
     collisions: bool = False  # COM: end the episode at a negative gap
     lead_brake: tuple[float, float] | None = None  # COM: [t_start s, decel m/s^2] to standstill
+    lead_ou: tuple[float, float] | None = None  # OU lead acceleration (std [m/s^2], tau [s])
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns); absent = None."""
@@ -84,9 +88,7 @@ class ScenarioCase:
             "ev0": self.x0[1],
             "a0": self.x0[2],
             "v0": self.v0,
-            "lead_accel": None
-            if la is None
-            else (f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"),
+            "lead_accel": _lead_label(la, self.lead_ou),
             "duration_s": self.duration_s,
             "stop_at_collision": self.collisions or None,
             "scenario_brake": brake_key(self.lead_brake),
@@ -104,6 +106,15 @@ def brake_key(lead_brake: Any) -> str | None:
         return None
     t_start, decel = lead_brake
     return f"{float(t_start):g}/{float(decel):g}"
+
+
+def _lead_label(la: float | tuple[float, ...] | None, ou: tuple[float, float] | None) -> Any:
+    """The lead_accel column: a number, ``profile[n]``, ``ou(std=..,tau=..)`` or None."""
+    if ou is not None:
+        return f"ou(std={ou[0]:g},tau={ou[1]:g})"
+    if la is None:
+        return None
+    return f"{la:g}" if isinstance(la, float) else f"profile[{len(la)}]"
 
 
 # (case, controller, plant config, params, seed) -> result
@@ -192,6 +203,7 @@ def _expand_com(
             if isinstance(la, list)
             else number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
         )
+    ou = _lead_ou(table, where)
     if lead is None:
         dv_lead = 0.0
     elif isinstance(lead, tuple):
@@ -214,7 +226,9 @@ def _expand_com(
                     f"{where}: x0 e {e:g} with v0 {v0:g} puts the lead behind the ego"
                 )
     return [
-        ScenarioCase(name, "com", x0, v0, i, grid=grid, lead_accel=lead, collisions=collisions)
+        ScenarioCase(
+            name, "com", x0, v0, i, grid=grid, lead_accel=lead, collisions=collisions, lead_ou=ou
+        )
         for v0 in speeds
         for i, x0 in enumerate(states)
     ]
@@ -232,8 +246,8 @@ def _expand_braking(
     """Cases of a lead braking to standstill: ``lead_brake = [t_start s, decel m/s^2]``."""
     from sumo_acc.safety import braking_profile
 
-    if "lead_accel" in table:
-        raise UserInputError(f"{where}: give at most one of lead_accel or lead_brake")
+    if "lead_accel" in table or "lead_ou" in table:
+        raise UserInputError(f"{where}: give at most one of lead_accel, lead_ou or lead_brake")
     lb = table["lead_brake"]
     if not (isinstance(lb, list) and len(lb) == 2):
         raise UserInputError(f"{where}: lead_brake must be [t_start s, decel m/s^2], got {lb!r}")
@@ -262,6 +276,24 @@ def _expand_braking(
                 )
             )
     return out
+
+
+def _lead_ou(table: Mapping[str, Any], where: str) -> tuple[float, float] | None:
+    """``lead_ou = {std, tau}`` checked (the OU lead; exclusive with lead_accel)."""
+    if "lead_ou" not in table:
+        return None
+    value = table["lead_ou"]
+    if "lead_accel" in table:
+        raise UserInputError(f"{where}: give at most one of lead_accel or lead_ou")
+    if not isinstance(value, Mapping) or set(value) - {"std", "tau"}:
+        raise UserInputError(f"{where}: lead_ou must be a table with keys std, tau, got {value!r}")
+    from sumo_acc.disturbance import OUConfig
+
+    try:
+        cfg = OUConfig(**dict(value))
+    except UserInputError as exc:
+        raise UserInputError(f"{where}: {exc}") from None
+    return (cfg.std, cfg.tau)
 
 
 def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
@@ -293,8 +325,13 @@ def point_lead_episode(
 def com_episode_fn(
     case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
-    """A point-lead episode (the COM is deterministic: ``seed`` is only recorded)."""
+    """A point-lead episode (deterministic unless an OU lead draws from ``seed``)."""
     lead = _lead_accel_fn(case.lead_accel)
+    if case.lead_ou is not None:
+        from sumo_acc.disturbance import OUConfig, ou_lead_profile
+
+        ou = OUConfig(*case.lead_ou)
+        lead = ou_lead_profile(ou, params.n_steps, params.dt, seed, case.v0 + case.x0[1])
     return point_lead_episode(
         controller, np.array(case.x0), plant, case.v0, params, lead, case.collisions
     )
@@ -434,7 +471,9 @@ def _highway_kind() -> Any:
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
-        keys=frozenset({"grid", "x0", "v0", "lead_accel", "lead_brake", "stop_at_collision"}),
+        keys=frozenset(
+            {"grid", "x0", "v0", "lead_accel", "lead_brake", "stop_at_collision", "lead_ou"}
+        ),
         expand=_expand_com,
         episode=com_episode_fn,
     ),

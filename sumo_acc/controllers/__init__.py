@@ -42,6 +42,10 @@ CONTROLLERS = Registry(
             "sumo_acc.controllers.safe_config:SafeIPOConfig",
             "sumo_acc.controllers.safe_config:build_ipo",
         ),
+        "scenario-mpc": Component(
+            "sumo_acc.controllers.robust_mpc_config:ScenarioMPCConfig",
+            "sumo_acc.controllers.robust_mpc_config:build",
+        ),
         "sumo-acc": Component(
             "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
             "sumo_acc.controllers.sumo_builtin:build",
