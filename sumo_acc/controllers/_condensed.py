@@ -238,6 +238,38 @@ class CondensedProblem:
     def _sqrt_rows(self, dmat: np.ndarray) -> np.ndarray:
         return np.sqrt(dmat[self._dense_rows])
 
+    def _projected_direction(
+        self, u: np.ndarray, grad: np.ndarray, dmat: np.ndarray, res: float
+    ) -> np.ndarray:
+        """Newton on the free inputs, steepest descent on those held at an active bound."""
+        lb, ub = self.lb, self.ub
+        act_tol = min(1e-3, res)
+        active = ((u <= lb + act_tol) & (grad > 0)) | ((u >= ub - act_tol) & (grad < 0))
+        free = ~active
+        d = np.zeros(self.n)
+        if free.any():
+            d[free] = self._newton_direction(dmat, free, grad)
+        if active.any():
+            d[active] = -grad[active]
+        return d
+
+    def _arc_search(
+        self, u: np.ndarray, d: np.ndarray, grad: np.ndarray, f: float, c: np.ndarray, eps: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float] | None:
+        """Armijo backtracking along the projection arc; (U, z, r, f) there, or None."""
+        w, M = self.w, self.M
+        alpha = 1.0
+        for _ in range(60):
+            u_new = _box(u + alpha * d, self.lb, self.ub)
+            z_new = M @ u_new + c
+            r_new = np.sqrt(z_new * z_new + eps)
+            f_new = float(w @ r_new)
+            decrease = float(grad @ (u - u_new))
+            if f - f_new >= 1e-4 * decrease and f_new <= f:
+                return u_new, z_new, r_new, f_new
+            alpha *= 0.5
+        return None
+
     def solve(
         self,
         x0: np.ndarray,
@@ -275,31 +307,15 @@ class CondensedProblem:
             res = float(np.abs(pg).max())
             if res < tol:
                 return u, w * z / r, SolveInfo(True, it, "converged", f)
-            act_tol = min(1e-3, res)
-            active = ((u <= lb + act_tol) & (grad > 0)) | ((u >= ub - act_tol) & (grad < 0))
-            free = ~active
             dmat = (w - y * z / r) / r
-            d = np.zeros(self.n)
-            if free.any():
-                d[free] = self._newton_direction(dmat, free, grad)
-            if active.any():
-                d[active] = -grad[active]
-            alpha = 1.0
-            for _ in range(60):
-                u_new = _box(u + alpha * d, lb, ub)
-                z_new = M @ u_new + c
-                r_new = np.sqrt(z_new * z_new + eps)
-                f_new = float(w @ r_new)
-                step = u - u_new
-                decrease = float(grad @ step)
-                if f - f_new >= 1e-4 * decrease and f_new <= f:
-                    break
-                alpha *= 0.5
-            else:
+            d = self._projected_direction(u, grad, dmat, res)
+            found = self._arc_search(u, d, grad, f, c, eps)
+            if found is None:
                 # No decrease is left to find in double precision: converged if the residual
                 # is already small, otherwise a genuine failure.
                 ok = res < 1e3 * tol
                 return u, w * z / r, SolveInfo(ok, it, "stalled" if ok else "line search failed", f)
+            u_new, z_new, r_new, f_new = found
             if f - f_new <= 1e-15 * abs(f) and res < 1e3 * tol:
                 return u_new, w * z_new / r_new, SolveInfo(True, it + 1, "stalled", f_new)
             # Dual Newton update for the step taken, kept inside |y| <= w.
