@@ -16,6 +16,7 @@ handle (:meth:`SumoSession.load`), so the session's backend applies.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -28,7 +29,9 @@ from sumo_acc.controllers.base import Controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams, validate_state
 from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants.base import Plant
 from sumo_acc.platoon import PlatoonLoop, PlatoonResult, run_platoon
+from sumo_acc.platoon.disturbance import LeadDisturbance, parse_disturbance
 from sumo_acc.platoon.scene import Leaders, Motion
 from sumo_acc.scene import NO_EVENTS, StepEvents
 from sumo_acc.sensor import PERFECT, SensorConfig
@@ -38,6 +41,60 @@ from sumo_acc.traffic.session import SumoSession
 from sumo_acc.traffic.xmltree import parse
 
 CONTROLLER_PARAM = "controller"
+PLANT_PARAM = "plant"
+DISTURBANCE_PARAM = "disturbance"
+
+
+def _typed(text: str) -> Any:
+    """A param's text as the TOML value it spells (bool, int, float), else the text."""
+    low = text.strip().lower()
+    if low in ("true", "false"):
+        return low == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            continue
+    return text
+
+
+def _component(
+    params: dict[str, tuple[str, int]], role: str, default: str, where: str
+) -> tuple[str, Any]:
+    """``(kind, config)`` from ``role`` and ``role.FIELD`` params (config None: no fields given)."""
+    from sumo_acc.controllers import CONTROLLERS
+    from sumo_acc.plants import PLANTS
+
+    registry = CONTROLLERS if role == CONTROLLER_PARAM else PLANTS
+    kind = params.get(role, (default, 0))[0]
+    prefix = role + "."
+    data = {k[len(prefix) :]: _typed(v) for k, (v, _) in params.items() if k.startswith(prefix)}
+    if not kind:
+        if data:
+            raise UserInputError(f"{where}: {prefix}* params need a {role} param naming the kind")
+        return "", None
+    registry.entry(kind, where)
+    return kind, registry.load(kind, data, f"{where}: {role} {kind}")
+
+
+def _lead_disturbance(sc: Scenario) -> tuple[Scenario, LeadDisturbance | None]:
+    """The scenario with the lead's ``disturbance`` param turned into its speed schedule."""
+    entry = sc.lead.params.get(DISTURBANCE_PARAM)
+    if entry is None:
+        return sc, None
+    where = sc.where(entry[1])
+    if sc.lead_cycle is not None:
+        raise UserInputError(f"{where}: the lead has a cycle and a disturbance; give one")
+    dist = parse_disturbance(entry[0], where)
+    dt = ACCParams().dt
+    cycle = dist.cycle(sc.v0 + sc.x0[1], dt, round(sc.duration / dt), name=dist.kind)
+    top = float(cycle.speed.max())
+    if top > sc.speed_limit + 1e-9:
+        raise UserInputError(
+            f"{where}: the disturbed lead reaches {top:g} m/s above the lane's speed limit "
+            f"{sc.speed_limit:g} m/s; lower depth"
+        )
+    return dataclasses.replace(sc, lead_cycle=cycle), dist
 
 
 @dataclass(frozen=True)
@@ -48,6 +105,10 @@ class PlatoonScenario:
     vehicles: tuple[str, ...]  # controlled vehicles, ego first, front to back
     controllers: tuple[str, ...]  # each one's controller name ('' = not named)
     x0: np.ndarray  # initial ACC states, row i relative to the car ahead, shape (N, 3)
+    # each car's controller and plant configs ('' = the episode's default), from its params
+    controller_configs: tuple[Any, ...] = ()
+    plant_configs: tuple[Any, ...] = ()
+    disturbance: LeadDisturbance | None = None  # the lead's scripted disturbance, if any
 
 
 def _follower_x0(params: dict[str, tuple[str, int]], where: str) -> list[float]:
@@ -58,18 +119,39 @@ def _follower_x0(params: dict[str, tuple[str, int]], where: str) -> list[float]:
         raise UserInputError(f"{where}: x0 must be three numbers 'e e_v a', got {text!r}") from None
 
 
+def _check_between(sc: Scenario, others: list[Any], front: float, back: float) -> None:
+    """Refuse a SUMO-driven car starting between two controlled ones.
+
+    Each follower is placed relative to the controlled car ahead of it, so a human driver
+    goes behind the last one.
+    """
+    for node in others:
+        a = node.attrib
+        if a.get("depart") != "0" or a.get("departLane", "0") != str(sc.lane):
+            continue
+        pos = float(a.get("departPos", "0"))
+        if back < pos < front:
+            raise UserInputError(
+                f"{sc.where(node.line)}: SUMO-driven vehicle {a.get('id')!r} starts between "
+                f"controlled cars (departPos {pos:g} m in ({back:g}, {front:g})); put it behind "
+                "the last controlled car or give it a controller"
+            )
+
+
 def load_platoon(route_file: str | Path) -> PlatoonScenario:
     """Read a platoon route file (see the module docstring); one-line errors naming the line."""
-    sc = load_scenario(route_file)
+    sc, disturbance = _lead_disturbance(load_scenario(route_file))
     nodes = parse(sc.route_file, "route file").iter("vehicle")
     ego_route = next(n.attrib.get("route", "") for n in nodes if n.attrib.get("id") == EGO_ID)
-    found = []
+    found: list[tuple[Any, ...]] = []
+    others = []
     for node in nodes:
         vid, params = node.attrib.get("id", ""), node.params()
         where = sc.where(node.line)
         if vid == LEAD_ID and CONTROLLER_PARAM in params:
             raise UserInputError(f"{where}: the lead is scripted, not controlled")
         if vid != EGO_ID and CONTROLLER_PARAM not in params:
+            others.append(node)
             continue
         start = (node.attrib.get("departLane", "0"), node.attrib.get("depart", ""))
         if vid != EGO_ID and (
@@ -80,17 +162,22 @@ def load_platoon(route_file: str | Path) -> PlatoonScenario:
                 f"{ego_route!r} and lane {sc.lane}"
             )
         pos = float(node.attrib.get("departPos", "0"))
-        name = params.get(CONTROLLER_PARAM, ("", 0))[0]
+        name, ctrl = _component(params, CONTROLLER_PARAM, "", where)
+        plant = _component(params, PLANT_PARAM, "", where)[1]
         x0 = list(sc.x0) if vid == EGO_ID else _follower_x0(params, where)
-        found.append((-pos, vid, name, x0))
-    found.sort()
+        found.append((-pos, vid, name, x0, ctrl, plant))
+    found.sort(key=lambda f: (f[0], f[1]))
     if found[0][1] != EGO_ID:
         raise UserInputError(f"{sc.route_file}: controlled vehicle {found[0][1]!r} is ahead of ego")
+    _check_between(sc, others, -found[0][0], -found[-1][0])
     return PlatoonScenario(
         sc,
         tuple(f[1] for f in found),
         tuple(f[2] for f in found),
         np.array([f[3] for f in found]),
+        tuple(f[4] for f in found),
+        tuple(f[5] for f in found),
+        disturbance,
     )
 
 
@@ -272,18 +359,28 @@ class SumoPlatoonScene:
 def route_controllers(
     platoon: PlatoonScenario, default: str, params: ACCParams
 ) -> list[Controller]:
-    """One controller per car from the route file's names; one DRL actor shared (batched)."""
-    from sumo_acc.controllers import ControllerSpec, make_controller
+    """One controller per car from the route file's params.
 
-    shared: dict[str, Controller] = {}
+    DRL cars of one config share an actor (called once for all of them, ``act_batch``).
+    """
+    from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
+
+    shared: dict[Any, Controller] = {}
     out = []
-    for name in platoon.controllers:
-        kind = name or default
-        if kind == "drl":
-            out.append(shared.setdefault(kind, make_controller(ControllerSpec(kind), params)))
+    configs = platoon.controller_configs or (None,) * len(platoon.vehicles)
+    for name, config in zip(platoon.controllers, configs, strict=True):
+        config = config if config is not None else ControllerSpec(name or default).config()
+        if CONTROLLERS.kind_of(config) == "drl":
+            out.append(shared.setdefault(config, make_controller(config, params)))
         else:
-            out.append(make_controller(ControllerSpec(kind), params))
+            out.append(make_controller(config, params))
     return out
+
+
+def route_plants(platoon: PlatoonScenario, default: Any, params: ACCParams) -> list[Plant]:
+    """Each car's plant from its ``plant`` params, ``default`` (a config or spec) otherwise."""
+    configs = platoon.plant_configs or (None,) * len(platoon.vehicles)
+    return [make_plant(default if c is None else c, params) for c in configs]
 
 
 def sumo_platoon_episode(
@@ -299,7 +396,8 @@ def sumo_platoon_episode(
 
     ``controllers`` (one per controlled vehicle, in :attr:`PlatoonScenario.vehicles` order)
     default to the route file's ``controller`` params (``default_controller`` where a vehicle
-    names none); every car gets its own ``plant``. The episode summary adds the scenario and
+    names none); every car gets its own ``plant`` (default: its ``plant`` params, else the
+    COM). The episode summary adds the scenario and
     each vehicle's leader changes.
     """
     platoon = route if isinstance(route, PlatoonScenario) else load_platoon(route)
@@ -315,11 +413,17 @@ def sumo_platoon_episode(
         bind = getattr(ctrl, "bind_follow_speed", None)
         if bind is not None:
             bind(functools.partial(scene.follow_speed, i))
-    plants = [make_plant(plant or PlantSpec(), p) for _ in ctrls]
+    plants = (
+        [make_plant(plant, p) for _ in ctrls]
+        if plant is not None
+        else route_plants(platoon, PlantSpec(), p)
+    )
     v0 = initial_speed(sc, platoon.x0[0])
     with PlatoonLoop(scene, ctrls, plants, p, sensor) as loop:
         res = run_platoon(loop, platoon.x0, v0, n_steps=sc.n_steps(p.dt), seed=seed)
     res.summary["scenario"] = sc.name
+    if platoon.disturbance is not None:
+        res.summary["disturbance"] = platoon.disturbance.describe()
     for i, vid in enumerate(platoon.vehicles):
         ids = [step[i] for step in scene.leaders]
         res.summaries[vid]["leader_changes"] = sum(
@@ -334,5 +438,6 @@ __all__ = [
     "SumoPlatoonScene",
     "load_platoon",
     "route_controllers",
+    "route_plants",
     "sumo_platoon_episode",
 ]
