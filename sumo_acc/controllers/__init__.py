@@ -34,6 +34,13 @@ CONTROLLERS = Registry(
         "linear": Component(
             "sumo_acc.controllers.linear:LinearACCConfig", "sumo_acc.controllers.linear:LinearACC"
         ),
+        "linear-cacc": Component(
+            "sumo_acc.controllers.cacc_linear:LinearCACCConfig",
+            "sumo_acc.controllers.cacc_linear:build",
+        ),
+        "mpc-cacc": Component(
+            "sumo_acc.controllers.cacc_mpc:CACCMPCConfig", "sumo_acc.controllers.cacc_mpc:build"
+        ),
         "sumo-acc": Component(
             "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
             "sumo_acc.controllers.sumo_builtin:build",
