@@ -1,0 +1,50 @@
+"""String-stability table of every controller in the COM platoon, and its figures.
+
+For N = 5 and N = 10 COM cars at equilibrium at 20 m/s behind a lead speed dip (2 m/s over
+6 s, docs/platoons.md section 6.1), each controller of ``sumo_acc.studies.platoon`` runs once;
+the table gives the spacing-error L2 and speed-error L-infinity ratios (largest, and the car),
+pass/fail, the peak error per car, saturated car-steps, V2V fallbacks and, for the linear
+controllers, sup |G_d| of the sampled loop, with the check that every L2 ratio of cars 3..N
+is at most sup |G_d| (docs/platoons.md section 6.3). Figures go to ``--out``.
+
+Usage: ``nice python benchmarks/platoon_string.py [--sizes 5 10] [--out /tmp/platoon_string]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from sumo_acc.studies.platoon import StringStudy, format_table, platoon_figures, run_study
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[5, 10])
+    ap.add_argument("--out", type=Path, default=Path("/tmp/platoon_string"))
+    args = ap.parse_args()
+    print(f"load average at start: {os.getloadavg()}")
+    for n in args.sizes:
+        study = replace(StringStudy(), n=n)
+        t0 = time.perf_counter()
+        rows, results = run_study(study)
+        print(format_table(rows, study))
+        for r in rows:
+            if r["controller"] in ("linear", "linear-cacc"):
+                worst = max(r["r_e"][1:], default=0.0)
+                ok = worst <= r["sup_G_d"] + 1e-9
+                print(
+                    f"{r['controller']}: largest L2 ratio of cars 3..{n} {worst:.4f} "
+                    f"<= sup|G_d| {r['sup_G_d']:.4f}: {ok}"
+                )
+        paths = platoon_figures(results, args.out, f"_n{n}")
+        print(f"figures: {', '.join(str(p) for p in paths)}")
+        print(f"wall {time.perf_counter() - t0:.1f} s\n")
+    print(f"load average at end: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    main()
