@@ -5,7 +5,8 @@ For N = 5 and N = 10 COM cars at equilibrium at 20 m/s behind a lead speed dip (
 the table gives the spacing-error L2 and speed-error L-infinity ratios (largest, and the car),
 pass/fail, the peak error per car, saturated car-steps, V2V fallbacks and, for the linear
 controllers, sup |G_d| of the sampled loop, with the check that every L2 ratio of cars 3..N
-is at most sup |G_d| (docs/platoons.md section 6.3). Figures go to ``--out``.
+is at most sup |G_d| (docs/platoons.md section 6.3). Then SUMO's own ACC, CACC and Plexe CC
+models in SUMO's dynamics behind the same dip (section 6.4). Figures go to ``--out``.
 
 Usage: ``nice python benchmarks/platoon_string.py [--sizes 5 10] [--out /tmp/platoon_string]``.
 """
@@ -18,7 +19,14 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from sumo_acc.studies.platoon import StringStudy, format_table, platoon_figures, run_study
+from sumo_acc.paths import project_root
+from sumo_acc.studies.platoon import (
+    StringStudy,
+    format_table,
+    native_rows,
+    platoon_figures,
+    run_study,
+)
 
 
 def main() -> None:
@@ -43,6 +51,9 @@ def main() -> None:
         paths = platoon_figures(results, args.out, f"_n{n}")
         print(f"figures: {', '.join(str(p) for p in paths)}")
         print(f"wall {time.perf_counter() - t0:.1f} s\n")
+    native = native_rows(project_root() / "routes")
+    print("SUMO's own models in SUMO's dynamics (routes/platoon5_native_*.rou.xml, 20 s warm-up):")
+    print(format_table(native, replace(StringStudy(), n=5)))
     print(f"load average at end: {os.getloadavg()}")
 
 

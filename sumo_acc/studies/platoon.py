@@ -28,6 +28,7 @@ from sumo_acc.params import ACCParams
 from sumo_acc.plants.com import COMPlant
 from sumo_acc.platoon import ComPlatoonScene, PlatoonLoop, PlatoonResult, run_platoon
 from sumo_acc.platoon.disturbance import LeadDisturbance
+from sumo_acc.platoon.sumo_native import NativeRun
 from sumo_acc.sensor import SensorConfig
 from sumo_acc.string_stability import (
     discrete_acc_transfer,
@@ -134,6 +135,40 @@ def string_row(kind: str, res: PlatoonResult, params: ACCParams, study: StringSt
     }
 
 
+NATIVE_ROUTES = ("acc", "cacc", "plexe_acc", "plexe_cacc", "plexe_ploeg")
+
+
+def native_row(run: NativeRun) -> dict:
+    """The table row of a SUMO-native platoon (:mod:`sumo_acc.platoon.sumo_native`)."""
+    r_e, r_v = spacing_error_ratios(run.t, run.e), speed_error_ratios(run.v)
+    return {
+        "controller": run.label,
+        "n": run.v.shape[0] - 1,
+        "r_e_max": float(r_e.max()),
+        "r_v_max": float(r_v.max()),
+        "worst_car": int(np.argmax(np.maximum(r_e, r_v))) + 2,
+        "stable": bool(max(r_e.max(), r_v.max()) <= 1.0),
+        "r_e": r_e.tolist(),
+        "r_v": r_v.tolist(),
+        "peak_e": np.nanmax(np.abs(run.e[1:]), axis=1).tolist(),
+        "saturated_steps": -1,  # SUMO's models bound themselves (accel, decel): not counted
+        "fallback_steps": 0,
+        "sup_G_d": float("nan"),
+        "cost_per_car": float("nan"),
+        "status": "collision" if run.collisions else "ok",
+    }
+
+
+def native_rows(routes: Path, seed: int = 0) -> list[dict]:
+    """Rows of the shipped native platoons ``routes/platoon5_native_*.rou.xml``."""
+    from sumo_acc.platoon.sumo_native import native_platoon
+
+    return [
+        native_row(native_platoon(routes / f"platoon5_native_{name}.rou.xml", seed))
+        for name in NATIVE_ROUTES
+    ]
+
+
 def run_study(
     study: StringStudy, params: ACCParams | None = None
 ) -> tuple[list[dict], dict[str, PlatoonResult]]:
@@ -160,7 +195,8 @@ def format_table(rows: Sequence[dict], study: StringStudy) -> str:
         f"| {r['controller']} | {r['r_e_max']:.3f} | {r['r_v_max']:.3f} | {r['worst_car']} | "
         f"{'yes' if r['stable'] else 'no'} | "
         f"{'-' if np.isnan(r['sup_G_d']) else format(r['sup_G_d'], '.4f')} | "
-        f"{' '.join(f'{x:.3f}' for x in r['peak_e'])} | {r['saturated_steps']} | "
+        f"{' '.join(f'{x:.3f}' for x in r['peak_e'])} | "
+        f"{'-' if r['saturated_steps'] < 0 else r['saturated_steps']} | "
         f"{r['fallback_steps']} | {r['cost_per_car']:.2f} |"
         for r in rows
     ]

@@ -57,3 +57,20 @@ def test_other_controllers_run_without_a_transfer_function(params, kind):
     study = replace(SHORT, n=3, duration=8.0, controllers=(kind,))
     (row,), _ = run_study(study, params)
     assert np.isnan(row["sup_G_d"]) and len(row["peak_e"]) == 3
+
+
+def test_native_sumo_acc_platoon_starts_at_equilibrium_and_is_measured():
+    """SUMO's ACC in SUMO: at rest before the dip, the lead drives it, same metrics."""
+    from sumo_acc.paths import project_root
+    from sumo_acc.platoon.sumo_native import native_platoon
+    from sumo_acc.studies.platoon import native_row
+
+    route = project_root() / "routes" / "platoon5_native_acc.rou.xml"
+    run = native_platoon(route, warmup=2.0)
+    before = run.t < 5.0  # the dip starts at 5 s
+    np.testing.assert_allclose(run.e[1:, before], 0.0, atol=1e-6)
+    dip = LeadDisturbance("dip", depth=2.0, start=5.0, length=6.0)
+    np.testing.assert_allclose(run.v[0], dip.speeds(20.0, 0.1, len(run.t))[: len(run.t)], atol=1e-6)
+    row = native_row(run)
+    assert row["controller"] == "sumo:ACC" and len(row["peak_e"]) == 5
+    assert row["stable"] == (max(row["r_e"] + row["r_v"]) <= 1.0)
