@@ -12,6 +12,8 @@ _ENVS = {
     "sumo_acc/SumoCarFollowing-v0": "sumo_acc.envs.sumo_env:SumoCarFollowingEnv",
     "sumo_acc/HighwayCarFollowing-v0": "sumo_acc.highway.env:HighwayCarFollowingEnv",
 }
+# PettingZoo environments have no registry: the platoon's entry point, for discovery
+PETTINGZOO_ENVS = {"sumo_acc/Platoon-v0": "sumo_acc.envs.platoon_env:PlatoonParallelEnv"}
 
 
 def register_envs() -> None:
