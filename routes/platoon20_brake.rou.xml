@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- A mixed platoon of twenty controlled cars (MPC, DRL, linear ACC, SUMO's ACC in turn) plus a human IDM driver behind a lead that brakes from 20 to 14 m/s at 2 m/s^2.
+<!-- A mixed platoon of twenty controlled cars (MPC, DRL, linear ACC, SUMO's ACC, linear CACC in turn) plus a human IDM driver behind a lead that brakes from 20 to 14 m/s at 2 m/s^2.
      Every vehicle with <param key="controller"> is controlled (ego first, then front to back by departPos):
      controller.FIELD and plant / plant.FIELD params set its controller's and plant's config fields
      (routes/README.md, "Platoons"); a vehicle without a controller param is SUMO's (a human driver,
@@ -32,52 +32,52 @@
         <param key="controller" value="sumo-acc"/>
     </vehicle>
     <vehicle id="car5" type="egoCar" route="highway" depart="0" departLane="0" departPos="632" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="mpc"/>
+        <param key="controller" value="linear-cacc"/>
     </vehicle>
     <vehicle id="car6" type="egoCar" route="highway" depart="0" departLane="0" departPos="605" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="drl"/>
+        <param key="controller" value="mpc"/>
     </vehicle>
     <vehicle id="car7" type="egoCar" route="highway" depart="0" departLane="0" departPos="578" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="linear"/>
+        <param key="controller" value="drl"/>
     </vehicle>
     <vehicle id="car8" type="egoCar" route="highway" depart="0" departLane="0" departPos="551" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="sumo-acc"/>
+        <param key="controller" value="linear"/>
     </vehicle>
     <vehicle id="car9" type="egoCar" route="highway" depart="0" departLane="0" departPos="524" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="mpc"/>
+        <param key="controller" value="sumo-acc"/>
     </vehicle>
     <vehicle id="car10" type="egoCar" route="highway" depart="0" departLane="0" departPos="497" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="drl"/>
+        <param key="controller" value="linear-cacc"/>
     </vehicle>
     <vehicle id="car11" type="egoCar" route="highway" depart="0" departLane="0" departPos="470" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="linear"/>
+        <param key="controller" value="mpc"/>
     </vehicle>
     <vehicle id="car12" type="egoCar" route="highway" depart="0" departLane="0" departPos="443" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="sumo-acc"/>
+        <param key="controller" value="drl"/>
     </vehicle>
     <vehicle id="car13" type="egoCar" route="highway" depart="0" departLane="0" departPos="416" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="mpc"/>
+        <param key="controller" value="linear"/>
     </vehicle>
     <vehicle id="car14" type="egoCar" route="highway" depart="0" departLane="0" departPos="389" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="drl"/>
+        <param key="controller" value="sumo-acc"/>
     </vehicle>
     <vehicle id="car15" type="egoCar" route="highway" depart="0" departLane="0" departPos="362" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="linear"/>
+        <param key="controller" value="linear-cacc"/>
     </vehicle>
     <vehicle id="car16" type="egoCar" route="highway" depart="0" departLane="0" departPos="335" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="sumo-acc"/>
-    </vehicle>
-    <vehicle id="car17" type="egoCar" route="highway" depart="0" departLane="0" departPos="308" departSpeed="20" insertionChecks="none">
         <param key="controller" value="mpc"/>
     </vehicle>
-    <vehicle id="car18" type="egoCar" route="highway" depart="0" departLane="0" departPos="281" departSpeed="20" insertionChecks="none">
+    <vehicle id="car17" type="egoCar" route="highway" depart="0" departLane="0" departPos="308" departSpeed="20" insertionChecks="none">
         <param key="controller" value="drl"/>
     </vehicle>
-    <vehicle id="car19" type="egoCar" route="highway" depart="0" departLane="0" departPos="254" departSpeed="20" insertionChecks="none">
+    <vehicle id="car18" type="egoCar" route="highway" depart="0" departLane="0" departPos="281" departSpeed="20" insertionChecks="none">
         <param key="controller" value="linear"/>
     </vehicle>
-    <vehicle id="car20" type="egoCar" route="highway" depart="0" departLane="0" departPos="227" departSpeed="20" insertionChecks="none">
+    <vehicle id="car19" type="egoCar" route="highway" depart="0" departLane="0" departPos="254" departSpeed="20" insertionChecks="none">
         <param key="controller" value="sumo-acc"/>
+    </vehicle>
+    <vehicle id="car20" type="egoCar" route="highway" depart="0" departLane="0" departPos="227" departSpeed="20" insertionChecks="none">
+        <param key="controller" value="linear-cacc"/>
     </vehicle>
     <!-- human drivers (SUMO's IDM) behind the last controlled car -->
     <vehicle id="human21" type="human" route="highway" depart="0" departLane="0" departPos="200" departSpeed="20" insertionChecks="none"/>

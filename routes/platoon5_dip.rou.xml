@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- A mixed platoon of five controlled cars (MPC, DRL, linear ACC with its own gains, SUMO's ACC on a delayed COM) plus a human IDM driver behind a lead that dips 4 m/s and recovers.
+<!-- A mixed platoon of five controlled cars (MPC, DRL, linear ACC with its own gains, SUMO's ACC on a delayed COM, linear CACC) plus a human IDM driver behind a lead that dips 4 m/s and recovers.
      Every vehicle with <param key="controller"> is controlled (ego first, then front to back by departPos):
      controller.FIELD and plant / plant.FIELD params set its controller's and plant's config fields
      (routes/README.md, "Platoons"); a vehicle without a controller param is SUMO's (a human driver,
@@ -37,7 +37,7 @@
         <param key="plant.delay" value="0.2"/>
     </vehicle>
     <vehicle id="car5" type="egoCar" route="highway" depart="0" departLane="0" departPos="227" departSpeed="20" insertionChecks="none">
-        <param key="controller" value="linear"/>
+        <param key="controller" value="linear-cacc"/>
     </vehicle>
     <!-- human drivers (SUMO's IDM) behind the last controlled car -->
     <vehicle id="human6" type="human" route="highway" depart="0" departLane="0" departPos="200" departSpeed="20" insertionChecks="none"/>
