@@ -53,7 +53,10 @@ def test_flags_build_the_chosen_kinds_config(argv, controller, plant) -> None:
     ("argv", "message"),
     [
         (["--k-e", "0.2"], "--k-e applies to --controller linear only, not mpc"),
-        (["--controller", "ipo", "--horizon", "3"], "--horizon applies to --controller mpc only"),
+        (
+            ["--controller", "ipo", "--horizon", "3"],
+            "--horizon applies to --controller mpc or mpc-cacc only",
+        ),
         (["--horizon", "soon"], "--horizon must be a number, got 'soon'"),
         (["--solver", "magic"], "--solver must be one of 'newton', 'ipopt', got 'magic'"),
         (["--controller", "drl", "--agent", ""], "--agent must be a file path or none"),
