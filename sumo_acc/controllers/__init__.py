@@ -46,6 +46,13 @@ CONTROLLERS = Registry(
             "sumo_acc.controllers.robust_mpc_config:ScenarioMPCConfig",
             "sumo_acc.controllers.robust_mpc_config:build",
         ),
+        "linear-cacc": Component(
+            "sumo_acc.controllers.cacc_linear:LinearCACCConfig",
+            "sumo_acc.controllers.cacc_linear:build",
+        ),
+        "mpc-cacc": Component(
+            "sumo_acc.controllers.cacc_mpc:CACCMPCConfig", "sumo_acc.controllers.cacc_mpc:build"
+        ),
         "sumo-acc": Component(
             "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
             "sumo_acc.controllers.sumo_builtin:build",
