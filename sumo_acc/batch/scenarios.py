@@ -169,24 +169,37 @@ def resolve_path(value: Any, where: str, key: str, base: Path) -> Path:
 # ---------------------------------------------------------------- kind "com"
 
 
+def _com_states(
+    table: Mapping[str, Any], where: str
+) -> tuple[str, list[tuple[float, float, float]]]:
+    """The grid's name ('' for none) and the initial states: a named grid or ``x0``."""
+    if ("grid" in table) == ("x0" in table):
+        raise UserInputError(f"{where}: give exactly one of grid (a name) or x0 (states)")
+    if "x0" in table:
+        return "", initial_states(table["x0"], where)
+    grid = table["grid"]
+    if grid not in GRIDS:
+        raise UserInputError(
+            f"{where}: grid {grid!r} is not known; choose one of {', '.join(sorted(GRIDS))}"
+        )
+    return grid, [(float(e), float(ev), float(a)) for e, ev, a in GRIDS[grid].states()]
+
+
+def _com_lead_accel(table: Mapping[str, Any], where: str) -> float | tuple[float, ...] | None:
+    """``lead_accel``: one acceleration [m/s^2], one per control step, or None."""
+    if "lead_accel" not in table:
+        return None
+    la = table["lead_accel"]
+    if isinstance(la, list):
+        return tuple(numbers(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2]))
+    return number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
+
+
 def _expand_com(
     table: Mapping[str, Any], where: str, base: Path, params: ACCParams
 ) -> list[ScenarioCase]:
     name = table["name"]
-    if ("grid" in table) == ("x0" in table):
-        raise UserInputError(f"{where}: give exactly one of grid (a name) or x0 (states)")
-    grid = ""
-    if "grid" in table:
-        grid = table["grid"]
-        if grid not in GRIDS:
-            raise UserInputError(
-                f"{where}: grid {grid!r} is not known; choose one of {', '.join(sorted(GRIDS))}"
-            )
-        states: list[tuple[float, float, float]] = [
-            (float(e), float(ev), float(a)) for e, ev, a in GRIDS[grid].states()
-        ]
-    else:
-        states = initial_states(table["x0"], where)
+    grid, states = _com_states(table, where)
     speeds = numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
     collisions = table.get("stop_at_collision", False)
     if not isinstance(collisions, bool):
@@ -195,14 +208,7 @@ def _expand_com(
         )
     if "lead_brake" in table:
         return _expand_braking(table, where, states, speeds, grid, collisions, params)
-    lead: float | tuple[float, ...] | None = None
-    if "lead_accel" in table:
-        la = table["lead_accel"]
-        lead = (
-            tuple(numbers(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2]))
-            if isinstance(la, list)
-            else number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
-        )
+    lead = _com_lead_accel(table, where)
     ou = _lead_ou(table, where)
     if lead is None:
         dv_lead = 0.0

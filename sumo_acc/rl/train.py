@@ -399,6 +399,27 @@ def prepare_out_dir(
     return prior
 
 
+def _model(
+    config: TrainConfig,
+    env: Any,
+    params: ACCParams,
+    out_dir: Path,
+    resume: bool,
+    tensorboard: bool,
+) -> Any:
+    """The algorithm to train: built new, or loaded with its replay buffer to resume."""
+    tb_dir = str(out_dir / "tb") if tensorboard else None
+    if resume:
+        model = load_algorithm(out_dir / CHECKPOINT, config.algo, env)
+        model.load_replay_buffer(out_dir / REPLAY)  # type: ignore[attr-defined]
+        model.tensorboard_log = tb_dir
+    else:
+        model = build_model(config, env, params, tensorboard_log=tb_dir)
+    formats = ["csv"] + (["tensorboard"] if tensorboard else [])
+    model.set_logger(configure(str(out_dir), formats))
+    return model
+
+
 def train(
     config: TrainConfig,
     out_dir: Path,
@@ -419,15 +440,7 @@ def train(
     prior = prepare_out_dir(config, out_dir, resume)
 
     env = make_env(params, config.n_envs, out_dir, config.seed)
-    tb_dir = str(out_dir / "tb") if tensorboard else None
-    if resume:
-        model = load_algorithm(out_dir / CHECKPOINT, config.algo, env)
-        model.load_replay_buffer(out_dir / REPLAY)  # type: ignore[attr-defined]
-        model.tensorboard_log = tb_dir
-    else:
-        model = build_model(config, env, params, tensorboard_log=tb_dir)
-    formats = ["csv"] + (["tensorboard"] if tensorboard else [])
-    model.set_logger(configure(str(out_dir), formats))
+    model = _model(config, env, params, out_dir, resume, tensorboard)
 
     states = validation_states(config.n_val)
     cb = ValidationCallback(
