@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.controllers.linear import LinearACCConfig
+from sumo_acc.controllers.linear import LinearACCConfig, saturate
 from sumo_acc.errors import UserInputError
 from sumo_acc.observation import Observation, V2VMessage
 from sumo_acc.params import ACCParams
@@ -84,10 +84,8 @@ class LinearCACC:
         else:
             self.fallback_steps += 1
             u = float(self._acc @ x)
-        p = self.params
-        if u > p.u_max or u < p.u_min:
-            self.saturated += 1
-            u = min(max(u, p.u_min), p.u_max)
+        u, clipped = saturate(u, self.params)
+        self.saturated += clipped
         return u
 
     def diagnostics(self) -> dict[str, Any]:

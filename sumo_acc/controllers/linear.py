@@ -20,6 +20,13 @@ from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 
 
+def saturate(u: float, params: ACCParams) -> tuple[float, bool]:
+    """``u`` clipped to [u_min, u_max] [m/s^2], and whether it was clipped."""
+    if u > params.u_max or u < params.u_min:
+        return min(max(u, params.u_min), params.u_max), True
+    return u, False
+
+
 @dataclass(frozen=True)
 class LinearACCConfig:
     """Gains of the linear ACC law (docs/platoons.md section 3, with sources).
@@ -91,10 +98,8 @@ class LinearACC:
         k_e, k_v, k_a = self._k
         u = k_e * float(state[0]) + k_v * float(state[1]) + k_a * float(state[2])
         self.steps += 1
-        p = self.params
-        if u > p.u_max or u < p.u_min:
-            self.saturated += 1
-            u = min(max(u, p.u_min), p.u_max)
+        u, clipped = saturate(u, self.params)
+        self.saturated += clipped
         return u
 
     def diagnostics(self) -> dict[str, Any]:

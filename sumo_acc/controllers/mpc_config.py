@@ -71,6 +71,14 @@ def check_preview(preview: str, decay: float | None) -> None:
         )
 
 
+# The prediction model's delay and lag, as every MPC variant's config declares them
+MODEL_DELAY_META = {
+    "help": "actuation delay the prediction carries: seconds, auto (the plant's) or none",
+    "unit": "s",
+}
+MODEL_TAU_META = {"help": "actuator lag the model assumes; none = the problem's", "unit": "s"}
+
+
 @dataclass(frozen=True)
 class MPCConfig:
     """Receding-horizon MPC on the COM (docs/formulation.md section 3, docs/mpc.md)."""
@@ -81,17 +89,8 @@ class MPCConfig:
     solver: Solver = field(
         default="newton", metadata={"help": "solver: tailored Newton or IPOPT (docs/mpc.md)"}
     )
-    model_delay: Delay = field(
-        default=None,
-        metadata={
-            "help": "actuation delay the prediction carries: seconds, auto (the plant's) or none",
-            "unit": "s",
-        },
-    )
-    model_tau: float | None = field(
-        default=None,
-        metadata={"help": "actuator lag the model assumes; none = the problem's", "unit": "s"},
-    )
+    model_delay: Delay = field(default=None, metadata=MODEL_DELAY_META)
+    model_tau: float | None = field(default=None, metadata=MODEL_TAU_META)
     preview: Preview = field(
         default="none",
         metadata={"help": "lead acceleration in the prediction: none, measured or v2v"},

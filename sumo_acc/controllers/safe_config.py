@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
 from sumo_acc.controllers.mpc_config import (
+    MODEL_DELAY_META,
+    MODEL_TAU_META,
     Delay,
     check_delay,
     check_horizon,
@@ -48,17 +50,8 @@ class SafeMPCConfig:
     )
     d_min: float = field(default=2.0, metadata={"help": "safety gap at standstill", "unit": "m"})
     t_min: float = field(default=0.5, metadata={"help": "safety gap's time part", "unit": "s"})
-    model_delay: Delay = field(
-        default=None,
-        metadata={
-            "help": "actuation delay the prediction carries: seconds, auto (the plant's) or none",
-            "unit": "s",
-        },
-    )
-    model_tau: float | None = field(
-        default=None,
-        metadata={"help": "actuator lag the model assumes; none = the problem's", "unit": "s"},
-    )
+    model_delay: Delay = field(default=None, metadata=MODEL_DELAY_META)
+    model_tau: float | None = field(default=None, metadata=MODEL_TAU_META)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):
