@@ -4,10 +4,11 @@ A component declares its settings once, as a frozen dataclass with type hints (a
 ``field(metadata={"help": ..., "unit": ...})``); this module turns a TOML table, parsed CLI
 flags or a Python mapping into an instance, checking keys and types from the hints
 (``typing.get_type_hints``, so ``bool``, ``int``, ``float``, ``str``, ``Path``, ``Literal``,
-``X | None`` and ``tuple`` fields all work) and prefixing every error with where the value came
-from. Values a type cannot express (ranges, relations) are checked by the dataclass's own
-``__post_init__``, which raises :class:`~sumo_acc.errors.UserInputError`. Light: nothing heavy
-is imported here, so command-line parsers can use it at start-up.
+``X | None``, ``tuple`` and nested config dataclasses given as a table all work) and
+prefixing every error with where the value came from. Values a type cannot express (ranges,
+relations) are checked by the dataclass's own ``__post_init__``, which raises
+:class:`~sumo_acc.errors.UserInputError`. Light: nothing heavy is imported here, so
+command-line parsers can use it at start-up.
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ def _describe(tp: Any) -> str:
         if len(args) == 2 and args[1] is Ellipsis:
             return f"a list ({_describe(args[0])} each)"
         return f"a list of {len(args)} values"
+    if dataclasses.is_dataclass(tp):
+        return f"a table of {tp.__name__} fields"
     return {bool: "true or false", int: "an integer", float: "a number", str: "a string"}.get(
         tp, "a file path" if tp is Path else getattr(tp, "__name__", str(tp))
     )
@@ -89,6 +92,13 @@ _SCALARS: dict[Any, Any] = {
 }
 
 
+def _nested(value: Any, tp: type, what: str) -> Any:
+    """A nested config: an instance as it is, or a table loaded by :func:`from_mapping`."""
+    if isinstance(value, tp):
+        return value
+    return from_mapping(tp, value, what) if isinstance(value, Mapping) else _NO
+
+
 def convert(value: Any, tp: Any, what: str) -> Any:
     """``value`` checked against (and converted to) type ``tp``; ``what`` names it in errors."""
     origin, args = typing.get_origin(tp), typing.get_args(tp)
@@ -100,6 +110,8 @@ def convert(value: Any, tp: Any, what: str) -> Any:
         out = _tuple(value, args, what)
     elif tp in _SCALARS:
         out = _SCALARS[tp](value)
+    elif dataclasses.is_dataclass(tp) and isinstance(tp, type):
+        out = _nested(value, tp, what)
     else:
         out = _NO
     if out is _NO:

@@ -166,22 +166,33 @@ class Episode:
 
     def config(self) -> dict[str, Any]:
         """Flat configuration columns of the episode's result row (see the module docstring)."""
-        ctrl_cols, plant_cols = config_columns()
         return {
             "batch": self.batch,
             "episode_id": self.id,
             "index": self.index,
             **self.case.config(),
             "route": portable(self.case.route),
-            "controller": self.controller.label,
-            "controller_kind": self.controller.kind,
-            **_fields(ctrl_cols, self.controller.config),
-            "plant": self.plant.label,
-            "plant_kind": self.plant.kind,
-            **_fields(plant_cols, self.plant.config),
+            **component_columns(self.controller, self.plant),
             "seed": self.seed,
             "episode_s": self.params.episode_s,
         }
+
+    def keys(self) -> dict[str, Any]:
+        """The columns that join a vehicle row to its episode row (docs/batch.md "Platoons")."""
+        return {"batch": self.batch, "episode_id": self.id, "index": self.index}
+
+
+def component_columns(controller: ComponentEntry, plant: ComponentEntry) -> dict[str, Any]:
+    """A controller's and a plant's columns: label, kind and one column per config field."""
+    ctrl_cols, plant_cols = config_columns()
+    return {
+        "controller": controller.label,
+        "controller_kind": controller.kind,
+        **_fields(ctrl_cols, controller.config),
+        "plant": plant.label,
+        "plant_kind": plant.kind,
+        **_fields(plant_cols, plant.config),
+    }
 
 
 Scenario = tuple[str, str, tuple[ScenarioCase, ...]]  # (name, kind, cases)

@@ -35,7 +35,7 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import TYPE_CHECKING, Any
@@ -80,6 +80,8 @@ class Outcome:
     # the whole result (list-valued summary entries, diagnostics): in-process runs only, never
     # sent between processes
     result: EpisodeResult | None = None
+    # a platoon episode's rows, one per vehicle (docs/batch.md "Platoons"); None for one ego
+    vehicles: list[dict[str, Any]] | None = None
 
 
 def execute(episode: Episode, keep_result: bool = False, raise_errors: bool = False) -> Outcome:
@@ -98,6 +100,41 @@ def execute(episode: Episode, keep_result: bool = False, raise_errors: bool = Fa
         return _execute(episode, keep_result, raise_errors)
 
 
+def summary_cells(summary: Mapping[str, Any], taken: set[str]) -> dict[str, Any]:
+    """A result summary as row cells: ``collisions`` and ``solver_failures`` counts, scalars.
+
+    Summary keys never overwrite the configuration columns ``taken`` (e.g. a scene's
+    "scenario"): such a key is stored as ``summary_<key>``.
+    """
+    out = dict(summary)
+    out["collisions"] = int(bool(out.pop("collision", False)))
+    out["solver_failures"] = int(out.get("solver_failures", 0))
+    return {(f"summary_{k}" if k in taken else k): _scalar(v) for k, v in out.items()}
+
+
+def _run_kind(episode: Episode) -> tuple[Any, float]:
+    """The episode's result and the controller build time [s]."""
+    kind = SCENARIO_KINDS[episode.case.kind]
+    if kind.run is not None:  # N vehicles: the kind builds one controller per car
+        result = kind.run(episode)
+        return result, result.build_s
+    assert kind.episode is not None
+    ctrl, build = cached_controller(episode.controller.spec, episode.params)
+    return kind.episode(episode.case, ctrl, episode.plant.spec, episode.params, episode.seed), build
+
+
+def _vehicle_rows(episode: Episode, result: Any) -> list[dict[str, Any]] | None:
+    """One row per vehicle of a platoon result: the keys, its configuration, its summary."""
+    pairs = getattr(result, "vehicles", None)
+    if pairs is None:
+        return None
+    rows = []
+    for config, summary in pairs:
+        row = {**episode.keys(), **config, "seed": episode.seed}
+        rows.append(row | summary_cells(summary, set(row)))
+    return rows
+
+
 def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome:
     t0 = time.perf_counter()
     started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
@@ -106,27 +143,20 @@ def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome
     record.update(
         {"status": "failed", "error": "", "collisions": 0, "solver_failures": 0, "steps": 0}
     )
-    traj = result = None
+    traj = result = vehicles = None
     build = 0.0
     try:
-        kind = SCENARIO_KINDS[episode.case.kind]
-        ctrl, build = cached_controller(episode.controller.spec, episode.params)
-        result = kind.episode(episode.case, ctrl, episode.plant.spec, episode.params, episode.seed)
+        result, build = _run_kind(episode)
     except Exception as exc:  # noqa: BLE001 - an episode's failure is data, not a crash
         if raise_errors:
             raise
         record["error"] = f"{type(exc).__name__}: {exc}"
         record["traceback"] = traceback.format_exc(limit=8)
     else:
-        summary = dict(result.summary)
-        summary["collisions"] = int(bool(summary.pop("collision", False)))
-        summary["solver_failures"] = int(summary.get("solver_failures", 0))
-        # summary keys never overwrite the configuration columns (e.g. a scene's "scenario")
-        record.update(
-            {(f"summary_{k}" if k in config_keys else k): _scalar(v) for k, v in summary.items()}
-        )
-        record["episode_wall_s"] = summary.get("wall_s", math.nan)
+        record.update(summary_cells(result.summary, config_keys))
+        record["episode_wall_s"] = result.summary.get("wall_s", math.nan)
         record["error"] = ""
+        vehicles = _vehicle_rows(episode, result)
         if episode.trajectory:  # Arrow, not a DataFrame: the store writes it as it comes
             from sumo_acc.batch.store import trajectory_table
 
@@ -140,7 +170,7 @@ def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome
     if not keep_result:  # a stored row; in-process runs' callers record provenance themselves
         record["git_revision"] = git_revision()  # (reading the versions takes ~0.1-0.8 s)
         record["versions"] = json.dumps(versions(), sort_keys=True)
-    return Outcome(record, traj, result if keep_result else None)
+    return Outcome(record, traj, result if keep_result else None, vehicles)
 
 
 def default_workers() -> int:
@@ -571,7 +601,7 @@ class _BatchRun:
         # the episode started its own wall time before it arrived (a worker's clock is not ours)
         started = time.perf_counter() - float(outcome.record.get("wall_s", 0.0) or 0.0)
         self.first_start = min(self.first_start, started)
-        self.store.save(outcome.record, outcome.trajectory)
+        self.store.save(outcome.record, outcome.trajectory, outcome.vehicles)
         self.saved[str(outcome.record["episode_id"])] = outcome.record
         self.counts["ran"] += 1
         if outcome.record.get("status") == "failed":

@@ -28,6 +28,11 @@ a check that what it needs is installed, and the episode function. Kinds:
     A highway-env scene (docs/highway.md): ``x0``, ``v0`` as above, plus lanes, traffic and the
     lead's profile; its functions live in ``sumo_acc.highway.kind`` (imported when first used).
 
+``platoon``
+    N controlled cars: a COM platoon behind a scripted lead or a SUMO platoon route file, each
+    car with its own controller and plant; one row per vehicle plus the episode's own
+    (``sumo_acc.batch.platoon_kind``, docs/batch.md "Platoons").
+
 Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
 """
 
@@ -128,7 +133,9 @@ class ScenarioKind:
 
     keys: frozenset[str]  # keys allowed in its [[scenarios]] table besides name and kind
     expand: ExpandFn  # table -> cases; raises UserInputError naming the key
-    episode: EpisodeFn  # (case, controller, plant config, params, seed) -> result
+    episode: EpisodeFn | None = None  # (case, controller, plant config, params, seed) -> result
+    # a kind of N controlled vehicles: (batch episode) -> its rows (sumo_acc.batch.platoon_kind)
+    run: Callable[[Any], Any] | None = None
 
 
 # ---------------------------------------------------------------- value parsing helpers
@@ -475,6 +482,17 @@ def _highway_kind() -> Any:
     return importlib.import_module("sumo_acc.highway.kind")  # it imports this module
 
 
+def _platoon_kind() -> Any:
+    return importlib.import_module("sumo_acc.batch.platoon_kind")  # it imports this module
+
+
+# the keys of a kind = "platoon" table: sumo_acc.batch.platoon_kind.KEYS (tested equal)
+_PLATOON_KEYS = frozenset(
+    {"n", "route", "v0", "x0", "disturbance", "lead_cycle", "duration_s", "length"}
+    | {"stop_at_collision", "sensor", "controllers", "plants"}
+)
+
+
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
         keys=frozenset(
@@ -497,5 +515,10 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
         ),
         expand=lambda *args: _highway_kind().expand(*args),
         episode=lambda *args: _highway_kind().episode(*args),
+    ),
+    "platoon": ScenarioKind(
+        keys=_PLATOON_KEYS,
+        expand=lambda *args: _platoon_kind().expand(*args),
+        run=lambda episode: _platoon_kind().run(episode),
     ),
 }

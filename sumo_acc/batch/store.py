@@ -4,7 +4,10 @@ Layout of ``OUT/<batch name>/``::
 
     episodes.parquet            the batch's table, one row per planned episode (consolidated)
     parts/<episode id>.parquet  one row per finished episode, written as soon as it finishes
-    trajectories/<id>.parquet   the episode's per-step log (when the batch keeps them)
+    vehicles.parquet            platoon batches: one row per (episode, vehicle), consolidated
+    vehicle_parts/<id>.parquet  a platoon episode's vehicle rows, written before its part
+    trajectories/<id>.parquet   the episode's per-step log (when the batch keeps them; a
+                                platoon's has one row per (vehicle, step), ``vehicle`` first)
     batch.json                  the batch file's text, provenance, counts, and the timings of
                                 every run of it (a resumed batch keeps the earlier runs')
     schema.json                 the version of the result layout the folder holds
@@ -44,10 +47,14 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import TMP_PREFIX, _umask, atomic_write, atomic_write_text
 
 # Bump whenever the columns of a result row or of a trajectory change meaning or name.
-SCHEMA_VERSION = 3
+# 4: the vehicle table of platoon batches; episode ids of the com and sumo kinds re-derived
+# from their typed configs (docs/batch.md "Results layout").
+SCHEMA_VERSION = 4
 SCHEMA = "schema.json"
 EPISODES = "episodes.parquet"
 PARTS = "parts"
+VEHICLES = "vehicles.parquet"
+VEHICLE_PARTS = "vehicle_parts"
 TRAJECTORIES = "trajectories"
 MANIFEST = "batch.json"
 _TMP_PREFIX = TMP_PREFIX
@@ -129,12 +136,13 @@ class ResultStore:
     def __init__(self, root: str | Path, batch: str) -> None:
         self.dir = Path(root) / batch
         self.parts = self.dir / PARTS
+        self.vehicle_parts = self.dir / VEHICLE_PARTS
         self.trajectories = self.dir / TRAJECTORIES
 
     def prepare(self) -> None:
         """Check the layout version, create the folders, drop a killed run's temporary files."""
         check_schema(self.dir)
-        for d in (self.dir, self.parts, self.trajectories):
+        for d in (self.dir, self.parts, self.vehicle_parts, self.trajectories):
             d.mkdir(parents=True, exist_ok=True)
             for tmp in d.glob(f"{_TMP_PREFIX}*"):
                 with contextlib.suppress(OSError):
@@ -152,9 +160,19 @@ class ResultStore:
             if not p.name.startswith(_TMP_PREFIX) and _whole(p)
         }
 
-    def save(self, record: Mapping[str, Any], trajectory: pa.Table | pd.DataFrame | None) -> None:
-        """Store one finished episode: its log first, then its row (the row marks it done)."""
+    def save(
+        self,
+        record: Mapping[str, Any],
+        trajectory: pa.Table | pd.DataFrame | None,
+        vehicles: Sequence[Mapping[str, Any]] | None = None,
+    ) -> None:
+        """Store one finished episode: its log and vehicle rows first, then its row.
+
+        The episode's row marks it done, so a run killed in between leaves no half episode.
+        """
         eid = str(record["episode_id"])
+        if vehicles:
+            _write_part(pa.Table.from_pylist([dict(v) for v in vehicles]), self._vpart(eid))
         if trajectory is not None and len(trajectory):
             if not isinstance(trajectory, pa.Table):
                 trajectory = pa.Table.from_pandas(trajectory, preserve_index=False)
@@ -181,14 +199,21 @@ class ResultStore:
                 rows.append(dict(known[eid]))
             elif path.exists():
                 rows.extend(pq.ParquetFile(path).read().to_pylist())
-        df = pd.DataFrame(rows)
-        if len(df):
-            # a column no part has a value in is float NaN, as concatenating the parts gave
-            for column in df.columns[df.isna().all()]:
-                df[column] = df[column].astype("float64")
-            df = df.sort_values("index", kind="stable").reset_index(drop=True)
+        df = _frame(rows, ["index"])
         write_parquet(df, self.dir / EPISODES)
+        self._consolidate_vehicles(sorted(set(ids)))
         return df
+
+    def _vpart(self, eid: str) -> Path:
+        return self.vehicle_parts / f"{eid}.parquet"
+
+    def _consolidate_vehicles(self, ids: list[str]) -> None:
+        """Rebuild ``vehicles.parquet`` from the vehicle parts of ``ids`` (if any has one)."""
+        paths = [self._vpart(eid) for eid in ids if self._vpart(eid).is_file()]
+        if not paths and not (self.dir / VEHICLES).is_file():
+            return  # a single-ego batch has no vehicle table
+        rows = [r for path in paths for r in pq.ParquetFile(path).read().to_pylist()]
+        write_parquet(_frame(rows, ["index", "vehicle_index"]), self.dir / VEHICLES)
 
     def read_manifest(self) -> dict[str, Any]:
         """``batch.json`` of an earlier run, or an empty mapping."""
@@ -201,6 +226,26 @@ class ResultStore:
     def write_manifest(self, manifest: Mapping[str, Any]) -> None:
         """Write ``batch.json``."""
         write_json(manifest, self.dir / MANIFEST)
+
+
+def _frame(rows: list[dict[str, Any]], order: list[str]) -> pd.DataFrame:
+    """Rows as a DataFrame sorted by ``order``; an all-missing column is float NaN.
+
+    (A column no part has a value in is NaN, as concatenating the parts gave.)
+    """
+    df = pd.DataFrame(rows)
+    if len(df):
+        for column in df.columns[df.isna().all()]:
+            df[column] = df[column].astype("float64")
+        df = df.sort_values(order, kind="stable").reset_index(drop=True)
+    return df
+
+
+def load_vehicles(results_dir: str | Path) -> pd.DataFrame:
+    """The vehicle table of a platoon batch folder (empty for a single-ego batch)."""
+    check_schema(Path(results_dir))
+    path = Path(results_dir) / VEHICLES
+    return pd.read_parquet(path) if path.is_file() else pd.DataFrame()
 
 
 def load_episodes(results_dir: str | Path) -> pd.DataFrame:
