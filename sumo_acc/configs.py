@@ -65,6 +65,8 @@ def _union(value: Any, args: tuple[Any, ...], what: str) -> Any:
         try:
             return convert(value, arg, what)
         except UserInputError:
+            if isinstance(value, Mapping) and dataclasses.is_dataclass(arg):
+                raise  # a table for a nested config: its own error names the field
             continue
     return _NO
 
