@@ -44,6 +44,8 @@ EXPERIMENTS = (
     Experiment("4.4", "HFM constant-speed lead at six speeds", "sec4_4_hfm_speeds.toml"),
     Experiment("4.5", "HFM drive cycles in SUMO", "sec4_5_hfm_cycles.toml"),
     Experiment("highway", "highway-env dense traffic vs SUMO", "highway_dense.toml"),
+    Experiment("platoon", "platoon string stability, COM (N = 5, 10)", "platoon_string.toml"),
+    Experiment("platoon-sumo", "platoon string stability in SUMO", "platoon_sumo.toml"),
 )
 # Not a batch: sumo_acc.studies.horizon, run by full (not --quick) runs, resumed like a batch.
 HORIZON_STUDY = "4.1v"
