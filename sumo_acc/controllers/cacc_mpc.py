@@ -6,8 +6,11 @@ acceleration at the send time and, from an MPC predecessor, its planned commands
 It propagates the predecessor's acceleration through the COM lag under that plan, drops the
 steps that have passed since the message was sent, and predicts with that lead acceleration
 (zero after the plan's end); a message without a plan (the scene's lead, a linear car) gives
-its acceleration held for ``hold`` seconds. No message, or one older than ``max_age``: the
-paper's prediction (a_lead = 0), counted as a fallback step. docs/platoons.md section 6.2.
+its acceleration held for ``hold`` seconds. Only the first ``plan_trust`` seconds of a plan
+are used (then a_lead = 0, the paper's prediction): the plan's far end is stale when it acts,
+and following it amplified spacing errors down the platoon. No message, or one older than
+``max_age``: the paper's prediction (a_lead = 0), counted as a fallback step. docs/platoons.md
+section 6.2.
 
 The horizon problem is the condensed one of :mod:`sumo_acc.controllers._condensed` with the
 lead's accelerations as extra (known) entries of the initial state, solved by its primal-dual
@@ -39,9 +42,16 @@ class CACCMPCConfig:
         default=1.0,
         metadata={"help": "how long a planless sender's acceleration is held", "unit": "s"},
     )
+    # The far part of a predecessor's plan is stale by the time it acts (it replans every step
+    # as news from further up arrives); following all of it amplified errors down the string
+    # (docs/platoons.md section 6.2, "Plan trust").
+    plan_trust: float = field(
+        default=1.0,
+        metadata={"help": "how far ahead the predecessor's plan is followed", "unit": "s"},
+    )
 
     def __post_init__(self) -> None:
-        for name in ("horizon", "max_age", "hold"):
+        for name in ("horizon", "max_age", "hold", "plan_trust"):
             value = getattr(self, name)
             if isinstance(value, bool) or not (
                 isinstance(value, (int, float)) and math.isfinite(value) and value >= 0

@@ -54,6 +54,7 @@ class CACCMPC:
         self._mean = (ab[1][2] / p.dt, bb[1] / p.dt)
         self._next = (ab[2][2], bb[2])  # its acceleration one step later
         self._hold = round(self.config.hold / p.dt)
+        self._trust = min(n, round(self.config.plan_trust / p.dt))
         self.reset()
 
     def reset(self) -> None:
@@ -64,7 +65,11 @@ class CACCMPC:
         self.last_preview = np.zeros(self.n)
 
     def preview(self, msg: V2VMessage | None, t: float) -> np.ndarray:
-        """The lead's accelerations over the next n steps [m/s^2] from the message (or zeros)."""
+        """The lead's accelerations over the next n steps [m/s^2] from the message (or zeros).
+
+        A plan is followed for ``plan_trust`` seconds from now, then zeros (docs/platoons.md
+        section 6.2, "Plan trust").
+        """
         n, out = self.n, np.zeros(self.n)
         if not fresh(msg, t, self.config.max_age):
             self.fallback_steps += 1
@@ -79,7 +84,7 @@ class CACCMPC:
         for j, u in enumerate(msg.plan.tolist()):
             mean[j] = ca * a + cu * u
             a = na * a + nu * u
-        part = mean[age : age + n]
+        part = mean[age : age + self._trust]
         out[: part.size] = part
         return out
 

@@ -46,7 +46,7 @@ def test_solution_is_kkt_and_without_message_is_the_mpc(params):
 
 def test_preview_is_the_predecessor_plants_motion(params):
     """The plan's mean accelerations are the COM predecessor's speed changes over each step."""
-    ctrl = CACCMPC(params, CACCMPCConfig(horizon=2.0))
+    ctrl = CACCMPC(params, CACCMPCConfig(horizon=2.0, plan_trust=2.0))
     plan = np.linspace(-2.0, 1.0, 40)
     plant = COMPlant(params)
     ego = plant.reset(EgoState(0.0, 20.0, 0.3))
@@ -61,6 +61,44 @@ def test_preview_is_the_predecessor_plants_motion(params):
     planless = ctrl.preview(V2VMessage(1.0, -0.7, -0.7), 1.0)
     assert np.all(planless[:10] == -0.7) and np.all(planless[10:] == 0.0)  # hold 1 s
     assert not ctrl.preview(msg, 2.0).any()  # older than max_age: no preview
+    trusting = CACCMPC(params, CACCMPCConfig(horizon=2.0, plan_trust=0.5))
+    part = trusting.preview(msg, 1.0 + age * params.dt)
+    np.testing.assert_allclose(part[:5], mean[age : age + 5], atol=1e-12)
+    assert not part[5:].any()  # beyond plan_trust: the paper's a_lead = 0
+
+
+def _platoon_ratio(params, trust: float, n: int = 5) -> tuple[float, int]:
+    """The largest string ratio of N CACC-MPC cars behind the study's 2 m/s dip, saturations."""
+    from dataclasses import replace
+
+    from sumo_acc.batch.platoon_kind import saturated
+    from sumo_acc.platoon import ComPlatoonScene, PlatoonLoop, run_platoon
+    from sumo_acc.platoon.disturbance import LeadDisturbance
+    from sumo_acc.sensor import SensorConfig
+
+    p = replace(params, episode_s=30.0)
+    lead = LeadDisturbance("dip", depth=2.0, start=5.0, length=6.0)
+    cfg = CACCMPCConfig(horizon=5.0, plan_trust=trust)
+    ctrls = [CACCMPC(p, cfg) for _ in range(n)]
+    scene = ComPlatoonScene(n, lead.accelerations(20.0, p.dt, p.n_steps))
+    with PlatoonLoop(scene, ctrls, [COMPlant(p) for _ in range(n)], p, SensorConfig()) as loop:
+        res = run_platoon(loop, (0.0, 0.0, 0.0), 20.0)
+    sat = sum(saturated(u, p) for u in res.columns["u"])
+    return res.summary["string_ratio_max"], sat
+
+
+def test_following_the_whole_stale_plan_amplifies_down_the_string(params):
+    """The mechanism of docs/platoons.md 6.2 "Plan trust": the plan's far end is stale.
+
+    Each car replans every step as news from further up arrives, so what it broadcast for
+    seconds ahead is not what it will do; a follower that acts on the whole plan amplifies
+    the spacing error (ratio > 1), one that follows only its first second does not. Both runs
+    stay unsaturated, so the difference is the preview, not the input bounds.
+    """
+    whole, sat_whole = _platoon_ratio(params, trust=5.0)
+    first, sat_first = _platoon_ratio(params, trust=CACCMPCConfig().plan_trust)
+    assert sat_whole == sat_first == 0
+    assert whole > 1.0 >= first
 
 
 def test_config_errors():
