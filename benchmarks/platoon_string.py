@@ -5,8 +5,10 @@ For N = 5 and N = 10 COM cars at equilibrium at 20 m/s behind a lead speed dip (
 the table gives the spacing-error L2 and speed-error L-infinity ratios (largest, and the car),
 pass/fail, the peak error per car, saturated car-steps, V2V fallbacks and, for the linear
 controllers, sup |G_d| of the sampled loop, with the check that every L2 ratio of cars 3..N
-is at most sup |G_d| (docs/platoons.md section 6.3). Then SUMO's own ACC, CACC and Plexe CC
-models in SUMO's dynamics behind the same dip (section 6.4). Figures go to ``--out``.
+is at most sup |G_d| (docs/platoons.md section 6.3), and mpc-cacc following its predecessor's
+whole plan (the first version) beside the default plan_trust (section 6.2, "Plan trust"),
+measured in the same run. Then SUMO's own ACC, CACC and Plexe CC models in SUMO's dynamics
+behind the same dip (section 6.4). Figures go to ``--out``.
 
 Usage: ``nice python benchmarks/platoon_string.py [--sizes 5 10] [--out /tmp/platoon_string]``.
 """
@@ -29,6 +31,32 @@ from sumo_acc.studies.platoon import (
 )
 
 
+def _plan_trust_baseline(study: StringStudy) -> None:
+    """mpc-cacc following the predecessor's whole plan (the first version) vs the default."""
+    import numpy as np
+
+    from sumo_acc.controllers.cacc_mpc import CACCMPCConfig
+    from sumo_acc.controllers.cacc_mpc_solver import CACCMPC
+    from sumo_acc.params import ACCParams
+    from sumo_acc.plants.com import COMPlant
+    from sumo_acc.platoon import ComPlatoonScene, PlatoonLoop, run_platoon
+
+    p = replace(ACCParams(), episode_s=study.duration)
+    lead = study.disturbance.accelerations(study.v0, p.dt, study.steps(p))
+    for trust in (CACCMPCConfig().horizon, CACCMPCConfig().plan_trust):
+        cfg = CACCMPCConfig(plan_trust=trust)
+        ctrls = [CACCMPC(p, cfg) for _ in range(study.n)]
+        plants = [COMPlant(p) for _ in range(study.n)]
+        scene = ComPlatoonScene(study.n, lead)
+        with PlatoonLoop(scene, ctrls, plants, p, study.sensor) as loop:
+            res = run_platoon(loop, (0.0, 0.0, 0.0), study.v0)
+        peaks = np.abs(res.columns["e"]).max(axis=1)
+        print(
+            f"mpc-cacc plan_trust {trust:g} s: largest ratio "
+            f"{res.summary['string_ratio_max']:.3f}, peak e {np.round(peaks, 3).tolist()}"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[5, 10])
@@ -48,6 +76,8 @@ def main() -> None:
                     f"{r['controller']}: largest L2 ratio of cars 3..{n} {worst:.4f} "
                     f"<= sup|G_d| {r['sup_G_d']:.4f}: {ok}"
                 )
+        if "mpc-cacc" in study.controllers:
+            _plan_trust_baseline(study)
         paths = platoon_figures(results, args.out, f"_n{n}")
         print(f"figures: {', '.join(str(p) for p in paths)}")
         print(f"wall {time.perf_counter() - t0:.1f} s\n")

@@ -47,8 +47,7 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import TMP_PREFIX, _umask, atomic_write, atomic_write_text
 
 # Bump whenever the columns of a result row or of a trajectory change meaning or name.
-# 4: the vehicle table of platoon batches; episode ids of the com and sumo kinds re-derived
-# from their typed configs (docs/batch.md "Results layout").
+# 4: the vehicle table of platoon batches and their trajectories keyed by vehicle
 SCHEMA_VERSION = 4
 SCHEMA = "schema.json"
 EPISODES = "episodes.parquet"

@@ -70,7 +70,7 @@ class CACCMPC:
         A plan is followed for ``plan_trust`` seconds from now, then zeros (docs/platoons.md
         section 6.2, "Plan trust").
         """
-        n, out = self.n, np.zeros(self.n)
+        out = np.zeros(self.n)
         if not fresh(msg, t, self.config.max_age):
             self.fallback_steps += 1
             return out

@@ -180,7 +180,10 @@ def test_sumo_platoon_takes_each_car_from_its_route(write, tmp_path: Path) -> No
         ("n = 0", ["n", ">= 1"]),
         ("n = 2\nroute = 'x.rou.xml'", ["route"]),
         ("n = 2\nwobble = 1", ["wobble", "allowed"]),
-        ("n = 2\ndisturbance = {kind = 'wobble'}", ["disturbance: kind", "'dip', 'brake', 'sinusoid'"]),
+        (
+            "n = 2\ndisturbance = {kind = 'wobble'}",
+            ["disturbance: kind", "'dip', 'brake', 'sinusoid'"],
+        ),
         ("n = 2\ndisturbance = {kind = 'dip', depth = 30.0}", ["backwards", "depth"]),
         ("n = 2\ncontrollers = [{kind = 'mpc'}]", ["controllers", "1 tables", "2 cars"]),
         ("n = 1\ncontrollers = [{kind = 'nope'}]", ["controllers[0]", "nope"]),
