@@ -44,7 +44,7 @@ def _describe(tp: Any) -> str:
         if len(args) == 2 and args[1] is Ellipsis:
             return f"a list ({_describe(args[0])} each)"
         return f"a list of {len(args)} values"
-    if dataclasses.is_dataclass(tp):
+    if dataclasses.is_dataclass(tp) and isinstance(tp, type):
         return f"a table of {tp.__name__} fields"
     return {bool: "true or false", int: "an integer", float: "a number", str: "a string"}.get(
         tp, "a file path" if tp is Path else getattr(tp, "__name__", str(tp))

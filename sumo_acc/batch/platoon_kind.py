@@ -277,15 +277,15 @@ def _sumo_case(
     except UserInputError as exc:
         raise UserInputError(f"{where}: route {cfg.route.name}: {exc}") from None
     entries = _route_entries(platoon, where, params)
-    x0 = tuple(float(v) for v in platoon.x0[0])
+    e0, ev0, a0 = (float(v) for v in platoon.x0[0])
     v0 = float(initial_speed(platoon.scenario, platoon.x0[0]))
     case = PlatoonCase(
         table["name"],
         "platoon",
-        x0,
+        (e0, ev0, a0),
         v0,
         route=str(cfg.route),
-        duration_s=duration,  # type: ignore[arg-type]
+        duration_s=duration,
     )
     return dataclasses.replace(case, platoon=cfg, controllers=entries[0], plants=entries[1])
 
@@ -304,7 +304,7 @@ def _route_entries(
         (CONTROLLERS, platoon.controller_configs),
         (PLANTS, platoon.plant_configs),
     ):
-        row = []
+        row: list[ComponentEntry | None] = []
         for i, config in enumerate(configs or (None,) * len(platoon.vehicles)):
             if config is None:
                 row.append(None)
