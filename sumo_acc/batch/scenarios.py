@@ -33,7 +33,9 @@ a check that what it needs is installed, and the episode function. Kinds:
     car with its own controller and plant; one row per vehicle plus the episode's own
     (``sumo_acc.batch.platoon_kind``, docs/batch.md "Platoons").
 
-Adding a kind: one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
+Each kind's table is a frozen config (:class:`ComScenario`, :class:`SumoScenario`, the highway
+and platoon modules' own) read by the one loader; its keys are the config's fields. Adding a
+kind: its config, one :class:`ScenarioKind` and one entry in :data:`SCENARIO_KINDS`.
 """
 
 from __future__ import annotations
@@ -43,18 +45,23 @@ import importlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 
+from sumo_acc.configs import from_mapping
 from sumo_acc.controllers import Controller
+from sumo_acc.disturbance import OUConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import GRIDS, MAX_SPEED, PARAM_RANGES, STATE_BOUND, ACCParams, validate_state
 from sumo_acc.paths import project_root
 from sumo_acc.plants import make_plant
+from sumo_acc.registry import RESERVED
 from sumo_acc.scene import LeadAccel, PointLeadScene
 from sumo_acc.validation import number, numbers
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -176,47 +183,81 @@ def resolve_path(value: Any, where: str, key: str, base: Path) -> Path:
 # ---------------------------------------------------------------- kind "com"
 
 
-def _com_states(
-    table: Mapping[str, Any], where: str
-) -> tuple[str, list[tuple[float, float, float]]]:
+@dataclass(frozen=True)
+class ComScenario:
+    """A ``kind = "com"`` table (the module docstring); its keys are these fields.
+
+    ``x0`` and ``v0`` may be given as one value or a list; they are stored as lists.
+    """
+
+    grid: str | None = None  # a name of sumo_acc.params.GRIDS
+    x0: tuple[tuple[float, float, float], ...] | None = None  # states [m, m/s, m/s^2]
+    v0: tuple[float, ...] = (20.0,)  # ego initial speeds [m/s]
+    lead_accel: float | tuple[float, ...] | None = None  # [m/s^2], constant or per step
+    lead_brake: tuple[float, float] | None = None  # [t_start s, decel m/s^2] to standstill
+    stop_at_collision: bool = False
+    lead_ou: OUConfig | None = None  # a seeded Ornstein-Uhlenbeck lead acceleration
+
+
+def _lead_accel_value(value: Any, where: str) -> float | tuple[float, ...]:
+    """``lead_accel``: one acceleration [m/s^2] or one per control step, bounded."""
+    if isinstance(value, list):
+        return tuple(numbers(value, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2]))
+    return number(value, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
+
+
+def scenario_config(
+    cls: type[T], table: Mapping[str, Any], where: str, shapes: Mapping[str, Callable[[Any], Any]]
+) -> T:
+    """A kind's typed config from its table, by the one loader (:mod:`sumo_acc.configs`).
+
+    ``shapes`` first turns the keys that take one value or a list (``x0``, ``v0``, ...) into
+    their list form, checking each value's range as it goes.
+    """
+    data = {k: v for k, v in table.items() if k not in RESERVED}
+    for key, shape in shapes.items():
+        if key in data:
+            data[key] = shape(data[key])
+    return from_mapping(cls, data, where)
+
+
+def _com_config(table: Mapping[str, Any], where: str) -> ComScenario:
+    shapes = {
+        "x0": lambda v: tuple(initial_states(v, where)),
+        "v0": lambda v: tuple(numbers(v, where, "v0", minimum=0.0, maximum=MAX_SPEED)),
+        "lead_accel": lambda v: _lead_accel_value(v, where),
+    }
+    cfg = scenario_config(ComScenario, table, where, shapes)
+    given = [k for k in ("lead_accel", "lead_ou", "lead_brake") if getattr(cfg, k) is not None]
+    if len(given) > 1:
+        raise UserInputError(f"{where}: give at most one of lead_accel, lead_ou or lead_brake")
+    return cfg
+
+
+def _com_states(cfg: ComScenario, where: str) -> tuple[str, list[tuple[float, float, float]]]:
     """The grid's name ('' for none) and the initial states: a named grid or ``x0``."""
-    if ("grid" in table) == ("x0" in table):
+    if (cfg.grid is None) == (cfg.x0 is None):
         raise UserInputError(f"{where}: give exactly one of grid (a name) or x0 (states)")
-    if "x0" in table:
-        return "", initial_states(table["x0"], where)
-    grid = table["grid"]
-    if grid not in GRIDS:
+    if cfg.x0 is not None:
+        return "", list(cfg.x0)
+    if cfg.grid not in GRIDS:
         raise UserInputError(
-            f"{where}: grid {grid!r} is not known; choose one of {', '.join(sorted(GRIDS))}"
+            f"{where}: grid {cfg.grid!r} is not known; choose one of {', '.join(sorted(GRIDS))}"
         )
-    return grid, [(float(e), float(ev), float(a)) for e, ev, a in GRIDS[grid].states()]
-
-
-def _com_lead_accel(table: Mapping[str, Any], where: str) -> float | tuple[float, ...] | None:
-    """``lead_accel``: one acceleration [m/s^2], one per control step, or None."""
-    if "lead_accel" not in table:
-        return None
-    la = table["lead_accel"]
-    if isinstance(la, list):
-        return tuple(numbers(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2]))
-    return number(la, where, "lead_accel", -STATE_BOUND[2], STATE_BOUND[2])
+    return cfg.grid, [(float(e), float(ev), float(a)) for e, ev, a in GRIDS[cfg.grid].states()]
 
 
 def _expand_com(
     table: Mapping[str, Any], where: str, base: Path, params: ACCParams
 ) -> list[ScenarioCase]:
     name = table["name"]
-    grid, states = _com_states(table, where)
-    speeds = numbers(table.get("v0", 20.0), where, "v0", minimum=0.0, maximum=MAX_SPEED)
-    collisions = table.get("stop_at_collision", False)
-    if not isinstance(collisions, bool):
-        raise UserInputError(
-            f"{where}: stop_at_collision must be true or false, got {collisions!r}"
-        )
-    if "lead_brake" in table:
-        return _expand_braking(table, where, states, speeds, grid, collisions, params)
-    lead = _com_lead_accel(table, where)
-    ou = _lead_ou(table, where)
+    cfg = _com_config(table, where)
+    grid, states = _com_states(cfg, where)
+    speeds, collisions = list(cfg.v0), cfg.stop_at_collision
+    if cfg.lead_brake is not None:
+        return _expand_braking(table, where, cfg, states, grid, params)
+    lead = cfg.lead_accel
+    ou = (cfg.lead_ou.std, cfg.lead_ou.tau) if cfg.lead_ou is not None else None
     if lead is None:
         dv_lead = 0.0
     elif isinstance(lead, tuple):
@@ -250,24 +291,19 @@ def _expand_com(
 def _expand_braking(
     table: Mapping[str, Any],
     where: str,
+    cfg: ComScenario,
     states: list[tuple[float, float, float]],
-    speeds: list[float],
     grid: str,
-    collisions: bool,
     params: ACCParams,
 ) -> list[ScenarioCase]:
     """Cases of a lead braking to standstill: ``lead_brake = [t_start s, decel m/s^2]``."""
     from sumo_acc.safety import braking_profile
 
-    if "lead_accel" in table or "lead_ou" in table:
-        raise UserInputError(f"{where}: give at most one of lead_accel, lead_ou or lead_brake")
-    lb = table["lead_brake"]
-    if not (isinstance(lb, list) and len(lb) == 2):
-        raise UserInputError(f"{where}: lead_brake must be [t_start s, decel m/s^2], got {lb!r}")
-    t_start = number(lb[0], where, "lead_brake[0]", 0.0, params.episode_s)
-    decel = number(lb[1], where, "lead_brake[1]", 1e-9, STATE_BOUND[2])
+    assert cfg.lead_brake is not None
+    t_start = number(cfg.lead_brake[0], where, "lead_brake[0]", 0.0, params.episode_s)
+    decel = number(cfg.lead_brake[1], where, "lead_brake[1]", 1e-9, STATE_BOUND[2])
     out = []
-    for v0 in speeds:
+    for v0 in cfg.v0:
         for i, (e, ev, a) in enumerate(states):
             if v0 + ev < 0 or e + params.d0 + params.t_g * v0 < 0:
                 raise UserInputError(
@@ -284,29 +320,11 @@ def _expand_braking(
                     i,
                     grid=grid,
                     lead_accel=prof,
-                    collisions=collisions,
+                    collisions=cfg.stop_at_collision,
                     lead_brake=(t_start, decel),
                 )
             )
     return out
-
-
-def _lead_ou(table: Mapping[str, Any], where: str) -> tuple[float, float] | None:
-    """``lead_ou = {std, tau}`` checked (the OU lead; exclusive with lead_accel)."""
-    if "lead_ou" not in table:
-        return None
-    value = table["lead_ou"]
-    if "lead_accel" in table:
-        raise UserInputError(f"{where}: give at most one of lead_accel or lead_ou")
-    if not isinstance(value, Mapping) or set(value) - {"std", "tau"}:
-        raise UserInputError(f"{where}: lead_ou must be a table with keys std, tau, got {value!r}")
-    from sumo_acc.disturbance import OUConfig
-
-    try:
-        cfg = OUConfig(**dict(value))
-    except UserInputError as exc:
-        raise UserInputError(f"{where}: {exc}") from None
-    return (cfg.std, cfg.tau)
 
 
 def _lead_accel_fn(value: float | tuple[float, ...] | None) -> Any:
@@ -385,6 +403,38 @@ def _sumo_cases(
     return out
 
 
+@dataclass(frozen=True)
+class SumoScenario:
+    """A ``kind = "sumo"`` table (the module docstring); its keys are these fields.
+
+    ``route``, ``x0`` and ``v0`` may be given as one value or a list; absent ``x0`` / ``v0``
+    are the route file's own.
+    """
+
+    route: tuple[str, ...] = ()  # route files (.rou.xml), resolved against the batch file
+    x0: tuple[tuple[float, float, float], ...] | None = None  # states [m, m/s, m/s^2]
+    v0: tuple[float, ...] | None = None  # ego initial speeds [m/s]
+    duration_s: float | None = None  # at most this long [s]
+    sumo_options: Any = None  # SUMO's own options, a table (checked against SUMO's)
+    sumo_backend: Literal["auto", "libsumo", "traci"] = "auto"
+    quiet: bool = False  # SUMO's warnings off
+    gui: bool = False  # live in sumo-gui (traci; needs a display)
+
+
+def _sumo_config(table: Mapping[str, Any], where: str) -> SumoScenario:
+    if "route" not in table:
+        raise UserInputError(f"{where}: route (a .rou.xml file) is required for kind 'sumo'")
+    shapes = {
+        "route": lambda v: tuple(v) if isinstance(v, list) else (v,),
+        "x0": lambda v: tuple(initial_states(v, where)),
+        "v0": lambda v: tuple(numbers(v, where, "v0", minimum=0.0, maximum=MAX_SPEED)),
+    }
+    cfg = scenario_config(SumoScenario, table, where, shapes)
+    if not cfg.route:
+        raise UserInputError(f"{where}: route must not be an empty list")
+    return cfg
+
+
 def _expand_sumo(
     table: Mapping[str, Any], where: str, base: Path, params: ACCParams
 ) -> list[ScenarioCase]:
@@ -393,23 +443,17 @@ def _expand_sumo(
     ``x0`` and ``v0`` default to the route file's own (its ``x0`` param and the ego's
     ``departSpeed``, or with a lead cycle the cycle's first speed minus e_v0).
     """
-    if "route" not in table:
-        raise UserInputError(f"{where}: route (a .rou.xml file) is required for kind 'sumo'")
-    routes = table["route"] if isinstance(table["route"], list) else [table["route"]]
-    if not routes:
-        raise UserInputError(f"{where}: route must not be an empty list")
-    paths = [resolve_path(r, where, "route", base) for r in routes]
-    states = initial_states(table["x0"], where) if "x0" in table else None
-    speeds = (
-        numbers(table["v0"], where, "v0", minimum=0.0, maximum=MAX_SPEED) if "v0" in table else None
-    )
+    cfg = _sumo_config(table, where)
+    paths = [resolve_path(r, where, "route", base) for r in cfg.route]
+    states = list(cfg.x0) if cfg.x0 is not None else None
+    speeds = list(cfg.v0) if cfg.v0 is not None else None
     duration = None
-    if "duration_s" in table:
+    if cfg.duration_s is not None:
         longest = PARAM_RANGES["episode_s"][1]
-        duration = number(table["duration_s"], where, "duration_s", params.dt, longest)
+        duration = number(cfg.duration_s, where, "duration_s", params.dt, longest)
         params.steps(duration, f"{where}: duration_s")
-    options = _sumo_options(table, where)
-    run = _sumo_run(table, where)
+    options = _sumo_options(cfg, where)
+    run = _sumo_run(cfg, where)
     return [
         ScenarioCase(
             table["name"],
@@ -427,31 +471,20 @@ def _expand_sumo(
     ]
 
 
-def _sumo_run(table: Mapping[str, Any], where: str) -> dict[str, Any]:
+def _sumo_run(cfg: SumoScenario, where: str) -> dict[str, Any]:
     """How SUMO runs: ``sumo_backend``, ``quiet`` and ``gui`` (checked as the CLI checks them)."""
-    backend = table.get("sumo_backend", "auto")
-    if backend not in ("auto", "libsumo", "traci"):
-        raise UserInputError(
-            f"{where}: sumo_backend must be one of 'auto', 'libsumo', 'traci', got {backend!r}"
-        )
-    flags = {}
-    for key in ("quiet", "gui"):
-        value = table.get(key, False)
-        if not isinstance(value, bool):
-            raise UserInputError(f"{where}: {key} must be true or false, got {value!r}")
-        flags[key] = value
-    if flags["gui"]:
-        if backend == "libsumo":
+    if cfg.gui:
+        if cfg.sumo_backend == "libsumo":
             raise UserInputError(f"{where}: gui runs sumo-gui through traci, not libsumo")
         from sumo_acc.traffic.session import check_display
 
         check_display(f"{where}: gui")
-    return {"sumo_backend": backend, "sumo_quiet": flags["quiet"], "sumo_gui": flags["gui"]}
+    return {"sumo_backend": cfg.sumo_backend, "sumo_quiet": cfg.quiet, "sumo_gui": cfg.gui}
 
 
-def _sumo_options(table: Mapping[str, Any], where: str) -> tuple[tuple[str, str], ...]:
+def _sumo_options(cfg: SumoScenario, where: str) -> tuple[tuple[str, str], ...]:
     """The ``sumo_options`` table (SUMO option -> value), checked against SUMO's options."""
-    value = table.get("sumo_options", {})
+    value = {} if cfg.sumo_options is None else cfg.sumo_options
     if not isinstance(value, Mapping):
         raise UserInputError(f"{where}: sumo_options must be a table of SUMO option = value")
     if not value:
@@ -495,16 +528,12 @@ _PLATOON_KEYS = frozenset(
 
 SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
-        keys=frozenset(
-            {"grid", "x0", "v0", "lead_accel", "lead_brake", "stop_at_collision", "lead_ou"}
-        ),
+        keys=frozenset(f.name for f in dataclasses.fields(ComScenario)),
         expand=_expand_com,
         episode=com_episode_fn,
     ),
     "sumo": ScenarioKind(
-        keys=frozenset(
-            {"route", "x0", "v0", "duration_s", "sumo_options", "sumo_backend", "quiet", "gui"}
-        ),
+        keys=frozenset(f.name for f in dataclasses.fields(SumoScenario)),
         expand=_expand_sumo,
         episode=sumo_episode_fn,
     ),
