@@ -31,6 +31,10 @@ MU0 = 1e-1  # first barrier weight [cost units]
 KAPPA = 10.0  # the barrier problem is solved when its KKT error is below KAPPA * mu
 STEP_TO_BOUNDARY = 0.995  # fraction of the step to the nearest constraint that is taken
 ARMIJO = 1e-4  # sufficient decrease of the barrier function
+# Where rounding stops the iteration short of ``tol``, a KKT residual below this is accepted
+# (IPOPT's "solved to acceptable level"); the status says so.
+ACCEPTABLE = 1e-7
+STALL_ITERATIONS = 4  # iterations at the last barrier weight without a smaller KKT residual
 SMOOTH = 1.0  # extra smoothing of |z| per unit of barrier weight [-]
 
 
@@ -41,6 +45,7 @@ class QPResult(NamedTuple):
     slack: np.ndarray  # zeros in hard mode
     lam_gap: np.ndarray  # multipliers of H U + c + s >= 0 [cost per m]
     lam_box: np.ndarray  # multipliers of the lower minus the upper input bound
+    y: np.ndarray  # the cost terms' duals w z / sqrt(z^2 + eps) (the nominal solver's warm start)
     cost: float  # the cost without the penalty
     kkt: float  # largest entry of the KKT residual at the returned point
     success: bool
@@ -83,7 +88,7 @@ class GapQP:
         offset: np.ndarray | None = None,
         y0: np.ndarray | None = None,
         tol: float = 1e-9,
-        max_iter: int = 200,
+        max_iter: int = 150,
     ) -> QPResult:
         """The constrained optimum from the margin offset ``c`` [m] (m = H U + c).
 
@@ -102,22 +107,32 @@ class GapQP:
         if hard:  # a margin the all-brake plan meets only to rounding gets that rounding
             c = c + max(0.0, 1e-9 - float((self.H @ self.lb + c).min()))
         pt = self._start(np.asarray(start, dtype=float), c, z0, hard, y0)
-        mu, status, it, kkt = MU0, "iteration limit", 0, np.inf
+        mu, status, it, kkt, stuck = MU0, "iteration limit", 0, np.inf, 0
+        mu_end = tol / KAPPA
         for it in range(max_iter):  # noqa: B007 - the count is reported
-            kkt = self._kkt(pt, z0, 0.0, hard)
+            last, kkt = kkt, self._kkt(pt, z0, 0.0, hard)
             if kkt < tol:
                 status = "converged"
                 break
-            while self._kkt(pt, z0, mu, hard) < KAPPA * mu and mu > tol / KAPPA:
-                mu = max(tol / KAPPA, min(0.2 * mu, mu**1.5))
+            # at the last barrier weight, rounding can leave no decrease to find (an input
+            # 1e-10 from its bound): stop when the residual stops falling
+            stuck = stuck + 1 if mu <= mu_end and kkt >= last else 0
+            if stuck >= STALL_ITERATIONS:
+                status = "stalled"
+                break
+            while self._kkt(pt, z0, mu, hard) < KAPPA * mu and mu > mu_end:
+                mu = max(mu_end, min(0.2 * mu, mu**1.5))
             nxt = self._step(pt, z0, c, mu, hard)
             if nxt is None:
                 status = "line search failed"
                 break
             pt = nxt
-        return self._result(pt, z0, hard, status, kkt < tol, it, time.perf_counter() - t0)
+        ok = kkt < tol or kkt < ACCEPTABLE
+        if ok and status != "converged":
+            status = f"acceptable ({status})"
+        return self._result(pt, z0, hard, status, ok, it, time.perf_counter() - t0)
 
-    def _terms(self, u: np.ndarray, z0: np.ndarray, mu: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def _terms(self, u: np.ndarray, z0: np.ndarray, mu: float = 0.0) -> tuple[np.ndarray, ...]:
         """The cost terms z and their smoothed magnitudes r = sqrt(z^2 + eps + (SMOOTH mu)^2).
 
         The extra smoothing follows the barrier weight down to the cost's own eps at mu = 0,
@@ -128,7 +143,7 @@ class GapQP:
         return z, np.sqrt(z * z + (self.cond.params.eps + (SMOOTH * mu) ** 2))
 
     def _constraints(self, u: np.ndarray, s: np.ndarray, c: np.ndarray, hard: bool) -> np.ndarray:
-        """t = [margin + s, u - lb, ub - u, s]; in hard mode s = 0 and its block is a dummy 1."""
+        """The constraint values [margin + s, u - lb, ub - u, s] (hard mode: s = 0, a dummy 1)."""
         last = np.ones(self.n) if hard else s
         return np.concatenate([self.H @ u + c + s, u - self.lb, self.ub - u, last])
 
@@ -194,7 +209,8 @@ class GapQP:
         sq = sig[:n]
         if not hard:  # the slack's row eliminated: Sq Ss / (Sq + Ss)
             sq = sq * sig[3 * n :] / (sq + sig[3 * n :])
-        rows = np.vstack([self._m_dense * np.sqrt(dmat[self._dense])[:, None], self.H * np.sqrt(sq)[:, None]])
+        cost_rows = self._m_dense * np.sqrt(dmat[self._dense])[:, None]
+        rows = np.vstack([cost_rows, self.H * np.sqrt(sq)[:, None]])
         k = rows.T @ rows
         diag = k.reshape(-1)[:: n + 1]
         diag += dmat[n : 2 * n] * self._u_scale2 + sig[n : 2 * n] + sig[2 * n : 3 * n]
@@ -266,8 +282,9 @@ class GapQP:
         lam = pt.lam
         slack = np.zeros(n) if hard else pt.s
         box = lam[n : 2 * n] - lam[2 * n : 3 * n]
-        cost = float(self.cond.w @ r)
-        return QPResult(pt.u, slack, lam[:n], box, cost, kkt, ok, status, it, wall)
+        w = self.cond.w
+        y = w * _z / r
+        return QPResult(pt.u, slack, lam[:n], box, y, float(w @ r), kkt, ok, status, it, wall)
 
 
 def _centred_slack(margin: np.ndarray, rho: float, mu: float) -> np.ndarray:

@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from sumo_acc.controllers.base import Controller
 
 LeadModel = Literal["constant", "braking", "measured"]
+QPSolver = Literal["interior-point", "ipopt"]  # the constrained steps' (docs/safety.md 4)
 
 
 def _safety(d_min: float, t_min: float) -> SafetyParams:
@@ -52,6 +53,10 @@ class SafeMPCConfig:
     t_min: float = field(default=0.5, metadata={"help": "safety gap's time part", "unit": "s"})
     model_delay: Delay = field(default=None, metadata=MODEL_DELAY_META)
     model_tau: float | None = field(default=None, metadata=MODEL_TAU_META)
+    qp_solver: QPSolver = field(
+        default="interior-point",
+        metadata={"help": "solver of the constrained steps: interior-point (tailored) or ipopt"},
+    )
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):
@@ -120,6 +125,7 @@ def build_mpc(params: ACCParams, config: SafeMPCConfig) -> Controller:
         sp=_safety(config.d_min, config.t_min),
         delay=resolved_delay(config.model_delay),
         tau=config.model_tau,
+        qp_solver=config.qp_solver,
     )
 
 

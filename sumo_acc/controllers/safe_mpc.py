@@ -15,7 +15,9 @@ slack s_k >= 0 with the exact L1 penalty rho sum s_k; the step is counted.
 
 The cost is the nominal MPC's. When the nominal plan already satisfies the constraint it is the
 constrained optimum too (the problem is convex), so it is applied as it is; only otherwise is
-the constrained problem solved, by IPOPT through CasADi.
+the constrained problem solved: by the tailored interior point of
+:mod:`sumo_acc.controllers._qp` (default), or by IPOPT through CasADi, which is also the
+fallback when the tailored solver fails (counted) and the solver of the constrained IPO.
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ import casadi as ca
 import numpy as np
 
 from sumo_acc.controllers._condensed import CondensedProblem
-from sumo_acc.controllers._shooting import Solution, shift_plan
+from sumo_acc.controllers._qp import GapQP
+from sumo_acc.controllers._shooting import Solution
 from sumo_acc.controllers.mpc import MPC
 from sumo_acc.errors import UserInputError
 from sumo_acc.observation import Observation
@@ -46,6 +49,7 @@ from sumo_acc.safety import (
 MARGIN_TOL = 1e-6
 # Exact-penalty weight [1/m]: far above any multiplier of the hard problem (a stage costs <= 1).
 RHO = 1e4
+QP_SOLVERS = ("interior-point", "ipopt")  # the constrained steps' solver (docs/safety.md 4)
 
 
 class GapConstraint:
@@ -149,6 +153,8 @@ class SafetyCounters:
         self.slack_max = 0.0  # largest slack of an infeasible step [m]
         self.slack_sum = 0.0  # sum of the slacks of every infeasible step [m]
         self.qp_failures = 0  # the hard solve failed although feasible: the slack one was used
+        self.qp_fallbacks = 0  # the interior point failed: IPOPT solved the step
+        self.qp_iterations = 0  # interior-point (or IPOPT) iterations of the constrained steps
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -157,6 +163,8 @@ class SafetyCounters:
             "slack_max": self.slack_max,
             "slack_sum": self.slack_sum,
             "constraint_solve_failures": self.qp_failures,
+            "qp_fallbacks": self.qp_fallbacks,
+            "qp_iterations": self.qp_iterations,
         }
 
 
@@ -181,7 +189,12 @@ class SafeMPC(MPC):
         sp: SafetyParams | None = None,
         delay: float | None = None,
         tau: float | None = None,
+        qp_solver: str = "interior-point",
     ) -> None:
+        if qp_solver not in QP_SOLVERS:
+            raise UserInputError(
+                f"unknown qp_solver {qp_solver!r}; choose one of {', '.join(QP_SOLVERS)}"
+            )
         if lead_model not in LEAD_MODELS:
             raise UserInputError(
                 f"unknown lead model {lead_model!r}; choose one of {', '.join(LEAD_MODELS)}"
@@ -192,12 +205,33 @@ class SafeMPC(MPC):
         self.lead_model = lead_model
         self.b_lead = float(b_lead)
         self.sp = sp or SafetyParams()
+        self.qp_solver = qp_solver
         self.gap = GapConstraint(self.n, self.model, self.delay, self.sp)
         self.counters = SafetyCounters()
 
     @functools.cached_property
     def _qp(self) -> ConstrainedShooting:
         return ConstrainedShooting(self.n, self.model, self.delay, self.gap)
+
+    @functools.cached_property
+    def _ip(self) -> GapQP:
+        return GapQP(self._condensed, self.gap.H, RHO)
+
+    def _constrained(
+        self, xi0: np.ndarray, c: np.ndarray, hard: bool, start: np.ndarray, y0: np.ndarray
+    ) -> tuple[Solution, np.ndarray]:
+        """The constrained plan and its slacks [m]: the interior point, IPOPT if it fails."""
+        cnt = self.counters
+        if self.qp_solver == "interior-point":
+            r = self._ip.solve(xi0, c, hard, start, y0=y0)
+            cnt.qp_iterations += r.iterations
+            if r.success:
+                sol = Solution(r.u, r.y, r.cost, True, r.status, r.iterations, r.wall_s)
+                return sol, r.slack
+            cnt.qp_fallbacks += 1
+        sol, slack = self._qp.solve(xi0, c, hard, start, np.zeros(self.n))
+        cnt.qp_iterations += max(sol.iterations, 0)
+        return sol, slack
 
     def reset(self) -> None:
         """Also clear the constraint's counters."""
@@ -225,11 +259,12 @@ class SafeMPC(MPC):
             return self._accept(nominal)
         hard = self.gap.feasible(c)
         start = nominal.u if ok else (self._warm.u if self._warm else self.gap.lb)
-        sol, slack = self._qp.solve(xi0, c, hard, start, np.zeros(self.n))
+        y0 = nominal.dual if ok else np.zeros(0)
+        sol, slack = self._constrained(xi0, c, hard, start, y0)
         cnt = self.counters
         if hard and not sol.success:  # a degenerate feasible set: let the slack decide
             cnt.qp_failures += 1
-            sol, slack = self._qp.solve(xi0, c, False, start, np.zeros(self.n))
+            sol, slack = self._constrained(xi0, c, False, start, y0)
         cnt.active_steps += 1
         if not hard:
             cnt.infeasible_steps += 1
@@ -242,13 +277,16 @@ class SafeMPC(MPC):
 
     def _accept(self, sol: Solution) -> float:
         self.last = sol
-        self._warm = Solution(shift_plan(sol.u), np.zeros(0), sol.cost, True, "", 0, 0.0)
+        # the nominal MPC's own warm start (plan and cost-term duals): with the constraint
+        # inactive every solve is then the nominal MPC's, to the bit
+        self._warm = self._primary.shifted(sol)
         return self._sending(float(sol.u[0]))
 
     def diagnostics(self) -> dict[str, Any]:
         """The MPC's, plus the lead model and the constraint's counters."""
         out = super().diagnostics()
-        out.update(lead_model=self.lead_model, b_lead=self.b_lead, **self.counters.as_dict())
+        out.update(lead_model=self.lead_model, b_lead=self.b_lead, qp_solver=self.qp_solver)
+        out.update(self.counters.as_dict())
         return out
 
 
@@ -333,4 +371,4 @@ class SafeIPO:
         return out
 
 
-__all__ = ["ConstrainedShooting", "GapConstraint", "SafeIPO", "SafeMPC"]
+__all__ = ["QP_SOLVERS", "ConstrainedShooting", "GapConstraint", "SafeIPO", "SafeMPC"]
