@@ -3,10 +3,13 @@
 On the COM scenarios of docs/safety.md section 5 (a cut-in at a 5 m gap; a lead braking at 3
 or 6 m/s^2 from t = 2 s to standstill, both from steady following at 20 m/s), one episode each
 of the nominal MPC, ``mpc-safe`` under each lead model and ``ipo-safe`` knowing the scenario's
-lead, with collisions ending the episode. Prints per controller: the episode cost, violation
-steps, min gap, collision and impact speed, infeasible steps, and the mean and median time per
-control step; the last column is the safe MPC's per-step time relative to the nominal MPC's
-measured in the same run (compare ratios, not absolute times, on a loaded machine).
+lead, with collisions ending the episode; each ``mpc-safe`` twice, its constrained steps solved
+by the tailored interior point and by IPOPT. Prints per controller: the episode cost, violation
+steps, min gap, collision and impact speed, active and infeasible steps, the mean time per
+control step and per constrained solve, and the per-step time relative to the nominal MPC's;
+then per lead model the interior point against IPOPT: the constrained solve's mean time ratio
+and the episode cost difference. All measured in the same run (compare ratios, not absolute
+times, on a loaded machine; the load average is printed).
 
 Usage: ``nice python benchmarks/safety_mpc.py [--episode 20] [--horizon 5]``.
 """
@@ -35,10 +38,16 @@ SCENARIOS = {  # name -> (x0, lead braking (t_start s, decel m/s^2) or None)
 }
 
 
+LEAD_MODELS = ("constant", "measured", "braking")
+QP_SOLVERS = ("interior-point", "ipopt")
+
+
 def controllers(p: ACCParams, horizon: float, brake: tuple[float, float] | None) -> dict:
     out: dict = {"mpc": MPC(p, horizon=horizon)}
-    for model in ("constant", "measured", "braking"):
-        out[f"mpc-safe ({model})"] = SafeMPC(p, horizon=horizon, lead_model=model)
+    for model in LEAD_MODELS:
+        for solver in QP_SOLVERS:
+            ctrl = SafeMPC(p, horizon=horizon, lead_model=model, qp_solver=solver)
+            out[f"mpc-safe ({model}, {solver})"] = ctrl
     out["ipo-safe"] = SafeIPO(p, lead_brake=brake)
     return out
 
@@ -54,8 +63,27 @@ def run(p: ACCParams, name: str, horizon: float) -> list[dict]:
             res = run_episode(ctrl, loop, np.array(x0), V0)
         s = res.summary
         mean = s.get("solve_s_total", np.nan) / max(1, len(res.rows))
-        rows.append({"scenario": name, "controller": label, **s, "step_mean": mean})
+        d = ctrl.diagnostics()
+        active = d.get("constraint_active_steps", 0)
+        qp_mean = d["qp_s_total"] / active if active else np.nan
+        extra = {"step_mean": mean, "active": active, "qp_mean": qp_mean}
+        rows.append({"scenario": name, "controller": label, **s, **extra})
     return rows
+
+
+def compare(rows: list[dict]) -> None:
+    """Per lead model: IPOPT's constrained-solve time over the interior point's; cost change."""
+    by = {r["controller"]: r for r in rows}
+    for model in LEAD_MODELS:
+        ip, ref = by[f"mpc-safe ({model}, interior-point)"], by[f"mpc-safe ({model}, ipopt)"]
+        if not ip["active"]:
+            continue
+        print(
+            f"  {model}: constrained solve ipopt/interior-point "
+            f"{ref['qp_mean'] / ip['qp_mean']:.1f}x"
+            f" ({ref['qp_mean'] * 1e3:.2f} vs {ip['qp_mean'] * 1e3:.2f} ms), episode cost "
+            f"rel. diff {(ip['cost'] - ref['cost']) / ref['cost']:+.1e}"
+        )
 
 
 def main() -> None:
@@ -66,8 +94,7 @@ def main() -> None:
     p = dataclasses.replace(ACCParams(), episode_s=args.episode)
     load = os.getloadavg()[0]
     print(f"load average {load:.2f}; episode {args.episode:g} s, h {args.horizon:g} s")
-    head = "scenario controller cost viol gap_min coll impact infeas step_mean_ms step_med_ms x_mpc"
-    print(head)
+    print("scenario controller cost viol gap_min coll impact active infeas step_ms qp_ms x_mpc")
     for name in SCENARIOS:
         rows = run(p, name, args.horizon)
         base = rows[0]["step_mean"]
@@ -76,9 +103,11 @@ def main() -> None:
             print(
                 f"{r['scenario']} {r['controller']!r} {r['cost']:.3f} {r['safety_violations']} "
                 f"{r['gap_min']:.2f} {r['collision']} {r['impact_speed']:.2f} "
-                f"{r.get('infeasible_steps', '-')} {mean * 1e3:.2f} "
-                f"{(r.get('solve_s_median') or float('nan')) * 1e3:.2f} {mean / base:.1f}"
+                f"{r['active']} {r.get('infeasible_steps', '-')} {mean * 1e3:.2f} "
+                f"{r['qp_mean'] * 1e3:.2f} {mean / base:.1f}"
             )
+        compare(rows)
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -35,6 +35,12 @@ class Experiment:
     section: str
     title: str
     file: str  # in experiments/
+    more: tuple[str, ...] = ()  # further batch files of the same section, run with it
+
+    @property
+    def files(self) -> tuple[str, ...]:
+        """Every batch file of the section, the main one first."""
+        return (self.file, *self.more)
 
 
 EXPERIMENTS = (
@@ -44,6 +50,12 @@ EXPERIMENTS = (
     Experiment("4.4", "HFM constant-speed lead at six speeds", "sec4_4_hfm_speeds.toml"),
     Experiment("4.5", "HFM drive cycles in SUMO", "sec4_5_hfm_cycles.toml"),
     Experiment("highway", "highway-env dense traffic vs SUMO", "highway_dense.toml"),
+    Experiment(
+        "safety",
+        "Beyond the paper: safety and robustness",
+        "beyond_safety.toml",
+        ("beyond_safety_sumo.toml", "beyond_delay.toml", "beyond_cycles.toml"),
+    ),
 )
 # Not a batch: sumo_acc.studies.horizon, run by full (not --quick) runs, resumed like a batch.
 HORIZON_STUDY = "4.1v"
@@ -141,10 +153,11 @@ def _file_kinds(folder: Path, chosen: list[Experiment]) -> set[str]:
 
     kinds: set[str] = set()
     for exp in chosen:
-        with contextlib.suppress(OSError, tomllib.TOMLDecodeError):
-            doc = tomllib.loads((folder / exp.file).read_text(encoding="utf-8"))
-            for key in ("controllers", "plants", "scenarios"):
-                kinds |= {str(t.get("kind")) for t in doc.get(key, []) if isinstance(t, dict)}
+        for file in exp.files:
+            with contextlib.suppress(OSError, tomllib.TOMLDecodeError):
+                doc = tomllib.loads((folder / file).read_text(encoding="utf-8"))
+                for key in ("controllers", "plants", "scenarios"):
+                    kinds |= {str(t.get("kind")) for t in doc.get(key, []) if isinstance(t, dict)}
     return kinds
 
 
@@ -199,58 +212,59 @@ def _run_horizon_study(out: Path, workers: int) -> dict[str, Any]:
 
 def _load_all(
     chosen: list[Experiment], folder: Path, quick: bool
-) -> tuple[list[dict[str, Any]], dict[str, BatchSpec]]:
-    """Each section's status row, and the runnable batch of each section (by section)."""
+) -> tuple[list[dict[str, Any]], list[tuple[dict[str, Any], BatchSpec]]]:
+    """Each section's status row, and each runnable batch with the row of its section."""
     from sumo_acc.batch import load_batch
 
-    rows, specs = [], {}
+    rows, specs = [], []
     for exp in chosen:
         row = _status_row(exp.section, exp.title, exp.file)
         rows.append(row)
-        spec = load_batch(folder / exp.file)  # a bad file is a one-line error before any run
-        row["batch"] = spec.name
+        loaded = [load_batch(folder / f) for f in exp.files]  # a bad file: one line, no run
+        row["batch"] = loaded[0].name
+        if exp.more:
+            row["batches"] = [spec.name for spec in loaded]
         if quick:
-            spec = spec.reduced()
-        print(f"[{exp.section}] {exp.title}: {len(spec.episodes())} episodes")
-        specs[exp.section] = spec
+            loaded = [spec.reduced() for spec in loaded]
+        print(f"[{exp.section}] {exp.title}: {sum(len(s.episodes()) for s in loaded)} episodes")
+        specs += [(row, spec) for spec in loaded]
     return rows, specs
 
 
 def _run_all(
     rows: list[dict[str, Any]],
-    specs: dict[str, BatchSpec],
+    specs: list[tuple[dict[str, Any], BatchSpec]],
     out: Path,
     workers: int | None,
     scheduler: str | None,
     pool: WorkerPool | None,
     progress: bool,
 ) -> None:
-    """Run the sections' batches as one stream; fill in each row as its batch completes."""
+    """Run the sections' batches as one stream; fill in each row as its batches complete."""
     from sumo_acc.batch import run_batches
 
-    by_batch = {
-        spec.name: row for row in rows for spec in specs.values() if row["batch"] == spec.name
-    }
+    by_batch = {spec.name: row for row, spec in specs}
+    pending = {id(row): sum(1 for r, _ in specs if r is row) for row in rows}
 
     def done(report: BatchReport) -> None:
         row = by_batch[report.name]
-        row.update(
-            {
-                "episodes": report.planned,
-                "ran": report.ran,
-                "failed": int((report.table["status"] == "failed").sum()),
-                "wall_s": report.wall_s,
-                "state": "complete",
-            }
-        )
+        row["episodes"] += report.planned
+        row["ran"] += report.ran
+        row["failed"] += int((report.table["status"] == "failed").sum())
+        row["wall_s"] += report.wall_s
+        pending[id(row)] -= 1
+        if pending[id(row)]:
+            return
+        row["state"] = "complete"
         print(
             f"[{row['section']}] done in {row['wall_s']:.1f} s "
-            f"({report.ran} run, {report.skipped} already stored, {row['failed']} failed)"
+            f"({row['ran']} run, {row['episodes'] - row['ran']} already stored, "
+            f"{row['failed']} failed)"
         )
 
     if specs:
         run_batches(
-            list(specs.values()),  # the file order: see docs/runner.md, "Order"
+            [spec for _, spec in specs],  # the file order: see docs/runner.md, "Order"
             out,
             workers=workers,
             scheduler=scheduler,

@@ -155,6 +155,7 @@ class SafetyCounters:
         self.qp_failures = 0  # the hard solve failed although feasible: the slack one was used
         self.qp_fallbacks = 0  # the interior point failed: IPOPT solved the step
         self.qp_iterations = 0  # interior-point (or IPOPT) iterations of the constrained steps
+        self.qp_s_total = 0.0  # wall time of the constrained solves [s]
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -165,6 +166,7 @@ class SafetyCounters:
             "constraint_solve_failures": self.qp_failures,
             "qp_fallbacks": self.qp_fallbacks,
             "qp_iterations": self.qp_iterations,
+            "qp_s_total": self.qp_s_total,
         }
 
 
@@ -225,12 +227,14 @@ class SafeMPC(MPC):
         if self.qp_solver == "interior-point":
             r = self._ip.solve(xi0, c, hard, start, y0=y0)
             cnt.qp_iterations += r.iterations
+            cnt.qp_s_total += r.wall_s
             if r.success:
                 sol = Solution(r.u, r.y, r.cost, True, r.status, r.iterations, r.wall_s)
                 return sol, r.slack
             cnt.qp_fallbacks += 1
         sol, slack = self._qp.solve(xi0, c, hard, start, np.zeros(self.n))
         cnt.qp_iterations += max(sol.iterations, 0)
+        cnt.qp_s_total += sol.wall_s
         return sol, slack
 
     def reset(self) -> None:

@@ -57,6 +57,7 @@ def _c3(f: Facts) -> tuple[str, str]:
     d, m = f.delay_vs_delayed_ipo.get((DRL, 0.4)), f.delay_vs_delayed_ipo.get((MPC5, 0.4))
     if d is not None and m is not None:  # what the controller loses, not what the delay costs
         tests.append((f"delay 0.4 s vs delayed IPO: DRL {d:+.1f} %, MPC {m:+.1f} %", d < m))
+    tests += _c3_safety_delays(f)
     v = f.hfm_mpc_vs_drl.get(25.0)
     if v is not None and math.isfinite(v):
         tests.append((f"HFM 25 m/s: MPC {v:+.1f} % vs DRL", v > 0))
@@ -74,10 +75,27 @@ def _c3(f: Facts) -> tuple[str, str]:
     return state, "; ".join(text for text, _ in tests)
 
 
+def _c3_safety_delays(f: Facts) -> list[tuple[str, bool]]:
+    """The safety section's delays that section 4.3 lacks: DRL vs the paper's MPC.
+
+    Both against the delayed IPO: what the controller loses, not what the delay costs.
+    """
+    done = {d for (_m, d) in f.delay_vs_delayed_ipo}
+    out = []
+    for (method, delay), d in sorted(f.safety_delay.items()):
+        m = f.safety_delay.get(("paper MPC", delay))
+        if method != "DRL" or m is None or delay in done:
+            continue
+        out.append((f"delay {delay:g} s vs delayed IPO: DRL {d:+.1f} %, MPC {m:+.1f} %", d < m))
+    return out
+
+
 def _c4(f: Facts) -> tuple[str, str]:
+    if f.c4 is not None:  # the safety section's hard-constraint table (docs/safety.md 5)
+        return f.c4
     return "not tested", (
-        "the study's cost has no hard state constraints (everything is soft); only the "
-        "input bounds are enforced, by both controllers"
+        "needs the safety section (sumo-acc reproduce --only safety): the paper's cost has no "
+        "hard state constraints; mpc-safe, ipo-safe and DRL in the binding scenarios test it"
     )
 
 

@@ -25,6 +25,9 @@ class Facts:
     delay_vs_delayed_ipo: dict[tuple[Method, float], float] = field(default_factory=dict)
     hfm_mpc_vs_drl: dict[float, float] = field(default_factory=dict)  # 4.4, by v0 [%]
     cycle_mpc_vs_drl: dict[str, float] = field(default_factory=dict)  # 4.5, by cycle [%]
+    # safety section (sec_safety): cost vs the delayed IPO by (delay-table method, delay) [%]
+    safety_delay: dict[tuple[str, float], float] = field(default_factory=dict)
+    c4: tuple[str, str] | None = None  # safety section: claim c4's verdict and evidence
 
 
 @dataclass

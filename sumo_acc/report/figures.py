@@ -106,3 +106,50 @@ def hfm_episode(traj: pd.DataFrame, title: str) -> Any:
     ax.legend(loc="upper right", fontsize=8)
     fig.suptitle(title)
     return fig
+
+
+def bar_plot(
+    values: dict[str, float], labels: tuple[str, str], out: Path, name: str, log: bool = False
+) -> str:
+    """One horizontal bar per entry; ``labels`` = (value label, title)."""
+    fig, ax = plt.subplots(figsize=(7, 0.35 * len(values) + 1.5))
+    names = list(values)
+    ax.barh(names, [values[k] for k in names], color="C0")
+    ax.invert_yaxis()
+    if log:
+        ax.set_xscale("symlog")
+    ax.set_xlabel(labels[0])
+    ax.set_title(labels[1])
+    ax.grid(alpha=0.3, axis="x")
+    return save(fig, out, name)
+
+
+def gap_ttc(
+    trajs: dict[str, pd.DataFrame],
+    bound: dict[str, pd.Series],
+    ttc: dict[str, pd.Series],
+    title: str,
+    out: Path,
+    name: str,
+) -> str:
+    """Gap per controller with its safety gap drawn (dotted), and TTC (docs/safety.md 1-2).
+
+    ``bound``: each controller's constraint d_min + t_min v_ego over time [m] (it moves with
+    the ego's speed); ``ttc``: each one's time-to-collision [s] (inf while the gap opens).
+    """
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for label, t in trajs.items():
+        line = axes[0].plot(t["t"], t["gap"], label=label)[0]
+        color = line.get_color()
+        axes[0].plot(t["t"], bound[label].to_numpy(), ":", color=color, lw=1.0)
+        axes[1].plot(t["t"], ttc[label].clip(upper=20.0).to_numpy(), color=color, label=label)
+    axes[0].plot([], [], "k:", lw=1.0, label="safety gap (each ego's)")
+    axes[0].axhline(0.0, color="0.6", lw=0.8)
+    axes[0].set_ylabel("gap g [m]")
+    axes[1].set_ylabel("TTC [s] (clipped at 20)")
+    axes[1].set_xlabel("time t [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    axes[0].set_title(title)
+    return save(fig, out, name)

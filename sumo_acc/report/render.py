@@ -7,7 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from sumo_acc.report import claims, sec41, sec42, sec43, sec44, sec45, sec_highway
+from sumo_acc.report import claims, sec41, sec42, sec43, sec44, sec45, sec_highway, sec_safety
 from sumo_acc.report.context import QUICK_NOTE, Context
 from sumo_acc.report.markdown import md_table
 from sumo_acc.report.results import Results
@@ -19,6 +19,7 @@ SECTIONS: tuple[tuple[str, str, Callable[[Context], str]], ...] = (
     ("4.4", "HFM, constant-speed lead", sec44.section),
     ("4.5", "HFM, lead on a drive cycle (SUMO)", sec45.section),
     (sec_highway.KEY, sec_highway.TITLE, sec_highway.section),
+    (sec_safety.KEY, sec_safety.TITLE, sec_safety.section),
 )
 RUN_COLUMNS = [
     "section",

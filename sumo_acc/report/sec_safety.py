@@ -1,25 +1,37 @@
-"""Beyond the paper: the hard safety constraint and claim c4 (docs/safety.md sections 4-5).
+"""Beyond the paper: safety and robustness (docs/safety.md sections 4-6).
 
-The batch is ``experiments/beyond_safety.toml``. Plain functions DataFrame -> DataFrame; rows are
-selected by columns (``controller_kind``, ``lead_model``, ``brake_decel``, ``scenario_brake``),
-never by labels. A constrained IPO row is kept only where the lead it was planned for is the
-scenario's (its ``brake_start``/``brake_decel`` give the scenario's ``scenario_brake``).
+Four batches, run by ``sumo-acc reproduce --only safety``: ``beyond_safety`` (COM binding
+scenarios, every controller), ``beyond_safety_sumo`` (the same as SUMO route files),
+``beyond_delay`` (the delay table) and ``beyond_cycles`` (the HFM on the drive cycles). Plain
+functions DataFrame -> DataFrame; rows are selected by columns (``controller_kind``,
+``lead_model``, ``model_delay``, ``brake_decel``, ``scenario_brake``, ``route``), never by
+labels. A constrained IPO row is kept only where the lead it was planned for is the scenario's
+(its ``brake_start``/``brake_decel`` give the scenario's ``scenario_brake``).
 """
 
 from __future__ import annotations
 
+from pathlib import PurePosixPath
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from sumo_acc.batch.scenarios import brake_key
 from sumo_acc.batch.store import EPISODES, load_episodes
+from sumo_acc.report import figures
 from sumo_acc.report.context import Context
-from sumo_acc.report.markdown import md_table
+from sumo_acc.report.markdown import links, md_table
+from sumo_acc.report.results import pct
+from sumo_acc.safety import SafetyParams, safety_gap, time_to_collision
 
 BATCH = "beyond_safety"  # experiments/beyond_safety.toml
+SUMO_BATCH = "beyond_safety_sumo"  # experiments/beyond_safety_sumo.toml
+DELAY_BATCH = "beyond_delay"  # experiments/beyond_delay.toml
+CYCLES_BATCH = "beyond_cycles"  # experiments/beyond_cycles.toml
 KEY = "safety"  # reproduce --only key and report heading
-TITLE = "Beyond the paper: the hard safety constraint (claim c4)"
+TITLE = "Beyond the paper: safety and robustness"
+TRACE_BRAKE = (2.0, 6.0)  # the braking scenario drawn over time: (t_start [s], decel [m/s^2])
 COLUMNS = {  # result column -> table heading
     "cost": "cost",
     "safety_violations": "violations [steps]",
@@ -28,6 +40,15 @@ COLUMNS = {  # result column -> table heading
     "collided": "collision",
     "impact_speed": "impact speed [m/s]",
     "infeasible_steps": "infeasible steps",
+}
+CYCLE_COLUMNS = {
+    "cost": "cost",
+    "safety_violations": "violations [steps]",
+    "gap_min": "min gap [m]",
+    "ttc_min": "min TTC [s]",
+    "decel_peak": "peak decel [m/s^2]",
+    "jerk_peak": "peak jerk [m/s^3]",
+    "iso_jerk_excess": "ISO jerk excess [m/s^3]",
 }
 
 
@@ -56,6 +77,17 @@ def controller_label(kind: str, lead_model: Any) -> str:
     return f"{kind} ({lead_model})" if isinstance(lead_model, str) else kind
 
 
+def with_routes(df: pd.DataFrame) -> pd.DataFrame:
+    """``scenario`` extended by the route file's stem where there is one (``sumo brake3``)."""
+    if df.empty or "route" not in df:
+        return df
+    stems = [
+        f"{s} {PurePosixPath(str(r)).name.removesuffix('.rou.xml')}" if isinstance(r, str) else s
+        for s, r in zip(df["scenario"], df["route"], strict=True)
+    ]
+    return df.assign(scenario=stems)
+
+
 def hard_constraint_table(df: pd.DataFrame) -> pd.DataFrame:
     """One row per scenario, controller kind and lead model: cost, violations, TTC, gap, impact.
 
@@ -63,7 +95,7 @@ def hard_constraint_table(df: pd.DataFrame) -> pd.DataFrame:
     collision flag and impact speed the worst episode's.
     """
     keys = ["scenario", "controller_kind", "lead_model"]
-    df = matched(df)
+    df = matched(with_routes(df))
     if df.empty:
         return pd.DataFrame(columns=[*keys, "controller", *COLUMNS.values()])
     # impact_speed is set exactly when the ego collided (sumo_acc.loop)
@@ -110,22 +142,161 @@ def c4_verdict(table: pd.DataFrame) -> tuple[str, str]:
     )
 
 
-def load(ctx: Context) -> pd.DataFrame:
-    """The batch's episodes that ran (empty when it was not run)."""
-    folder = ctx.res.root / BATCH
+def load(ctx: Context, batch: str = BATCH) -> pd.DataFrame:
+    """A batch's episodes that ran (empty when it was not run)."""
+    folder = ctx.res.root / batch
     if not (folder / EPISODES).is_file():
         return pd.DataFrame()
     df = load_episodes(folder)
     return df[df["status"] != "failed"] if len(df) else df
 
 
-def section(ctx: Context) -> str:
-    """Markdown: the hard-constraint table and c4's verdict."""
-    df = load(ctx)
+def delay_method(kind: str, model_delay: Any) -> str:
+    """The delay table's method of a row, from its kind and its model_delay column."""
+    told = model_delay is not None and not (
+        isinstance(model_delay, float) and np.isnan(model_delay)
+    )
+    names = {"mpc": "delay-aware MPC" if told else "paper MPC", "scenario-mpc": "scenario MPC"}
+    names |= {"ipo": "delayed IPO" if told else "IPO", "drl": "DRL"}
+    return names.get(kind, kind)
+
+
+def delay_table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
+    """Mean cost per method and plant delay, against the delayed IPO and the undelayed one.
+
+    The undelayed optimum is section 4.2's IPO on the same normal grid, when it was run.
+    Records each method's gap to the delayed optimum in ``ctx.facts.safety_delay`` (claim c3).
+    """
     if df.empty:
-        return "_not run_ (`sumo-acc batch experiments/beyond_safety.toml`)\n\n"
-    table = hard_constraint_table(df)
-    state, evidence = c4_verdict(table)
+        return []
+    pairs = zip(df["controller_kind"], _col(df, "model_delay"), strict=True)
+    methods = [delay_method(k, m) for k, m in pairs]
+    df = df.assign(method=methods, delay=df["delay"].fillna(0.0))
+    base = ctx.res.ok("4.2")
+    ipo0 = (
+        base[(base["scenario"] == "normal") & (base["controller_kind"] == "ipo")]
+        if len(base)
+        else base
+    )
+    none = float(ipo0["cost"].mean()) if len(ipo0) else None
+    opt = df[df["method"] == "delayed IPO"].groupby("delay")["cost"].mean().to_dict()
+    rows = []
+    for (method, delay), g in df.groupby(["method", "delay"], sort=True):
+        cost = float(g["cost"].mean())
+        ref = opt.get(delay)
+        row = {"method": method, "delay [s]": delay, "episodes": len(g), "mean cost": cost}
+        row["vs delayed IPO [%]"] = pct(cost, ref) if ref is not None else None
+        row["vs IPO, no delay [%]"] = pct(cost, none) if none is not None else None
+        row["violations [steps]"] = int(g["safety_violations"].sum())
+        rows.append(row)
+        if ref is not None:
+            ctx.facts.safety_delay[(method, float(delay))] = pct(cost, ref)
+    return rows
+
+
+def cycles_table(df: pd.DataFrame) -> list[dict[str, Any]]:
+    """Per drive cycle and controller: cost, violations, min gap and TTC, peaks, ISO excess."""
+    if df.empty:
+        return []
+    df = with_routes(df).assign(lead_model=_col(df, "lead_model"))
+    cols = [c for c in CYCLE_COLUMNS if c in df]
+    how = {"safety_violations": "sum", "gap_min": "min", "ttc_min": "min"}
+    how |= {"decel_peak": "max", "jerk_peak": "max", "iso_jerk_excess": "max"}
+    keys = ["scenario", "controller_kind", "lead_model"]
+    out = df.groupby(keys, sort=True, dropna=False).agg({c: how.get(c, "mean") for c in cols})
+    out = out.reset_index()
+    pairs = zip(out["controller_kind"], out["lead_model"], strict=True)
+    out.insert(1, "controller", [controller_label(k, m) for k, m in pairs])
+    out = out.drop(columns=["controller_kind", "lead_model"]).rename(columns=CYCLE_COLUMNS)
+    return list(out.to_dict("records"))
+
+
+def _delay_figure(ctx: Context, rows: list[dict[str, Any]]) -> str:
+    series: dict[str, tuple[list[float], list[float]]] = {}
+    for r in rows:
+        x, y = series.setdefault(r["method"], ([], []))
+        x.append(r["delay [s]"])
+        y.append(r["mean cost"])
+    labels = (
+        "actuation delay tau_d [s]",
+        "mean episode cost over the grid [-]",
+        ctx.title("Cost vs actuation delay, every method (normal grid)"),
+    )
+    return figures.line_plot(series, labels, ctx.out, "safety_cost_vs_delay")
+
+
+def _trace_figure(ctx: Context, df: pd.DataFrame) -> str | None:
+    """Gap and TTC over time in the braking scenario, per controller, the constraint drawn."""
+    if df.empty or "scenario_brake" not in df:
+        return None
+    key = brake_key(TRACE_BRAKE)
+    sel = matched(df)
+    sel = sel[[v == key for v in sel["scenario_brake"]]]
+    sp = SafetyParams()
+    trajs, bound, ttc = {}, {}, {}
+    for r in sel.itertuples():
+        t = _trajectory(ctx, r.episode_id)
+        label = controller_label(r.controller_kind, getattr(r, "lead_model", None))
+        if t is None or label in trajs or "gap" not in t:
+            continue
+        trajs[label] = t
+        bound[label] = pd.Series(safety_gap(t["v_ego"].to_numpy(), sp))
+        ttc[label] = pd.Series(
+            time_to_collision(t["gap"].to_numpy(), (t["v_ego"] - t["v_lead"]).to_numpy())
+        )
+    if not trajs:
+        return None
+    title = ctx.title(
+        f"Lead braking at {TRACE_BRAKE[1]:g} m/s^2 from t = {TRACE_BRAKE[0]:g} s (COM)"
+    )
+    return figures.gap_ttc(trajs, bound, ttc, title, ctx.out, "safety_gap_ttc_brake")
+
+
+def _trajectory(ctx: Context, episode_id: str) -> pd.DataFrame | None:
+    path = ctx.res.root / BATCH / "trajectories" / f"{episode_id}.parquet"
+    return pd.read_parquet(path) if path.is_file() else None
+
+
+def _violation_figure(ctx: Context, table: pd.DataFrame) -> str | None:
+    if table.empty:
+        return None
+    viol = COLUMNS["safety_violations"]
+    counts = table.groupby("controller", sort=True)[viol].sum().to_dict()
+    labels = (
+        "violation steps, summed over the binding scenarios (COM and SUMO)",
+        ctx.title("Safety-constraint violations per controller"),
+    )
+    return figures.bar_plot(
+        {k: float(v) for k, v in counts.items()}, labels, ctx.out, "safety_violations", log=True
+    )
+
+
+def section(ctx: Context) -> str:
+    """Markdown: the delay table, the hard-constraint table, the drive cycles, c4's verdict."""
+    com, sumo = load(ctx), load(ctx, SUMO_BATCH)
+    delay, cycles = load(ctx, DELAY_BATCH), load(ctx, CYCLES_BATCH)
+    if com.empty and sumo.empty and delay.empty and cycles.empty:
+        return "_not run_ (`sumo-acc reproduce --only safety`)\n\n"
     intro = "Smoke test (reduced run): numbers shown, not conclusions.\n\n" if ctx.quick else ""
-    ctx.write_table(rows := table.to_dict("records"), BATCH)
-    return intro + md_table(rows, nd=3) + f"\n**c4** ({state}): {evidence}\n"
+    parts = [intro]
+    drows = delay_table(ctx, delay)
+    figs: list[tuple[str, str | None]] = []
+    if drows:
+        ctx.write_table(drows, DELAY_BATCH)
+        figs.append(("Cost vs delay", _delay_figure(ctx, drows)))
+        parts.append("### Actuation delay (normal grid)\n\n" + md_table(drows, nd=3))
+    table = hard_constraint_table(pd.concat([com, sumo], ignore_index=True))
+    if len(table):
+        state, evidence = c4_verdict(table)
+        ctx.facts.c4 = (state, evidence)
+        ctx.write_table(rows := table.to_dict("records"), BATCH)
+        parts.append("### Hard constraint in the binding scenarios\n\n" + md_table(rows, nd=3))
+        parts.append(f"\n**c4** ({state}): {evidence}\n")
+        figs += [("Gap and TTC, braking lead", _trace_figure(ctx, com))]
+        figs += [("Violations per controller", _violation_figure(ctx, table))]
+    crows = cycles_table(cycles)
+    if crows:
+        ctx.write_table(crows, CYCLES_BATCH)
+        parts.append("### Drive cycles on the HFM (SUMO)\n\n" + md_table(crows, nd=3))
+    shown = [(name, path) for name, path in figs if path is not None]
+    return "\n".join(parts) + (links(shown) if shown else "")

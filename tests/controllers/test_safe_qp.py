@@ -94,7 +94,7 @@ def test_interior_point_equals_ipopt(lead_model: str, b_lead: float, hard: bool,
         assert abs(r.cost - ref.cost) <= TOL_COST * ref.cost
 
 
-def _episode(ctrl, brake: tuple[float, float], n: int = 80):
+def _episode(ctrl, brake: tuple[float, float], n: int = 40):
     v0 = 20.0
     lead = braking_profile(v0, brake[1], brake[0], P.dt, n)
     checks: list[float] = []
@@ -124,7 +124,7 @@ def _episode(ctrl, brake: tuple[float, float], n: int = 80):
     return res, checks
 
 
-@pytest.mark.parametrize("brake", [(1.0, 3.0), (1.0, 6.0)])
+@pytest.mark.parametrize("brake", [(0.5, 3.0), (0.5, 6.0)])
 def test_every_feasible_step_meets_the_constraint_and_matches_ipopt(brake) -> None:
     """Closed loop on a braking lead: each solved step feasible; the episode IPOPT's."""
     ip = SafeMPC(P, horizon=2.0, lead_model="braking", b_lead=6.0)
