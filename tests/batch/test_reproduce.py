@@ -18,7 +18,20 @@ SHIPPED = sorted(p.name for p in data_dir("experiments").glob("*.toml"))
 
 
 def test_every_section_has_a_shipped_file() -> None:
-    assert {e.file for e in EXPERIMENTS} <= set(SHIPPED)
+    assert {f for e in EXPERIMENTS for f in e.files} <= set(SHIPPED)
+
+
+def test_a_section_of_several_files_loads_them_all_under_its_row(capsys) -> None:
+    """The safety section (docs/safety.md section 6): four batches, one status row."""
+    from sumo_acc.commands.reproduce import _load_all
+
+    chosen = [e for e in EXPERIMENTS if e.section == "safety"]
+    rows, specs = _load_all(chosen, data_dir("experiments"), quick=True)
+    capsys.readouterr()
+    assert len(rows) == 1 and all(row is rows[0] for row, _ in specs)
+    names = [spec.name for _, spec in specs]
+    assert names == [load_batch(data_dir("experiments") / f).name for f in chosen[0].files]
+    assert rows[0]["batches"] == names and all(spec.is_quick for _, spec in specs)
 
 
 @pytest.mark.parametrize("name", SHIPPED)
