@@ -290,7 +290,10 @@ def section(ctx: Context) -> str:
         state, evidence = c4_verdict(table)
         ctx.facts.c4 = (state, evidence)
         ctx.write_table(rows := table.to_dict("records"), BATCH)
-        parts.append("### Hard constraint in the binding scenarios\n\n" + md_table(rows, nd=3))
+        shown_cols = ["scenario", "controller", *COLUMNS.values()]
+        parts.append(
+            "### Hard constraint in the binding scenarios\n\n" + md_table(rows, shown_cols, 3)
+        )
         parts.append(f"\n**c4** ({state}): {evidence}\n")
         figs += [("Gap and TTC, braking lead", _trace_figure(ctx, com))]
         figs += [("Violations per controller", _violation_figure(ctx, table))]
