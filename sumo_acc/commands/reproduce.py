@@ -54,7 +54,13 @@ EXPERIMENTS = (
         "safety",
         "Beyond the paper: safety and robustness",
         "beyond_safety.toml",
-        ("beyond_safety_sumo.toml", "beyond_delay.toml", "beyond_cycles.toml"),
+        (
+            "beyond_safety_sumo.toml",
+            "beyond_delay.toml",
+            "beyond_delay_robust.toml",
+            "beyond_cycles.toml",
+            "beyond_cycles_robust.toml",
+        ),
     ),
 )
 # Not a batch: sumo_acc.studies.horizon, run by full (not --quick) runs, resumed like a batch.

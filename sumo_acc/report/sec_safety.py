@@ -1,8 +1,9 @@
 """Beyond the paper: safety and robustness (docs/safety.md sections 4-6).
 
-Four batches, run by ``sumo-acc reproduce --only safety``: ``beyond_safety`` (COM binding
+Six batches, run by ``sumo-acc reproduce --only safety``: ``beyond_safety`` (COM binding
 scenarios, every controller), ``beyond_safety_sumo`` (the same as SUMO route files),
-``beyond_delay`` (the delay table) and ``beyond_cycles`` (the HFM on the drive cycles). Plain
+``beyond_delay`` and ``beyond_delay_robust`` (the delay table; the scenario MPC on five of the
+grid's states) and ``beyond_cycles``, ``beyond_cycles_robust`` (the HFM on the drive cycles). Plain
 functions DataFrame -> DataFrame; rows are selected by columns (``controller_kind``,
 ``lead_model``, ``model_delay``, ``brake_decel``, ``scenario_brake``, ``route``), never by
 labels. A constrained IPO row is kept only where the lead it was planned for is the scenario's
@@ -28,7 +29,9 @@ from sumo_acc.safety import SafetyParams, safety_gap, time_to_collision
 BATCH = "beyond_safety"  # experiments/beyond_safety.toml
 SUMO_BATCH = "beyond_safety_sumo"  # experiments/beyond_safety_sumo.toml
 DELAY_BATCH = "beyond_delay"  # experiments/beyond_delay.toml
+DELAY_ROBUST_BATCH = "beyond_delay_robust"  # the scenario MPC on five of the grid's states
 CYCLES_BATCH = "beyond_cycles"  # experiments/beyond_cycles.toml
+CYCLES_ROBUST_BATCH = "beyond_cycles_robust"  # the scenario MPC on US06
 KEY = "safety"  # reproduce --only key and report heading
 TITLE = "Beyond the paper: safety and robustness"
 TRACE_BRAKE = (2.0, 6.0)  # the braking scenario drawn over time: (t_start [s], decel [m/s^2])
@@ -161,11 +164,13 @@ def delay_method(kind: str, model_delay: Any) -> str:
     return names.get(kind, kind)
 
 
-def delay_table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
+def delay_table(ctx: Context, df: pd.DataFrame, facts: bool = True) -> list[dict[str, Any]]:
     """Mean cost per method and plant delay, against the delayed IPO and the undelayed one.
 
-    The undelayed optimum is section 4.2's IPO on the same normal grid, when it was run.
-    Records each method's gap to the delayed optimum in ``ctx.facts.safety_delay`` (claim c3).
+    The delayed IPO is the one of the same batch (the same states); the undelayed optimum is
+    section 4.2's IPO on the whole normal grid, when it was run (only for a batch over the
+    whole grid). With ``facts``, records each method's gap to the delayed optimum in
+    ``ctx.facts.safety_delay`` (claim c3).
     """
     if df.empty:
         return []
@@ -173,23 +178,22 @@ def delay_table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
     methods = [delay_method(k, m) for k, m in pairs]
     df = df.assign(method=methods, delay=df["delay"].fillna(0.0))
     base = ctx.res.ok("4.2")
-    ipo0 = (
-        base[(base["scenario"] == "normal") & (base["controller_kind"] == "ipo")]
-        if len(base)
-        else base
-    )
-    none = float(ipo0["cost"].mean()) if len(ipo0) else None
+    if len(base):
+        base = base[(base["scenario"] == "normal") & (base["controller_kind"] == "ipo")]
+    whole = len(base) and df["state_index"].nunique() == base["state_index"].nunique()
+    none = float(base["cost"].mean()) if whole else None
     opt = df[df["method"] == "delayed IPO"].groupby("delay")["cost"].mean().to_dict()
     rows = []
     for (method, delay), g in df.groupby(["method", "delay"], sort=True):
         cost = float(g["cost"].mean())
         ref = opt.get(delay)
-        row = {"method": method, "delay [s]": delay, "episodes": len(g), "mean cost": cost}
+        row = {"method": method, "delay [s]": delay, "states": g["state_index"].nunique()}
+        row |= {"episodes": len(g), "mean cost": cost}
         row["vs delayed IPO [%]"] = pct(cost, ref) if ref is not None else None
         row["vs IPO, no delay [%]"] = pct(cost, none) if none is not None else None
         row["violations [steps]"] = int(g["safety_violations"].sum())
         rows.append(row)
-        if ref is not None:
+        if ref is not None and facts:
             ctx.facts.safety_delay[(method, float(delay))] = pct(cost, ref)
     return rows
 
@@ -213,8 +217,10 @@ def cycles_table(df: pd.DataFrame) -> list[dict[str, Any]]:
 
 def _delay_figure(ctx: Context, rows: list[dict[str, Any]]) -> str:
     series: dict[str, tuple[list[float], list[float]]] = {}
-    for r in rows:
-        x, y = series.setdefault(r["method"], ([], []))
+    full = max(r["states"] for r in rows)
+    for r in rows:  # a method run on fewer states says so: its mean is over other states
+        name = r["method"] if r["states"] == full else f"{r['method']} ({r['states']} states)"
+        x, y = series.setdefault(name, ([], []))
         x.append(r["delay [s]"])
         y.append(r["mean cost"])
     labels = (
@@ -275,16 +281,24 @@ def section(ctx: Context) -> str:
     """Markdown: the delay table, the hard-constraint table, the drive cycles, c4's verdict."""
     com, sumo = load(ctx), load(ctx, SUMO_BATCH)
     delay, cycles = load(ctx, DELAY_BATCH), load(ctx, CYCLES_BATCH)
+    cycles = pd.concat([cycles, load(ctx, CYCLES_ROBUST_BATCH)], ignore_index=True)
     if com.empty and sumo.empty and delay.empty and cycles.empty:
         return "_not run_ (`sumo-acc reproduce --only safety`)\n\n"
     intro = "Smoke test (reduced run): numbers shown, not conclusions.\n\n" if ctx.quick else ""
     parts = [intro]
-    drows = delay_table(ctx, delay)
+    robust = delay_table(ctx, load(ctx, DELAY_ROBUST_BATCH), facts=False)
+    drows = delay_table(ctx, delay) + [r for r in robust if r["method"] == "scenario MPC"]
     figs: list[tuple[str, str | None]] = []
     if drows:
         ctx.write_table(drows, DELAY_BATCH)
         figs.append(("Cost vs delay", _delay_figure(ctx, drows)))
         parts.append("### Actuation delay (normal grid)\n\n" + md_table(drows, nd=3))
+        if robust:  # the scenario MPC's states are a subset: its own references beside it
+            parts.append(
+                "The scenario MPC runs on a subset of the grid's states (`states`); its "
+                "`vs delayed IPO` is against the delayed IPO on those states:\n\n"
+                + md_table(robust, nd=3)
+            )
     table = hard_constraint_table(pd.concat([com, sumo], ignore_index=True))
     if len(table):
         state, evidence = c4_verdict(table)
