@@ -108,19 +108,29 @@ def hfm_episode(traj: pd.DataFrame, title: str) -> Any:
     return fig
 
 
-def bar_plot(
-    values: dict[str, float], labels: tuple[str, str], out: Path, name: str, log: bool = False
+def grouped_bars(
+    values: dict[str, dict[str, float]], labels: tuple[str, str], out: Path, name: str
 ) -> str:
-    """One horizontal bar per entry; ``labels`` = (value label, title)."""
-    fig, ax = plt.subplots(figsize=(7, 0.35 * len(values) + 1.5))
-    names = list(values)
-    ax.barh(names, [values[k] for k in names], color="C0")
+    """Horizontal bars: one group per key of ``values``, one bar per inner key (same colours).
+
+    ``labels`` = (value label, title); a missing inner value is no bar. Symmetric-log axis, so
+    zero stays visible beside counts in the hundreds.
+    """
+    groups = list(values)
+    series = sorted({k for v in values.values() for k in v})
+    width = 0.8 / max(1, len(series))
+    fig, ax = plt.subplots(figsize=(8, 0.25 * len(groups) * max(1, len(series)) ** 0.5 + 2))
+    for j, key in enumerate(series):
+        ys = [i + j * width for i, g in enumerate(groups) if key in values[g]]
+        xs = [values[g][key] for g in groups if key in values[g]]
+        ax.barh(ys, xs, height=width, label=key)
+    ax.set_yticks([i + 0.4 - width / 2 for i in range(len(groups))], groups)
     ax.invert_yaxis()
-    if log:
-        ax.set_xscale("symlog")
+    ax.set_xscale("symlog")
     ax.set_xlabel(labels[0])
     ax.set_title(labels[1])
     ax.grid(alpha=0.3, axis="x")
+    ax.legend(fontsize=7)
     return save(fig, out, name)
 
 

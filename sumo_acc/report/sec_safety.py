@@ -264,17 +264,20 @@ def _trajectory(ctx: Context, episode_id: str) -> pd.DataFrame | None:
 
 
 def _violation_figure(ctx: Context, table: pd.DataFrame) -> str | None:
+    """Violation steps per controller, one bar per binding scenario."""
     if table.empty:
         return None
     viol = COLUMNS["safety_violations"]
-    counts = table.groupby("controller", sort=True)[viol].sum().to_dict()
+    counts = table.pivot_table(index="controller", columns="scenario", values=viol, aggfunc="sum")
+    values = {
+        str(c): {str(s): float(v) for s, v in row.items() if pd.notna(v)}
+        for c, row in counts.iterrows()
+    }
     labels = (
-        "violation steps, summed over the binding scenarios (COM and SUMO)",
-        ctx.title("Safety-constraint violations per controller"),
+        "violation steps (symmetric log scale)",
+        ctx.title("Safety-constraint violations per controller and scenario"),
     )
-    return figures.bar_plot(
-        {k: float(v) for k, v in counts.items()}, labels, ctx.out, "safety_violations", log=True
-    )
+    return figures.grouped_bars(values, labels, ctx.out, "safety_violations")
 
 
 def section(ctx: Context) -> str:
