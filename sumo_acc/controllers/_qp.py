@@ -162,12 +162,17 @@ class GapQP:
         s = np.zeros(n) if hard else _centred_slack(margin, self.rho, MU0)
         t = self._constraints(u, s, c, hard)
         lam = MU0 / t
-        if hard:
-            lam[3 * n :] = 0.0
         w = self.cond.w
         if y0 is None or len(y0) != len(w):
             z, r = self._terms(u, z0)
             y0 = w * z / r
+        if hard:
+            lam[3 * n :] = 0.0
+        else:  # the penalty's multipliers (~rho) load the inputs' bounds: start them balanced
+            z, r = self._terms(u, z0)
+            rest = self._mt @ (w * z / r) - self.H.T @ lam[:n]
+            lam[n : 2 * n] = np.maximum(lam[n : 2 * n], rest)
+            lam[2 * n : 3 * n] = np.maximum(lam[2 * n : 3 * n], -rest)
         return _Point(u, s, t, lam, np.clip(y0, -w, w))
 
     def _residual(self, pt: _Point, z0: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray]:
