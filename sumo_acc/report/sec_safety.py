@@ -12,6 +12,7 @@ labels. A constrained IPO row is kept only where the lead it was planned for is 
 
 from __future__ import annotations
 
+import json
 from pathlib import PurePosixPath
 from typing import Any
 
@@ -19,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from sumo_acc.batch.scenarios import brake_key
-from sumo_acc.batch.store import EPISODES, load_episodes
+from sumo_acc.batch.store import EPISODES, MANIFEST, load_episodes
 from sumo_acc.report import figures
 from sumo_acc.report.context import Context
 from sumo_acc.report.markdown import links, md_table
@@ -152,6 +153,18 @@ def load(ctx: Context, batch: str = BATCH) -> pd.DataFrame:
         return pd.DataFrame()
     df = load_episodes(folder)
     return df[df["status"] != "failed"] if len(df) else df
+
+
+BATCHES = (BATCH, SUMO_BATCH, DELAY_BATCH, DELAY_ROBUST_BATCH, CYCLES_BATCH, CYCLES_ROBUST_BATCH)
+
+
+def is_quick(ctx: Context) -> bool:
+    """Reduced results: the report's, or any of this section's batches run ``--quick``."""
+    for batch in BATCHES:
+        path = ctx.res.root / batch / MANIFEST
+        if path.is_file() and json.loads(path.read_text(encoding="utf-8")).get("quick"):
+            return True
+    return ctx.quick
 
 
 def delay_method(kind: str, model_delay: Any) -> str:
@@ -287,10 +300,12 @@ def section(ctx: Context) -> str:
     cycles = pd.concat([cycles, load(ctx, CYCLES_ROBUST_BATCH)], ignore_index=True)
     if com.empty and sumo.empty and delay.empty and cycles.empty:
         return "_not run_ (`sumo-acc reproduce --only safety`)\n\n"
-    intro = "Smoke test (reduced run): numbers shown, not conclusions.\n\n" if ctx.quick else ""
+    quick = is_quick(ctx)  # reduced runs feed no claim
+    intro = "Smoke test (reduced run): numbers shown, not conclusions.\n\n" if quick else ""
     parts = [intro]
     robust = delay_table(ctx, load(ctx, DELAY_ROBUST_BATCH), facts=False)
-    drows = delay_table(ctx, delay) + [r for r in robust if r["method"] == "scenario MPC"]
+    drows = delay_table(ctx, delay, facts=not quick)
+    drows += [r for r in robust if r["method"] == "scenario MPC"]
     figs: list[tuple[str, str | None]] = []
     if drows:
         ctx.write_table(drows, DELAY_BATCH)
@@ -305,6 +320,8 @@ def section(ctx: Context) -> str:
     table = hard_constraint_table(pd.concat([com, sumo], ignore_index=True))
     if len(table):
         state, evidence = c4_verdict(table)
+        if quick and state != "not tested":
+            state = "not tested (quick smoke test: reduced runs)"
         ctx.facts.c4 = (state, evidence)
         ctx.write_table(rows := table.to_dict("records"), BATCH)
         shown_cols = ["scenario", "controller", *COLUMNS.values()]
