@@ -106,3 +106,60 @@ def hfm_episode(traj: pd.DataFrame, title: str) -> Any:
     ax.legend(loc="upper right", fontsize=8)
     fig.suptitle(title)
     return fig
+
+
+def grouped_bars(
+    values: dict[str, dict[str, float]], labels: tuple[str, str], out: Path, name: str
+) -> str:
+    """Horizontal bars: one group per key of ``values``, one bar per inner key (same colours).
+
+    ``labels`` = (value label, title); a missing inner value is no bar. Symmetric-log axis, so
+    zero stays visible beside counts in the hundreds.
+    """
+    groups = list(values)
+    series = sorted({k for v in values.values() for k in v})
+    width = 0.8 / max(1, len(series))
+    fig, ax = plt.subplots(figsize=(8, 0.25 * len(groups) * max(1, len(series)) ** 0.5 + 2))
+    for j, key in enumerate(series):
+        ys = [i + j * width for i, g in enumerate(groups) if key in values[g]]
+        xs = [values[g][key] for g in groups if key in values[g]]
+        ax.barh(ys, xs, height=width, label=key)
+    ax.set_yticks([i + 0.4 - width / 2 for i in range(len(groups))], groups)
+    ax.invert_yaxis()
+    ax.set_xscale("symlog")
+    ax.set_xlabel(labels[0])
+    ax.set_title(labels[1])
+    ax.grid(alpha=0.3, axis="x")
+    ax.legend(fontsize=7)
+    return save(fig, out, name)
+
+
+def gap_ttc(
+    trajs: dict[str, pd.DataFrame],
+    bound: dict[str, pd.Series],
+    ttc: dict[str, pd.Series],
+    title: str,
+    out: Path,
+    name: str,
+) -> str:
+    """Gap per controller with its safety gap drawn (dotted), and TTC (docs/safety.md 1-2).
+
+    ``bound``: each controller's constraint d_min + t_min v_ego over time [m] (it moves with
+    the ego's speed); ``ttc``: each one's time-to-collision [s] (inf while the gap opens).
+    """
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for label, t in trajs.items():
+        line = axes[0].plot(t["t"], t["gap"], label=label)[0]
+        color = line.get_color()
+        axes[0].plot(t["t"], bound[label].to_numpy(), ":", color=color, lw=1.0)
+        axes[1].plot(t["t"], ttc[label].clip(upper=20.0).to_numpy(), color=color, label=label)
+    axes[0].plot([], [], "k:", lw=1.0, label="safety gap (each ego's)")
+    axes[0].axhline(0.0, color="0.6", lw=0.8)
+    axes[0].set_ylabel("gap g [m]")
+    axes[1].set_ylabel("TTC [s] (clipped at 20)")
+    axes[1].set_xlabel("time t [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    axes[0].set_title(title)
+    return save(fig, out, name)
