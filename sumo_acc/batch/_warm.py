@@ -23,11 +23,22 @@ KINDS_VAR = "SUMO_ACC_WARM"
 _X0 = np.array([5.0, 5.0, 0.0])  # any state: one solve loads the kernel's one signature
 
 
-def _newton(method: str) -> None:
+def _newton(method: str, delay: float = 0.0) -> None:
     from sumo_acc.controllers._shooting import NewtonShooting
     from sumo_acc.params import ACCParams
 
-    NewtonShooting(5, ACCParams(), method=method, compiled=True).solve(_X0)
+    solver = NewtonShooting(5, ACCParams(), method=method, compiled=True, delay=delay)
+    x0 = np.zeros(solver.newton.nx)
+    x0[:3] = _X0
+    solver.solve(x0)
+
+
+def _ipo() -> None:
+    # the nominal IPO's kernel, and the delayed IPO's (the buffered Riccati recursion and the
+    # dense kernel that finishes its solves, docs/mpc.md "Actuation delay")
+    _newton("riccati")
+    _newton("riccati", delay=0.1)
+    _newton("dense")
 
 
 def _hfm() -> None:
@@ -49,7 +60,7 @@ def _imports(*modules: str) -> None:
 # IPO's the Riccati recursion (docs/mpc.md, "Choosing a method")
 WARMUPS = {
     "mpc": lambda: _newton("dense"),
-    "ipo": lambda: _newton("riccati"),
+    "ipo": _ipo,
     "hfm": _hfm,
     "sumo": lambda: _imports("sumo_acc.traffic", "libsumo"),
 }

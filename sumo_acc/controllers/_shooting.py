@@ -15,6 +15,7 @@ Shared by the receding-horizon MPC and the whole-episode IPO benchmark.
 from __future__ import annotations
 
 import functools
+import sys
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -170,6 +171,17 @@ class IpoptShooting:
         return np.asarray(self._grad_fn(u, x0)).reshape(-1)
 
 
+def _kernel_loaded(method: str) -> bool:
+    """Whether this process has ``method``'s compiled kernel loaded already.
+
+    That is: numba imported and the kernel compiled or read from its cache, so that moving to
+    it costs nothing more.
+    """
+    kernels = sys.modules.get("sumo_acc.controllers._newton_kernels")
+    kernel = getattr(kernels, f"{method}_solve", None)
+    return bool(getattr(kernel, "signatures", ()))
+
+
 class NewtonShooting:
     """The n-step problem solved by primal-dual projected Newton (docs/mpc.md).
 
@@ -205,17 +217,25 @@ class NewtonShooting:
         self._solving_s = 0.0  # time spent in uncompiled solves (auto mode)
         self._shift_u = np.minimum(np.arange(1, n + 1), n - 1)
         self._shift_y = np.concatenate([self._shift_u + i * n for i in range(3)])
+        if self.auto and not self.compiled and _kernel_loaded(method):
+            self._switch()  # nothing left to pay for: compiled from the first solve
 
     def compile_if_worthwhile(self) -> bool:
         """In auto mode, switch to the compiled dense kernel once it pays; True if compiled.
 
         Rent-or-buy: loading numba and the kernel costs about _AUTO_COMPILE_AFTER_S of CPU
         time, so the switch comes once the numpy solves have taken that long (a one-off episode
-        never pays it; a batch worker does, early). The switch is made only if the compiled
-        kernel repeats a numpy solve bitwise, so results never depend on when it happened.
+        never pays it; a batch worker does, early), or at once if this process has the kernel
+        loaded already (a batch worker's warm-up, sumo_acc.batch._warm). The switch is made only
+        if the compiled kernel repeats a numpy solve bitwise, so results never depend on when
+        it happened.
         """
         if self.compiled or not self.auto or self._solving_s < _AUTO_COMPILE_AFTER_S:
             return self.compiled
+        return self._switch()
+
+    def _switch(self) -> bool:
+        """Move to the compiled kernel if it repeats a numpy solve bitwise; True if compiled."""
         fast = NewtonSolver(self.n, self.params, self.method, compiled=True, delay=self.delay)
         x0 = np.zeros(fast.nx)
         x0[:2] = 5.0  # any state: a cold solve runs many iterations

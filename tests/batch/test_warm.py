@@ -18,6 +18,7 @@ _PROBE = (
     "    from sumo_acc.plants.prius import jit\n"
     "    out['dense'] = len(k.dense_solve.signatures)\n"
     "    out['riccati'] = len(k.riccati_solve.signatures)\n"
+    "    out['riccati_nd'] = len(k.riccati_nd_solve.signatures)\n"
     "    out['hfm'] = any(len(f.signatures) for f in jit._COMPILED.values())\n"
     "print(json.dumps(out))\n"
 )
@@ -35,8 +36,9 @@ def _probe(kinds: str) -> dict:
 @pytest.mark.parametrize(
     "kinds, loaded",
     [
-        ("mpc,com", {"dense": 1, "riccati": 0, "hfm": False}),
-        ("ipo,hfm,drl", {"dense": 0, "riccati": 1, "hfm": True}),
+        ("mpc,com", {"dense": 1, "riccati": 0, "riccati_nd": 0, "hfm": False}),
+        # IPO: the nominal recursion, and the delayed IPO's buffered one with its dense finish
+        ("ipo,hfm,drl", {"dense": 1, "riccati": 1, "riccati_nd": 1, "hfm": True}),
     ],
 )
 def test_warm_up_loads_the_kernels_of_the_kinds(kinds, loaded):

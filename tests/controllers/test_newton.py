@@ -133,6 +133,8 @@ def test_ipo_riccati_plan_equals_dense(params, x0):
 
 def test_auto_mode_compiles_between_episodes_without_changing_results(params, monkeypatch):
     monkeypatch.setattr(shooting, "_AUTO_COMPILE_AFTER_S", 1e-3)
+    # as in a process that has not loaded the kernel yet (this one may have, in other tests)
+    monkeypatch.setattr(shooting, "_kernel_loaded", lambda method: False)
     x0 = [-2.5, 2.5, -3.0]
     reference = MPC(params, 5.0, compiled=False)
     auto = MPC(params, 5.0)
@@ -142,6 +144,20 @@ def test_auto_mode_compiles_between_episodes_without_changing_results(params, mo
         costs.append(com_episode(auto, x0, params=params).summary["cost"])
         assert costs[-1] == com_episode(reference, x0, params=params).summary["cost"]
     assert auto._primary.compiled and "Dispatcher" in type(auto._primary.newton._kernel).__name__
+
+
+def test_auto_mode_starts_compiled_where_the_kernel_is_loaded(params):
+    # a batch worker after its warm-up (sumo_acc.batch._warm): no numpy solve is left to pay
+    NewtonSolver(5, params, "dense", compiled=True)
+    assert shooting._kernel_loaded("dense")
+    x0 = [-2.5, 2.5, -3.0]
+    auto = MPC(params, 5.0)
+    assert auto._primary.compiled and auto._primary.auto
+    reference = MPC(params, 5.0, compiled=False)
+    ref = com_episode(reference, x0, params=params)
+    got = com_episode(auto, x0, params=params)
+    assert got.summary["cost"] == ref.summary["cost"]
+    assert [r["u"] for r in got.rows] == [r["u"] for r in ref.rows]
 
 
 @pytest.mark.parametrize("method", ["riccati", "dense"])
