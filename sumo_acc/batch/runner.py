@@ -507,7 +507,7 @@ def run_batches(
     runs = [_BatchRun(s, out, retry_failed) for s in specs]
     for r in runs[1:]:  # timed from their first episode's start, not from the run's
         r.t0 = math.inf
-    todo = [ep for r in runs for ep in r.todo]
+    todo = long_first([ep for r in runs for ep in r.todo])
     workers = _n_workers(workers, pool, len(todo))
     for r in runs:
         r.start_manifest(workers, scheduler)
@@ -707,6 +707,20 @@ def _n_workers(workers: int | None, pool: WorkerPool | None, n_todo: int) -> int
     elif workers is None:
         workers = default_workers()
     return max(0, min(int(workers), n_todo))
+
+
+# Scenario kinds whose episodes run a traffic simulation over a whole scene (a drive cycle):
+# the long episodes of a run (docs/runner.md, "Order").
+_LONG_KINDS = frozenset({"sumo", "highway"})
+
+
+def long_first(episodes: list[Episode]) -> list[Episode]:
+    """``episodes`` with those of the long scenario kinds first, each part in its order.
+
+    Handed out first, the long episodes run beside the many short ones, which fill the
+    workers' time around them, instead of one running alone at the end of the run.
+    """
+    return sorted(episodes, key=lambda ep: ep.case.kind not in _LONG_KINDS)
 
 
 def _stream(

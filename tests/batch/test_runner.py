@@ -179,3 +179,18 @@ def test_batches_in_one_stream_equal_separate_runs(small_batch: Path, tmp_path: 
         alone = run_batch(spec, tmp_path / "alone", workers=0, progress=False).table
         pd.testing.assert_frame_equal(stable(rep.table), stable(alone))
         assert load_episodes(rep.out_dir)["episode_id"].tolist() == alone["episode_id"].tolist()
+
+
+def test_a_stream_hands_out_the_traffic_episodes_first_each_part_in_order() -> None:
+    from sumo_acc.batch.runner import long_first
+    from sumo_acc.paths import data_dir
+
+    files = ("sec4_4_hfm_speeds.toml", "sec4_5_hfm_cycles.toml", "sec4_1_single.toml")
+    episodes = [ep for f in files for ep in load_batch(data_dir("experiments") / f).episodes()]
+    ordered = long_first(episodes)
+    kinds = [ep.case.kind for ep in ordered]
+    n_sumo = kinds.count("sumo")
+    assert n_sumo and kinds[:n_sumo] == ["sumo"] * n_sumo and "sumo" not in kinds[n_sumo:]
+    assert sorted(ordered, key=episodes.index) == episodes  # a permutation of the stream
+    for part in (ordered[:n_sumo], ordered[n_sumo:]):
+        assert part == sorted(part, key=episodes.index)  # each part in the files' order
