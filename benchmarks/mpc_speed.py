@@ -12,7 +12,8 @@ Three tables, all from x0 = [5, 5, 0] over the 200-step COM episode:
    h = 2.5, 5, 10, 20 s, each method's closed-loop cost relative to the numpy reference, and
    the speed-up of the median over it.
    Also the closed-loop cost of each method on the most rounding-sensitive episode of the
-   delayed-plant grid (section 4.3), relative to numpy.
+   delayed-plant grid (section 4.3), relative to numpy, and Riccati against dense on it at KKT
+   tolerances 1e-7 (the default), 1e-9 and 1e-10 (docs/mpc.md, "Choosing a method").
 3. **Compilation and first call** (fresh processes): import of the controller registry, import
    of the kernel module (numba itself), construction of the MPC (which loads or compiles its
    kernel), the first ``act()`` (a cold solve) and the same cold ``act()`` again after
@@ -171,6 +172,35 @@ def delay_table(p: ACCParams) -> dict[str, float]:
     return {label: abs(c - ref) / ref for label, c in costs.items()}
 
 
+TOLERANCES = (1e-7, 1e-9, 1e-10)  # the MPC's KKT stop test, the default first
+
+
+def tolerance_table(p: ACCParams) -> dict[str, dict[str, float]]:
+    """Riccati against dense on the delayed episode, at each KKT tolerance (docs/mpc.md).
+
+    Per tolerance: the closed-loop cost's relative difference, the steps whose first inputs
+    differ by more than 1e-9 m/s^2, and the largest growth of that difference in one step
+    (the input's difference over the previous step's, where that was above 1e-15).
+    """
+    x0, delay = DELAY_CASE
+    out = {}
+    for tol in TOLERANCES:
+        runs = {}
+        for method in ("dense", "riccati"):
+            mpc = MPC(p, 5.0, newton_method=method, compiled=True, newton_tol=tol)
+            res = com_episode(mpc, x0, plant=PlantSpec("com", delay), params=p)
+            runs[method] = (res.summary["cost"], np.array([r["u"] for r in res.rows]))
+        (cost_d, u_d), (cost_r, u_r) = runs["dense"], runs["riccati"]
+        du = np.abs(u_d - u_r)
+        growth = du[1:] / np.where(du[:-1] > 1e-15, du[:-1], np.inf)
+        out[f"{tol:g}"] = {
+            "cost_rel": abs(cost_r - cost_d) / cost_d,
+            "steps_apart": int((du > 1e-9).sum()),
+            "max_growth": float(growth.max()),
+        }
+    return out
+
+
 _FIRST_CALL = """
 import time
 t0 = time.perf_counter()
@@ -221,8 +251,10 @@ def first_call_table() -> dict[str, dict[str, float]]:
 
 
 def report(
-    ref_cost: float, solvers: dict, horizons: dict, delayed: dict, first: dict, repeats: int
+    ref_cost: float, solvers: dict, horizons: dict, delays: tuple, first: dict, repeats: int
 ) -> None:
+    """Print the tables; ``delays`` = (delay_table, tolerance_table)."""
+    delayed, tolerances = delays
     load = os.getloadavg()
     print(
         f"MPC, x0 = {list(SINGLE_X0)}, 200 steps; best of {repeats}; 1/5/15-min load "
@@ -253,6 +285,12 @@ def report(
     x0, delay = DELAY_CASE
     print(f"\n2b. h = 5 s, x0 = {x0}, plant delay {delay} s: closed-loop cost rel. to numpy")
     print("    " + ", ".join(f"{label} {rel:.1e}" for label, rel in delayed.items()))
+    print("2c. the same episode, numba riccati against numba dense at each KKT tolerance:")
+    for tol, r in tolerances.items():
+        print(
+            f"    tol {tol}: cost rel. {r['cost_rel']:.1e}, {r['steps_apart']} steps with inputs "
+            f"> 1e-9 apart, input difference grown up to {r['max_growth']:.1e}x in one step"
+        )
     print("\n3. fresh process: import, construction (kernel compile/load), first act()")
     print(
         f"{'kernel, cache':38s} {'import s':>9s} {'numba s':>8s} {'construct s':>12s} "
@@ -278,11 +316,13 @@ def main() -> None:
         ref_cost, solvers = solver_table(p, args.repeats)
         horizons = horizon_table(p, args.repeats)
         delayed = delay_table(p)
+        tolerances = tolerance_table(p)
     if args.json:
         blob = {"reference_cost": ref_cost, "load": os.getloadavg(), "solvers": solvers}
-        print(json.dumps(blob | {"horizons": horizons, "delayed": delayed, "first_call": first}))
+        blob |= {"horizons": horizons, "delayed": delayed, "tolerances": tolerances}
+        print(json.dumps(blob | {"first_call": first}))
         return
-    report(ref_cost, solvers, horizons, delayed, first, args.repeats)
+    report(ref_cost, solvers, horizons, (delayed, tolerances), first, args.repeats)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,8 @@ class MPC:
     rounding differs, which moves closed-loop costs where a solve is path-sensitive. If the
     Newton solve fails, IPOPT retries it from the same warm start; if IPOPT fails or stops at
     its iteration limit, the controller applies the next input of the previous plan (0 if
-    there is none). :meth:`diagnostics` counts each event.
+    there is none). :meth:`diagnostics` counts each event. ``newton_tol`` is the Newton
+    solver's stop test, the largest entry of the projected gradient (a first-order KKT residual).
 
     ``delay`` [s] (default None: none) makes the MPC delay-aware (docs/mpc.md section
     "Actuation delay"): its prediction carries the commands it has sent and the plant has not
@@ -61,6 +62,7 @@ class MPC:
         tau: float | None = None,
         preview: str = "none",
         preview_decay: float | None = None,
+        newton_tol: float = 1e-7,
     ) -> None:
         self.params = params or ACCParams()
         if solver not in SOLVERS:
@@ -89,7 +91,12 @@ class MPC:
         # IPOPT MPC by ~1e-8 relative (benchmarks/mpc_speed.py).
         self._primary = (
             NewtonShooting(
-                self.n, self.model, 1e-7, method=newton_method, compiled=compiled, delay=self.delay
+                self.n,
+                self.model,
+                newton_tol,
+                method=newton_method,
+                compiled=compiled,
+                delay=self.delay,
             )
             if solver == "newton"
             else self._get_ipopt()
