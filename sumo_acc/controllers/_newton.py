@@ -110,7 +110,7 @@ class NewtonSolver:
         return u, y, SolveInfo(info.success, total, info.status, info.cost)
 
     def __getstate__(self) -> dict:
-        """Pickle without the kernel and the BLAS pointers (ctypes); they are loaded again."""
+        """Pickle without the kernel and the BLAS addresses (this process's); loaded again."""
         return {k: v for k, v in self.__dict__.items() if k not in ("_kernel", "_status", "_lib")}
 
     def __setstate__(self, state: dict) -> None:

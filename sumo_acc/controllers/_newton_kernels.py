@@ -25,8 +25,10 @@ from __future__ import annotations
 import ctypes
 
 import numpy as np
+from llvmlite import ir
 from numba import njit
-from numba.extending import get_cython_function_address, register_jitable
+from numba.core import types
+from numba.extending import get_cython_function_address, intrinsic, overload, register_jitable
 
 # Index = status code returned by the kernels; value = (status text, success).
 STATUS = (
@@ -44,22 +46,72 @@ def _box(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(x, lo), hi)
 
 
-def _external(lib: str, name: str, nargs: int, restype: type | None = None) -> object:
-    """A BLAS/LAPACK routine of scipy's own library as a ctypes function (pointer arguments)."""
-    addr = get_cython_function_address(f"scipy.linalg.cython_{lib}", name)
-    return ctypes.CFUNCTYPE(restype, *([ctypes.c_void_p] * nargs))(addr)
+def _address(lib: str, name: str) -> int:
+    """The address of a BLAS/LAPACK routine of scipy's own library (pointer arguments)."""
+    return int(get_cython_function_address(f"scipy.linalg.cython_{lib}", name))
 
 
 # The routines the numpy version reaches through ``@`` and scipy.linalg.lapack, called with the
 # arguments numpy passes, so the dense port's iterates are bitwise those of the numpy code.
-# They are passed to the kernel as arguments: numba would not cache code with a global pointer.
+# They are passed to the kernel as arguments (numba would not cache code with a global
+# pointer), as plain addresses: the dispatcher types a tuple of ctypes functions slowly, at
+# every call (longer than a warm-started solve at n = 50), a tuple of integers at once.
 BLAS_LAPACK = (
-    _external("blas", "dgemv", 11),
-    _external("blas", "ddot", 5, ctypes.c_double),
-    _external("blas", "dsyrk", 10),
-    _external("lapack", "dpotrf", 5),
-    _external("lapack", "dpotrs", 8),
+    _address("blas", "dgemv"),
+    _address("blas", "ddot"),
+    _address("blas", "dsyrk"),
+    _address("lapack", "dpotrf"),
+    _address("lapack", "dpotrs"),
 )
+
+
+def _ccall(addr: int, args: tuple) -> None:
+    """Call the C routine at ``addr`` with the pointer arguments ``args`` (addresses).
+
+    This is the plain-Python path (``py_func``, through ctypes); compiled code calls the
+    address directly (:func:`_call_address`).
+    """
+    ctypes.CFUNCTYPE(None, *([ctypes.c_void_p] * len(args)))(addr)(*args)
+
+
+def _ccall_double(addr: int, args: tuple) -> float:
+    """:func:`_ccall` for a routine that returns a double."""
+    fn = ctypes.CFUNCTYPE(ctypes.c_double, *([ctypes.c_void_p] * len(args)))(addr)
+    return float(fn(*args))
+
+
+def _call_address(returns_double: bool) -> object:
+    """An intrinsic calling a C routine by address with pointer arguments given as integers."""
+
+    @intrinsic
+    def call(typingctx, addr, args):  # noqa: ARG001 - numba's intrinsic signature
+        n = len(args)
+        sig = (types.float64 if returns_double else types.void)(addr, args)
+
+        def codegen(context, builder, signature, llargs):
+            ptr = ir.IntType(8).as_pointer()
+            result = ir.DoubleType() if returns_double else ir.VoidType()
+            fn = builder.inttoptr(llargs[0], ir.FunctionType(result, [ptr] * n).as_pointer())
+            values = [builder.inttoptr(builder.extract_value(llargs[1], i), ptr) for i in range(n)]
+            out = builder.call(fn, values)
+            return out if returns_double else context.get_dummy_value()
+
+        return sig, codegen
+
+    return call
+
+
+_call_void, _call_double = _call_address(False), _call_address(True)
+
+
+@overload(_ccall)
+def _ccall_compiled(addr, args):  # noqa: ARG001 - numba's overload signature
+    return lambda addr, args: _call_void(addr, args)
+
+
+@overload(_ccall_double)
+def _ccall_double_compiled(addr, args):  # noqa: ARG001 - numba's overload signature
+    return lambda addr, args: _call_double(addr, args)
 
 
 @register_jitable
@@ -77,18 +129,21 @@ def _matvec(gemv, sc, mat, x, trans_rows: bool):
     ints[0], ints[1], ints[2] = cols, rows, 1
     y = np.empty(rows if trans_rows else cols)
     c = chars[1:] if trans_rows else chars[:1]
-    gemv(
-        c.ctypes,
-        ints[0:].ctypes,
-        ints[1:].ctypes,
-        ones.ctypes,
-        mat.ctypes,
-        ints[0:].ctypes,
-        x.ctypes,
-        ints[2:].ctypes,
-        ones[1:].ctypes,
-        y.ctypes,
-        ints[2:].ctypes,
+    _ccall(
+        gemv,
+        (
+            c.ctypes.data,
+            ints[0:].ctypes.data,
+            ints[1:].ctypes.data,
+            ones.ctypes.data,
+            mat.ctypes.data,
+            ints[0:].ctypes.data,
+            x.ctypes.data,
+            ints[2:].ctypes.data,
+            ones[1:].ctypes.data,
+            y.ctypes.data,
+            ints[2:].ctypes.data,
+        ),
     )
     return y
 
@@ -98,7 +153,14 @@ def _dot(ddot, sc, x, y) -> float:
     """Return x @ y, as numpy computes it (ddot)."""
     ints = sc[1]
     ints[0], ints[2] = x.size, 1
-    return ddot(ints[0:].ctypes, x.ctypes, ints[2:].ctypes, y.ctypes, ints[2:].ctypes)
+    args = (
+        ints[0:].ctypes.data,
+        x.ctypes.data,
+        ints[2:].ctypes.data,
+        y.ctypes.data,
+        ints[2:].ctypes.data,
+    )
+    return _ccall_double(ddot, args)
 
 
 @register_jitable
@@ -108,17 +170,20 @@ def _gram(dsyrk, sc, b):
     k, m = b.shape
     h = np.empty((m, m))
     ints[0], ints[1] = m, k
-    dsyrk(
-        chars[3:].ctypes,
-        chars[:1].ctypes,
-        ints[0:].ctypes,
-        ints[1:].ctypes,
-        ones.ctypes,
-        b.ctypes,
-        ints[0:].ctypes,
-        ones[1:].ctypes,
-        h.ctypes,
-        ints[0:].ctypes,
+    _ccall(
+        dsyrk,
+        (
+            chars[3:].ctypes.data,
+            chars[:1].ctypes.data,
+            ints[0:].ctypes.data,
+            ints[1:].ctypes.data,
+            ones.ctypes.data,
+            b.ctypes.data,
+            ints[0:].ctypes.data,
+            ones[1:].ctypes.data,
+            h.ctypes.data,
+            ints[0:].ctypes.data,
+        ),
     )
     for i in range(m):
         for j in range(i + 1, m):
@@ -131,19 +196,29 @@ def _cholesky_solve(potrf, potrs, sc, h, g):
     """Solve h s = g by LAPACK dpotrf/dpotrs ('U'), as scipy.linalg.lapack does; (s, ok)."""
     chars, ints, _ = sc
     ints[0], ints[1], ints[3] = g.size, 1, 0
-    potrf(chars[2:].ctypes, ints[0:].ctypes, h.ctypes, ints[0:].ctypes, ints[3:].ctypes)
+    args = (
+        chars[2:].ctypes.data,
+        ints[0:].ctypes.data,
+        h.ctypes.data,
+        ints[0:].ctypes.data,
+        ints[3:].ctypes.data,
+    )
+    _ccall(potrf, args)
     if ints[3] != 0:
         return g, False
     sol = g.copy()
-    potrs(
-        chars[2:].ctypes,
-        ints[0:].ctypes,
-        ints[1:].ctypes,
-        h.ctypes,
-        ints[0:].ctypes,
-        sol.ctypes,
-        ints[0:].ctypes,
-        ints[3:].ctypes,
+    _ccall(
+        potrs,
+        (
+            chars[2:].ctypes.data,
+            ints[0:].ctypes.data,
+            ints[1:].ctypes.data,
+            h.ctypes.data,
+            ints[0:].ctypes.data,
+            sol.ctypes.data,
+            ints[0:].ctypes.data,
+            ints[3:].ctypes.data,
+        ),
     )
     return sol, ints[3] == 0
 
