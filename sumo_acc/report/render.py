@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import multiprocessing
+import os
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 from sumo_acc.report import claims, sec41, sec42, sec43, sec44, sec45, sec_highway
-from sumo_acc.report.context import QUICK_NOTE, Context
+from sumo_acc.report.context import QUICK_NOTE, Context, Facts
 from sumo_acc.report.markdown import md_table
 from sumo_acc.report.results import Results
 
@@ -142,13 +146,56 @@ def configuration(res: Results) -> list[str]:
     return lines
 
 
+_forked: Context | None = None  # the report's context, inherited by the forked processes
+
+
+def _section(ctx: Context, i: int) -> tuple[str, Facts]:
+    """Section ``i`` of :data:`SECTIONS` as markdown, and the facts it found."""
+    sec, title, fn = SECTIONS[i]
+    ctx.facts = Facts()
+    text = fn(ctx)
+    return f"## {sec} {title}\n\n{run_note(ctx.res, sec)}{text}", ctx.facts
+
+
+def _forked_section(i: int) -> tuple[str, Facts]:
+    assert _forked is not None
+    return _section(_forked, i)
+
+
+def _sections(ctx: Context) -> list[str]:
+    """Every section's markdown, the facts merged into ``ctx.facts``.
+
+    Most of a report's time is its sections' figures and stored logs, and the sections are
+    independent, so on a machine with more than one core they are rendered by forked
+    processes, one section at a time each (the batch workers are gone by then); each returns
+    its markdown and facts, merged here in the sections' order.
+    """
+    global _forked
+    jobs = range(len(SECTIONS))
+    workers = min(len(SECTIONS), os.cpu_count() or 1)
+    if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        done = [_section(ctx, i) for i in jobs]
+    else:
+        _forked = ctx  # set before the pool forks: the processes inherit it, nothing pickled
+        try:
+            fork = multiprocessing.get_context("fork")
+            with ProcessPoolExecutor(workers, mp_context=fork) as pool:
+                done = list(pool.map(_forked_section, jobs))
+        finally:
+            _forked = None
+    merged = Facts()
+    for _, facts in done:
+        for f in dataclasses.fields(Facts):
+            getattr(merged, f.name).update(getattr(facts, f.name))
+    ctx.facts = merged
+    return [text for text, _ in done]
+
+
 def build_report(results: Path, out: Path) -> Path:
     """Write ``report.md``, figures and tables for the results under ``results``."""
     out.mkdir(parents=True, exist_ok=True)
     ctx = Context(Results(results), out)
-    lines = header(ctx.res)
-    for sec, title, fn in SECTIONS:
-        lines.append(f"## {sec} {title}\n\n{run_note(ctx.res, sec)}{fn(ctx)}")
+    lines = header(ctx.res) + _sections(ctx)
     verdicts = claims.claims(ctx.facts, ctx.quick)
     ctx.write_table([v._asdict() for v in verdicts], "claims")
     lines += [
