@@ -12,19 +12,22 @@ Every ``--eval-every`` transitions it prints the mean validation cost (the 20 fi
 ``train``), the fraction of saturated actions (|a| > 0.99) and the mean Q of the critic on a
 replay sample (rewards lie in [-1, 0], so Q must lie in [-1 / (1 - gamma), 0]). Usage::
 
-    nice python benchmarks/bn_recipe.py --steps 40000 --seeds 0 1 --jobs 2
+    nice python benchmarks/bn_recipe.py --steps 40000 --seeds 0 1 --jobs 2 [--out runs/bn]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-VARIANTS = ("sb3", "fixed", "soft-stats", "no-bn")
+VARIANTS = ("fixed", "sb3", "soft-stats", "no-bn")
 SATURATED = 0.99  # |action| above this is at the tanh bound
 
 
@@ -62,14 +65,54 @@ def _soft_stats_callback(model: Any, tau: float) -> Any:
     return SoftStats()
 
 
-def run(variant: str, seed: int, steps: int, eval_every: int) -> dict[str, Any]:
-    """Train one variant and seed; the validation curve and markers at every evaluation."""
+def _write_run(
+    run_dir: Path, config: Any, variant: str, curve: list[tuple[int, float, float, float]], wall: float
+) -> None:
+    """The curve, and ``eval.csv`` / ``run.json`` as ``sumo-acc train`` writes them.
+
+    So ``scripts/ship_agent.py`` takes the folder like a training run's (wall times per row are
+    interpolated from the run's total, the rows being evenly spaced in steps).
+    """
+    from sumo_acc.provenance import provenance
+
+    record = {"variant": variant, "seed": config.seed, "curve": curve, "wall": wall}
+    (run_dir / "curve.json").write_text(json.dumps(record))
+    best = float("inf")
+    lines = ["steps,wall_s,val_cost,val_cost_avg,best_val_cost"]
+    for step, cost, *_ in curve:
+        best = min(best, cost)
+        lines.append(f"{step},{wall * step / curve[-1][0]:.2f},{cost:.6f},,{best:.6f}")
+    (run_dir / "eval.csv").write_text("\n".join(lines) + "\n")
+    steps = curve[-1][0]
+    info = {
+        "config": config.to_dict(),
+        "seed": config.seed,
+        "steps": steps,
+        "wall_s": wall,
+        "steps_per_s": steps / wall,
+        "best_val_cost": best,
+        "validation": {"n": config.n_val},
+        "interrupted": steps < config.total_steps,
+        "backend": "sb3",
+        "bn_recipe_variant": variant,
+        **provenance(),
+    }
+    (run_dir / "run.json").write_text(json.dumps(info, indent=2))
+
+
+def run(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[str, Any]:
+    """Train one variant and seed; the validation curve and markers at every evaluation.
+
+    Each evaluation is printed as it comes (a stopped run keeps what it measured); with ``out``
+    the best model by validation goes to ``out/VARIANT-sSEED/best_model.zip`` (with its npz actor)
+    and the curve to ``curve.json`` beside it, for scoring on the grids.
+    """
     import torch as th
 
     from sumo_acc.params import ACCParams
     from sumo_acc.rl.config import TrainConfig
     from sumo_acc.rl.evaluation import episode_costs, sb3_batch_policy, validation_states
-    from sumo_acc.rl.train import build_model, make_env
+    from sumo_acc.rl.train import build_model, make_env, save_agent
 
     th.set_num_threads(1)
     config = TrainConfig(total_steps=steps, seed=seed, batch_norm=variant != "no-bn")
@@ -80,11 +123,22 @@ def run(variant: str, seed: int, steps: int, eval_every: int) -> dict[str, Any]:
     callback = _soft_stats_callback(model, config.tau) if variant == "soft-stats" else None
     states = validation_states(config.n_val)
     curve: list[tuple[int, float, float, float]] = []
+    run_dir = Path(out) / f"{variant}-s{seed}" if out else None
+    if run_dir is not None:
+        run_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     while model.num_timesteps < steps:
         model.learn(eval_every, callback=callback, reset_num_timesteps=False)
         cost = float(np.mean(episode_costs(sb3_batch_policy(model), states, params)))
+        if run_dir is not None and cost < min((c[1] for c in curve), default=np.inf):
+            save_agent(model, run_dir / "best_model.zip")
         curve.append((int(model.num_timesteps), cost, *_markers(model)))
+        step, _, sat, q = curve[-1]
+        wall = time.perf_counter() - t0
+        print(f"{variant:<11} {seed:>4} {step:>7} {cost:9.2f} {sat:10.3f} {q:7.2f} {wall:7.0f}s")
+        sys.stdout.flush()
+        if run_dir is not None:
+            _write_run(run_dir, config, variant, curve, wall)
     env.close()
     return {"variant": variant, "seed": seed, "curve": curve, "wall": time.perf_counter() - t0}
 
@@ -97,14 +151,14 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     ap.add_argument("--variants", nargs="+", choices=VARIANTS, default=["sb3", "fixed"])
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (one thread each)")
+    ap.add_argument("--out", default="", help="folder for each run's best model and curve")
     a = ap.parse_args()
-    jobs = [(v, s, a.steps, a.eval_every) for v in a.variants for s in a.seeds]
+    # seed-major: with fewer jobs than runs, every variant's first seed finishes first
+    jobs = [(v, s, a.steps, a.eval_every, a.out) for s in a.seeds for v in a.variants]
+    print("variant     seed   steps  val_cost  saturated  mean_Q    wall")
     with ProcessPoolExecutor(max_workers=a.jobs) as pool:
         results = list(pool.map(run, *zip(*jobs, strict=True)))
-    print("variant     seed   steps  val_cost  saturated  mean_Q")
     for r in results:
-        for step, cost, sat, q in r["curve"]:
-            print(f"{r['variant']:<11} {r['seed']:>4} {step:>7} {cost:9.2f} {sat:10.3f} {q:7.2f}")
         print(f"{r['variant']:<11} {r['seed']:>4}  wall {r['wall']:.0f} s")
     print("\nmean validation cost over seeds (min-max)")
     for v in a.variants:

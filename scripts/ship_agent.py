@@ -55,6 +55,8 @@ def summarise_run(run: Path) -> dict[str, object]:
         "wall_s_at_best": float(best["wall_s"]),
         "steps_trained": info["steps"],
         "wall_s_trained": info["wall_s"],
+        "steps_per_s": info["steps"] / info["wall_s"],  # wall clock, validations included
+        "backend": info.get("backend", "sb3"),
         "interrupted": info["interrupted"],
     }
 
@@ -130,6 +132,8 @@ def main(argv: list[str] | None = None) -> None:
         "seed": chosen["seed"],
         "steps": chosen["best_step"],
         "wall_s": chosen["wall_s_at_best"],
+        "steps_per_s": chosen["steps_per_s"],
+        "backend": chosen["backend"],
         "training_run": {**chosen, "run": run.name},
         "validation": {
             "n": len(val),

@@ -23,9 +23,13 @@ from sumo_acc.controllers import ControllerSpec, make_controller
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.plants import PlantSpec
+from sumo_acc.rl.agents import agent_file
 
 REFERENCE = json.loads((Path(__file__).parent / "data" / "paper_com_reference.json").read_text())
 EPISODES = REFERENCE["episodes"]
+# The DRL rows were made with this agent: pinned, so switching the default agent
+# (sumo_acc/rl/agents.py) changes the report's DRL rows but not this reference.
+REFERENCE_AGENT = agent_file("ddpg_com")
 COST_REL = 1e-7  # episode cost, relative
 STAT_TOL = 1e-6  # e and jerk extremes, relative and absolute [m, m/s^3]
 
@@ -40,7 +44,8 @@ def controllers() -> dict:
     cache: dict = {}
     for ep in EPISODES:
         if _key(ep) not in cache:
-            spec = ControllerSpec(kind=ep["controller"], horizon=ep["horizon"] or 5.0)
+            agent = REFERENCE_AGENT if ep["controller"] == "drl" else None
+            spec = ControllerSpec(kind=ep["controller"], horizon=ep["horizon"] or 5.0, agent=agent)
             cache[_key(ep)] = make_controller(spec, params)
     return cache
 

@@ -30,8 +30,9 @@ from sumo_acc.fileio import atomic_write
 from sumo_acc.observation import Observation, ObservationBatch
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
+from sumo_acc.rl import agents
 
-DEFAULT_AGENT = "ddpg_com.zip"  # in the repository's agents/ folder
+DEFAULT_AGENT = f"{agents.DEFAULT_AGENT}.zip"  # in agents/; chosen in sumo_acc/rl/agents.py
 OBS_DIM = 3  # [e, e_v, a]
 
 

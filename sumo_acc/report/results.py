@@ -1,7 +1,8 @@
 """Stored results as the report reads them: the paper's batches and method identities.
 
-A method is identified by columns of the result rows (the controller's kind and, for MPC, its
-horizon), never by a display label, so renaming a label cannot change what a table selects.
+A method is identified by columns of the result rows (the controller's kind, for MPC its
+horizon, for DRL its agent), never by a display label, so renaming a label cannot change what a
+table selects. DRL rows are named by :mod:`sumo_acc.rl.agents` (recipe and training budget).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Any, NamedTuple
 import pandas as pd
 
 from sumo_acc.batch.store import EPISODES, MANIFEST, TRAJECTORIES, load_episodes
+from sumo_acc.rl import agents
 
 # The paper's sections and the batch (experiments/<name>.toml) that runs each.
 BATCHES = {
@@ -28,19 +30,33 @@ _NAMES = {"drl": "DRL", "ipo": "IPO", "mpc": "MPC", "sumo-acc": "SUMO ACC"}
 
 
 class Method(NamedTuple):
-    """A controller as the tables group it: its kind, and its horizon where it has one."""
+    """A controller as the tables group it: its kind, its horizon or its agent where it has one."""
 
     kind: str
     horizon: float | None = None
+    agent: str | None = None  # a DRL agent's name (agents/<name>.zip)
 
     @property
     def label(self) -> str:
-        """How tables and figures name it, e.g. ``MPC h=5 s``."""
+        """How tables and figures name it, e.g. ``MPC h=5 s``, ``DRL ddpg_com (recipe, ...)``."""
+        if self.agent is not None:
+            return agents.describe(self.agent)
         name = _NAMES.get(self.kind, self.kind)
         return f"{name} h={self.horizon:g} s" if self.horizon is not None else name
 
+    @property
+    def paper_key(self) -> tuple[str, float | None]:
+        """The key of the paper's figures (``sumo_acc/paper.py``): kind and horizon."""
+        return (self.kind, self.horizon)
 
-DRL = Method("drl")
+    @classmethod
+    def from_paper(cls, key: tuple[str, float | None]) -> Method:
+        """Our method for a key of the paper's figures: its DRL is the default agent's row."""
+        kind, horizon = key
+        return cls(kind, horizon, agents.DEFAULT_AGENT if kind == "drl" else None)
+
+
+DRL = Method.from_paper(("drl", None))  # the default agent: the one the claims are tested on
 IPO = Method("ipo")
 MPC5 = Method("mpc", 5.0)
 
@@ -48,12 +64,15 @@ MPC5 = Method("mpc", 5.0)
 def method_of(row: Any) -> Method:
     """The method of one result row (a namedtuple from ``itertuples`` or a Series).
 
-    Read from the columns ``controller_kind`` and ``horizon`` (the config field of the
-    controllers that have one; null in the other rows, docs/batch.md "Columns").
+    Read from the columns ``controller_kind``, ``horizon`` and ``agent`` (the config fields of
+    the controllers that have them; null in the other rows, docs/batch.md "Columns"; a DRL row
+    without an agent ran the default one).
     """
     h = getattr(row, "horizon", None)
     horizon = None if h is None or pd.isna(h) else float(h)
-    return Method(str(row.controller_kind), horizon)
+    kind = str(row.controller_kind)
+    agent = agents.name_of(getattr(row, "agent", None)) if kind == "drl" else None
+    return Method(kind, horizon, agent)
 
 
 def with_methods(df: pd.DataFrame) -> pd.DataFrame:

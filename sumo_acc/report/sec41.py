@@ -21,7 +21,7 @@ PAPER_RECOVERED_S = min(k[1] for k, v in paper.COM_SINGLE.items() if k[1] and v[
 
 def _row(ctx: Context, method: Method, r: Any, ref: float) -> dict[str, Any]:
     ours = pct(r.cost, ref) if r is not None else None
-    p = paper.COM_SINGLE.get(method, {})
+    p = paper.COM_SINGLE.get(method.paper_key, {})
     row: dict[str, Any] = {
         "method": method.label,
         "cost": r.cost if r is not None else None,
@@ -38,7 +38,7 @@ def _row(ctx: Context, method: Method, r: Any, ref: float) -> dict[str, Any]:
 def table(ctx: Context, df: pd.DataFrame, ref: float) -> list[dict[str, Any]]:
     """The paper's rows with ours beside them, then our rows the paper does not have."""
     ours = {r.method: r for r in df.itertuples()}
-    keys = [] if ctx.quick else [Method(*k) for k in paper.COM_SINGLE]
+    keys = [] if ctx.quick else [Method.from_paper(k) for k in paper.COM_SINGLE]
     keys += [m for m in ours if m not in keys]
     rows = [_row(ctx, m, ours.get(m), ref) for m in keys]
     for m, r in ours.items():

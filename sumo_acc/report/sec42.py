@@ -33,15 +33,15 @@ def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
                 "mean cost": float(gm["cost"].mean()),
                 "ours vs IPO [%]": ours,
             }
-            ctx.paper_columns(row, ours, paper.COM_GRID.get(str(scen), {}).get(method))
+            ctx.paper_columns(row, ours, paper.COM_GRID.get(str(scen), {}).get(method.paper_key))
             rows.append(row)
             ctx.facts.grid_vs_ipo[(str(scen), method)] = ours
     if not ctx.quick:
         have = {(r["scenario"], r["method"]) for r in rows}
         for scen, methods in paper.COM_GRID.items():
             for key, value in methods.items():
-                if (scen, Method(*key).label) not in have:
-                    label = Method(*key).label
+                if (scen, Method.from_paper(key).label) not in have:
+                    label = Method.from_paper(key).label
                     rows.append(
                         {
                             "scenario": scen,

@@ -26,7 +26,7 @@ def _triple(values: Any) -> str:
 
 
 def _row(ctx: Context, cycle: str, r: Any, ref: float) -> dict[str, Any]:
-    p = paper.DRIVE_CYCLES.get(cycle, {}).get(r.method, {})
+    p = paper.DRIVE_CYCLES.get(cycle, {}).get(r.method.paper_key, {})
     row: dict[str, Any] = {"cycle": cycle, "method": r.method.label, "cost": r.cost}
     row["e min/mean/max [m]"] = _triple((r.e_min, r.e_mean, r.e_max))
     if not ctx.quick:
@@ -68,8 +68,8 @@ def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
         have = {(r["cycle"], r["method"]) for r in rows}
         for cycle, methods in paper.DRIVE_CYCLES.items():
             for key, p in methods.items():
-                if (cycle, Method(*key).label) not in have:
-                    rows.append(_not_run(cycle, Method(*key), p))
+                if (cycle, Method.from_paper(key).label) not in have:
+                    rows.append(_not_run(cycle, Method.from_paper(key), p))
     return rows
 
 
