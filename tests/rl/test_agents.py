@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
+from sumo_acc.batch import load_batch
 from sumo_acc.controllers.drl import DEFAULT_AGENT, default_agent_path
 from sumo_acc.paths import data_dir
+from sumo_acc.report.results import BATCHES
 from sumo_acc.rl import agents
 
 
@@ -31,3 +35,11 @@ def test_name_of_config_values():
     assert agents.name_of(None) == agents.DEFAULT_AGENT
     assert agents.name_of(float("nan")) == agents.DEFAULT_AGENT
     assert agents.name_of(agents.agent_file("ddpg_x")) == "ddpg_x"
+
+
+@pytest.mark.parametrize("section", ["4.2", "4.3", "4.4", "4.5"])
+def test_the_papers_drl_experiments_run_every_registered_agent(section):
+    """Grid, delay, HFM and drive-cycle batches sweep the agents of the registry, in its order."""
+    spec = load_batch(data_dir("experiments") / f"{BATCHES[section]}.toml")
+    swept = [agents.name_of(c.config.agent) for c in spec.controllers if c.kind == "drl"]
+    assert swept == list(agents.available())

@@ -103,8 +103,9 @@ def test_resume_refuses_other_config_and_fresh_run_refuses_old_dir(run_dir, tiny
         train(tiny_config(), tmp_path / "empty", resume=True, progress_bar=False)
 
 
-def _actor_params(path):
-    return [p.detach().clone() for p in DDPG.load(path, device="cpu").policy.actor.parameters()]
+def _all_weights(path):
+    """Actor, critic, both targets and their batch-norm statistics (the policy's whole state)."""
+    return list(DDPG.load(path, device="cpu").policy.state_dict().values())
 
 
 SHIPPED_OPTIONS = {
@@ -126,7 +127,7 @@ def test_same_seed_same_agent(tiny_config, tmp_path, extra):
             progress_bar=False,
             tensorboard=False,
         )
-        runs[name] = _actor_params(tmp_path / name / CHECKPOINT)
+        runs[name] = _all_weights(tmp_path / name / CHECKPOINT)
     assert all(th.equal(x, y) for x, y in zip(runs["a"], runs["b"], strict=True))
     assert not all(th.equal(x, y) for x, y in zip(runs["a"], runs["c"], strict=True))
 
