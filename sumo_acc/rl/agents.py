@@ -29,7 +29,7 @@ class AgentEntry:
 
 AGENTS: tuple[AgentEntry, ...] = (
     AgentEntry("ddpg_com", "shipped recipe"),
-    AgentEntry("ddpg_long", "shipped recipe, 4x budget"),
+    AgentEntry("ddpg_g995", "shipped recipe, gamma 0.995"),
     AgentEntry("ddpg_paper", "paper recipe (batch norm, fixed)"),
     AgentEntry("ddpg_robust", "robust"),
 )
