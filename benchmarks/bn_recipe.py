@@ -66,7 +66,11 @@ def _soft_stats_callback(model: Any, tau: float) -> Any:
 
 
 def _write_run(
-    run_dir: Path, config: Any, variant: str, curve: list[tuple[int, float, float, float]], wall: float
+    run_dir: Path,
+    config: Any,
+    variant: str,
+    curve: list[tuple[int, float, float, float]],
+    wall: float,
 ) -> None:
     """The curve, and ``eval.csv`` / ``run.json`` as ``sumo-acc train`` writes them.
 
@@ -98,6 +102,7 @@ def _write_run(
         **provenance(),
     }
     (run_dir / "run.json").write_text(json.dumps(info, indent=2))
+    (run_dir / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
 
 
 def run(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[str, Any]:

@@ -63,7 +63,8 @@ def main(argv: list[str] | None = None) -> None:
     ipo = None
     for run in args.runs:
         label = run.name
-        steps, reward = read_monitor(run / "train.monitor.csv")
+        monitor = run / "train.monitor.csv"  # absent for benchmarks/bn_recipe.py's runs
+        steps, reward = read_monitor(monitor) if monitor.is_file() else (np.zeros(0),) * 2
         (line,) = ax_r.plot(steps, reward, lw=0.4, alpha=0.3)
         if len(reward) >= args.window:
             kernel = np.ones(args.window) / args.window

@@ -37,9 +37,13 @@ def test_name_of_config_values():
     assert agents.name_of(agents.agent_file("ddpg_x")) == "ddpg_x"
 
 
-@pytest.mark.parametrize("section", ["4.2", "4.3", "4.4", "4.5"])
+@pytest.mark.parametrize("section", ["4.2", "4.3", "4.5"])
 def test_the_papers_drl_experiments_run_every_registered_agent(section):
-    """Grid, delay, HFM and drive-cycle batches sweep the agents of the registry, in its order."""
+    """Grid, delay and drive-cycle batches sweep the agents of the registry, in its order.
+
+    (Section 4.4's batch also feeds ``sumo-acc hfm-speeds``, whose files are named by controller
+    kind: it runs the default agent only.)
+    """
     spec = load_batch(data_dir("experiments") / f"{BATCHES[section]}.toml")
     swept = [agents.name_of(c.config.agent) for c in spec.controllers if c.kind == "drl"]
     assert swept == list(agents.available())
