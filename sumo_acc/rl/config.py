@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any, Literal
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.params import MAX_SEED
+from sumo_acc.params import MAX_SEED, TRAINING_RANGE
 
 Algo = Literal["ddpg", "td3", "sac"]
 NoiseType = Literal["normal", "ou"]
@@ -86,6 +86,41 @@ def _check_bounds(c: TrainConfig) -> None:
         raise UserInputError(f"TrainConfig.obs_scale must be at most 1e6, got {c.obs_scale!r}")
 
 
+RANGE_FIELDS = ("rand_delay", "rand_tau", "rand_noise", "init_e")
+# Largest randomised delay [s] and lag [s], gap error [m]: the study's delays end at 0.4 s.
+MAX_RAND_DELAY, MAX_RAND_TAU, MAX_INIT_E = 1.0, 10.0, 100.0
+
+
+def _check_pair(c: TrainConfig, name: str, lo: float, hi: float, unit: str) -> None:
+    """A [low, high] range inside [lo, hi]."""
+    pair = getattr(c, name)
+    ok = len(pair) == 2 and all(math.isfinite(v) for v in pair)
+    if not (ok and lo <= pair[0] <= pair[1] <= hi):
+        raise UserInputError(
+            f"TrainConfig.{name} must be LOW HIGH with {lo:g} <= LOW <= HIGH <= {hi:g} {unit}, "
+            f"got {pair!r}"
+        )
+
+
+def _check_randomisation(c: TrainConfig) -> None:
+    """The randomisation ranges (docs/rl.md, "The robust agent"); the jax backend only."""
+    _check_pair(c, "rand_delay", 0.0, MAX_RAND_DELAY, "s")
+    _check_pair(c, "rand_tau", 0.0, MAX_RAND_TAU, "s")
+    if max(c.rand_tau) > 0 and c.rand_tau[0] < 1e-3:
+        raise UserInputError(f"TrainConfig.rand_tau must be 0 0 or >= 0.001 s, got {c.rand_tau!r}")
+    if not all(math.isfinite(v) and 0 <= v <= 100 for v in c.rand_noise):
+        raise UserInputError(
+            f"TrainConfig.rand_noise must be two stds in [0, 100] (m, m/s), got {c.rand_noise!r}"
+        )
+    _check_pair(c, "init_e", -MAX_INIT_E, MAX_INIT_E, "m")
+    lead = c.rand_lead_std
+    if not (math.isfinite(lead) and 0 <= lead <= 100):
+        raise UserInputError(f"TrainConfig.rand_lead_std must be in [0, 100] m/s^2, got {lead!r}")
+    corr = c.rand_lead_tau
+    if not (math.isfinite(corr) and 1e-3 <= corr <= 100):
+        raise UserInputError(f"TrainConfig.rand_lead_tau must be in [0.001, 100] s, got {corr!r}")
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """One training run. Defaults are the paper's DDPG (section 3) plus observation scaling.
@@ -143,6 +178,18 @@ class TrainConfig:
     dead_zone: float = _f(0.0, "pinned actor's soft-threshold half-width, pre-tanh units", "-")
     reward_critic: bool = _f(False, "Q = known stage reward + learned remainder (ddpg/td3)")
     policy_avg: float = _f(0.0, "EMA decay per transition of an averaged actor; 0 = off", "-")
+    # Domain randomisation (docs/rl.md, "The robust agent"; sumo_acc.rl.randomisation): the
+    # defaults randomise nothing and leave the training as it was.
+    rand_delay: tuple[float, float] = _f((0.0, 0.0), "per-episode actuation delay LOW HIGH", "s")
+    rand_tau: tuple[float, float] = _f(
+        (0.0, 0.0), "per-episode powertrain lag LOW HIGH; 0 0 = the model's", "s"
+    )
+    rand_lead_std: float = _f(0.0, "largest per-episode std of an OU lead accel", "m/s^2")
+    rand_lead_tau: float = _f(2.0, "OU lead acceleration's correlation time", "s")
+    rand_noise: tuple[float, float] = _f(
+        (0.0, 0.0), "largest per-episode observation noise std on E EV", "m, m/s"
+    )
+    init_e: tuple[float, float] = _f(TRAINING_RANGE.e, "initial gap error LOW HIGH", "m")
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -151,6 +198,7 @@ class TrainConfig:
         self._check_shapes()
         _check_bounds(self)
         self._check_options()
+        _check_randomisation(self)
 
     def _check_choices(self) -> None:
         """The algorithm and the noise type are known ones."""
@@ -229,6 +277,17 @@ class TrainConfig:
             )
 
     @property
+    def randomised(self) -> bool:
+        """Whether any ``rand_*`` or ``init_e`` field differs from the nominal training env."""
+        return (
+            max(self.rand_delay) > 0
+            or max(self.rand_tau) > 0
+            or self.rand_lead_std > 0
+            or max(self.rand_noise) > 0
+            or tuple(self.init_e) != TRAINING_RANGE.e
+        )
+
+    @property
     def use_batch_norm(self) -> bool:
         """Whether the policy has batch norm (resolves the ``None`` default)."""
         return (self.algo != "sac") if self.batch_norm is None else bool(self.batch_norm)
@@ -238,6 +297,8 @@ class TrainConfig:
         out = asdict(self)
         out["hidden"] = list(self.hidden)
         out["obs_scale"] = list(self.obs_scale)
+        for key in RANGE_FIELDS:
+            out[key] = list(getattr(self, key))
         out["batch_norm"] = self.use_batch_norm
         return out
 
@@ -245,7 +306,7 @@ class TrainConfig:
     def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
         """Inverse of :meth:`to_dict` (unknown keys are an error)."""
         data = dict(data)
-        for key in ("hidden", "obs_scale"):
+        for key in ("hidden", "obs_scale", *RANGE_FIELDS):
             if key in data:
                 data[key] = tuple(data[key])
         try:

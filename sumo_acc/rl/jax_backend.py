@@ -45,6 +45,7 @@ from sumo_acc.rl import jax_env
 from sumo_acc.rl.config import TrainConfig
 from sumo_acc.rl.jax_policy import ACCJaxPolicy, set_learning_rate
 from sumo_acc.rl.jax_train import check_config
+from sumo_acc.rl.randomisation import Domain, jax_reset, jax_step, robust_validation_cost
 
 # DDPG as SB3 and SBX define it: target-policy noise of 0.1 clipped to 0, i.e. none.
 TARGET_NOISE, TARGET_NOISE_CLIP = 0.1, 0.0
@@ -77,6 +78,8 @@ class Carry(NamedTuple):
     key: jax.Array
     losses: jax.Array  # (critic, actor) loss summed over updates since the last read
     n_updates: jax.Array  # gradient steps
+    # the randomised env's episode (sumo_acc.rl.randomisation.Episode); None when not randomised
+    dr: Any = None
 
 
 @dataclass(frozen=True)
@@ -98,6 +101,7 @@ class Schedule:
     ou_theta_dt: float  # OU: theta dt (0: white noise)
     ou_scale: float  # OU: sigma_ou sqrt(dt)
     avg_decay: float
+    domain: Domain | None = None  # what the episodes are drawn from (None: the nominal env)
 
     @classmethod
     def of(cls, config: TrainConfig, params: ACCParams) -> Schedule:
@@ -129,6 +133,7 @@ class Schedule:
             theta_dt,
             ou_scale,
             config.policy_avg,
+            Domain.of(config, params),
         )
 
 
@@ -168,6 +173,9 @@ def _fresh_carry(
     def copy(tree: Any) -> Any:  # distinct buffers: the carry is donated to XLA leaf by leaf
         return jax.tree.map(jnp.copy, tree)
 
+    x0, dr = jax_env.sample_state(reset_key), None
+    if sched.domain is not None:
+        x0, dr = jax_reset(sched.domain, reset_key, jax, jnp)
     carry = Carry(
         actor=actor.replace(target_params=copy(actor.target_params)),
         critic=critic.replace(target_params=copy(critic.target_params)),
@@ -180,7 +188,7 @@ def _fresh_carry(
         ),
         pos=jnp.zeros((), jnp.int32),
         size=jnp.zeros((), jnp.int32),
-        x=jax_env.sample_state(reset_key),
+        x=x0,
         k=jnp.zeros((), jnp.int32),
         noise=jnp.zeros((1,), jnp.float32),
         ep_ret=zero,
@@ -189,6 +197,7 @@ def _fresh_carry(
         key=key,
         losses=jnp.zeros((2,), jnp.float32),
         n_updates=jnp.zeros((), jnp.int32),
+        dr=dr,
     )
     return jax.tree.map(jnp.asarray, carry)  # the train states' step counters are Python ints
 
@@ -260,12 +269,11 @@ def train_burst(c: Carry, sched: Schedule) -> Carry:
     return c._replace(key=key, trained_at=c.t)
 
 
-def env_step(
-    c: Carry, sched: Schedule, params: ACCParams
-) -> tuple[Carry, tuple[jax.Array, jax.Array]]:
-    """One transition: act (random before ``learning_starts``), add noise, step, store."""
-    key, act_key, noise_key, reset_key = jax.random.split(c.key, 4)
-    policy_action = c.actor.apply_fn(c.actor.params, c.x[None])[0]
+def _explore(
+    c: Carry, obs: jax.Array, sched: Schedule, act_key: jax.Array, noise_key: jax.Array
+) -> tuple[jax.Array, jax.Array]:
+    """The action at ``obs`` (random before ``learning_starts``, noise added), and the noise."""
+    policy_action = c.actor.apply_fn(c.actor.params, obs[None])[0]
     random_action = jax.random.uniform(act_key, (1,), jnp.float32, -1.0, 1.0)
     action = jnp.where(c.t < sched.learning_starts, random_action, jnp.clip(policy_action, -1, 1))
     white = jax.random.normal(noise_key, (1,), jnp.float32)
@@ -273,14 +281,44 @@ def env_step(
         noise = c.noise * (1.0 - sched.ou_theta_dt) + sched.ou_scale * white
     else:
         noise = sched.sigma * white
-    action = jnp.clip(action + noise, -1.0, 1.0)
-    x_next, rew = jax_env.step(c.x, action, params)
+    return jnp.clip(action + noise, -1.0, 1.0), noise
+
+
+def _advance(
+    c: Carry, action: jax.Array, sched: Schedule, params: ACCParams, keys: jax.Array
+) -> tuple[jax.Array, jax.Array, Any, Any]:
+    """(observation, next true state, next observation, next episode) of the env.
+
+    The nominal env observes its state; the randomised one (sumo_acc.rl.randomisation) its
+    episode's noisy observation, and draws a fresh episode at the end of one (its ``dr``).
+    """
+    if sched.domain is None:
+        x_next, _ = jax_env.step(c.x, action, params)
+        return c.x, x_next, x_next, None
+    u = jax_env.action_to_u(action[0], params)
+    x_next, dr = jax_step(sched.domain, c.x, c.dr, u, keys, params, jax, jnp)
+    return c.dr.obs, x_next, dr.obs, dr
+
+
+def env_step(
+    c: Carry, sched: Schedule, params: ACCParams
+) -> tuple[Carry, tuple[jax.Array, jax.Array]]:
+    """One transition: act (random before ``learning_starts``), add noise, step, store."""
+    if sched.domain is None:
+        key, act_key, noise_key, reset_key = jax.random.split(c.key, 4)
+        obs, dr_key = c.x, reset_key
+    else:
+        key, act_key, noise_key, reset_key, dr_key = jax.random.split(c.key, 5)
+        obs = c.dr.obs
+    action, noise = _explore(c, obs, sched, act_key, noise_key)
+    rew = jax_env.reward(c.x, action, params)  # the true state's, whatever was observed
+    obs, x_next, obs_next, dr = _advance(c, action, sched, params, dr_key)
     r = c.replay
     replay = Replay(
-        r.obs.at[c.pos].set(c.x),
+        r.obs.at[c.pos].set(obs),
         r.act.at[c.pos].set(action),
         r.rew.at[c.pos].set(rew),
-        r.nxt.at[c.pos].set(x_next),
+        r.nxt.at[c.pos].set(obs_next),
     )
     k = c.k + 1
     done = k >= params.n_steps
@@ -288,17 +326,24 @@ def env_step(
     avg = c.avg
     if sched.avg_decay > 0:
         avg = jax.tree.map(lambda a, w: a + (1.0 - sched.avg_decay) * (w - a), avg, c.actor.params)
+    if sched.domain is None:
+        x_new = jnp.where(done, jax_env.sample_state(reset_key), x_next)
+    else:
+        fresh_x, fresh = jax_reset(sched.domain, reset_key, jax, jnp)
+        x_new = jnp.where(done, fresh_x, x_next)
+        dr = jax.tree.map(lambda a, b: jnp.where(done, a, b), fresh, dr)
     c = c._replace(
         replay=replay,
         pos=(c.pos + 1) % sched.buffer_size,
         size=jnp.minimum(c.size + 1, sched.buffer_size),
-        x=jnp.where(done, jax_env.sample_state(reset_key), x_next),
+        x=x_new,
         k=jnp.where(done, 0, k),
         noise=jnp.where(done, 0.0, noise),
         ep_ret=jnp.where(done, 0.0, ep_ret),
         t=c.t + 1,
         key=key,
         avg=avg,
+        dr=dr,
     )
     return c, (done, ep_ret)
 
@@ -462,6 +507,8 @@ class Run:
         from sumo_acc.rl.evaluation import com_episode_costs
 
         actor = numpy_actor(self.sb3.policy)
+        if self.config.randomised:  # docs/rl.md, "The robust agent": delays and wide states
+            return robust_validation_cost(actor, self.config, self.params)
         return float(np.mean(com_episode_costs(actor, self.states, self.params)))
 
     def validate(self, c: Carry, logger: Any) -> None:

@@ -1,0 +1,209 @@
+"""Domain randomisation of the COM training env (docs/rl.md, "The robust agent").
+
+Each training episode draws its own plant and disturbances from the ranges of
+:class:`sumo_acc.rl.config.TrainConfig`'s ``rand_*`` fields: an actuation delay (uniform in
+``rand_delay`` [s]), a powertrain lag (uniform in ``rand_tau`` [s]), an Ornstein-Uhlenbeck lead
+acceleration (stationary std uniform in [0, ``rand_lead_std``] m/s^2, correlation time
+``rand_lead_tau`` [s], the process of :mod:`sumo_acc.disturbance`) and Gaussian observation
+noise on e and e_v (std uniform in [0, ``rand_noise``]); initial gap errors come from
+``init_e`` [m]. The reward always uses the true state.
+
+One text serves numpy and JAX (the array module is an argument): :func:`delayed_step` is the
+delayed COM of :class:`sumo_acc.plants.com.COMPlant` (a command buffer; a delay that is not a
+multiple of ``dt`` splits the step where the command switches; commands before t = 0 equal the
+initial acceleration), integrated by :func:`sumo_acc.model.com_step`. Without the standstill
+rule, like the JAX env (:mod:`sumo_acc.rl.jax_env`). :class:`Domain` is the JAX env's episode
+sampler and step; :func:`robust_validation_cost` the numpy validation that selects the model.
+
+This module imports no jax: the JAX functions receive ``jax`` and ``jax.numpy`` from the caller.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from sumo_acc.model import com_step, cost_terms, delay_split
+from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange
+
+# Delays [s] the robust validation scores every state at (those up to rand_delay's top).
+VALIDATION_DELAYS = (0.0, 0.2, 0.4)
+
+
+class Lag(NamedTuple):
+    """What :func:`sumo_acc.model.com_rhs` reads of the params, with a per-episode ``tau``."""
+
+    t_g: Any  # time gap [s]
+    tau: Any  # powertrain lag [s] (a traced value in JAX)
+
+
+def buffer_length(max_delay: float, dt: float) -> int:
+    """Commands kept for delays up to ``max_delay`` [s]: the newest, m late and m + 1 late."""
+    m, _ = delay_split(max_delay, dt)
+    return m + 2
+
+
+def split_delay(delay: Any, dt: float, xp: Any) -> tuple[Any, Any]:
+    """:func:`sumo_acc.model.delay_split` on arrays: (whole steps m, remainder r [s])."""
+    m = xp.floor(delay / dt + 1e-9)
+    rest = delay - m * dt
+    return m.astype(xp.int32), xp.where(rest < 1e-9, 0.0, rest)
+
+
+def delayed_step(
+    x: Any, u: Any, hist: Any, m: Any, r: Any, lag: Any, a_lead: Any, dt: float, xp: Any
+) -> tuple[Any, Any]:
+    """One step of the delayed COM error state: (next x, new command buffer).
+
+    ``x`` [e, e_v, a] (leading axis 3), ``u`` the command [m/s^2] sent now, ``hist`` the last
+    commands (leading axis: newest first), ``m``/``r`` the delay split, ``lag`` the params (or a
+    :class:`Lag`), ``a_lead`` held over the step. The command m steps old acts over the step,
+    preceded for the first ``r`` seconds by the one m + 1 steps old (``COMPlant.step``).
+    """
+    hist = xp.concatenate([xp.asarray(u)[None], hist[:-1]], axis=0)
+    applied, early = _take(hist, m, xp), _take(hist, m + 1, xp)
+    x = com_step(x, early, lag, a_lead, h=r)
+    return com_step(x, applied, lag, a_lead, h=dt - r), hist
+
+
+def _take(hist: Any, m: Any, xp: Any) -> Any:
+    """``hist[m]`` per column (m a scalar or one index per column)."""
+    if xp is np and np.ndim(m) == 0:
+        return hist[int(m)]
+    if np.ndim(m) == 0:
+        return hist[m]
+    return xp.take_along_axis(hist, m[None], axis=0)[0]
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The ranges one training run draws its episodes from (static in the compiled program)."""
+
+    delay: tuple[float, float]  # [s]
+    tau: tuple[float, float]  # [s]
+    lead_std: float  # largest stationary std of the OU lead [m/s^2]
+    lead_phi: float  # OU one-step autocorrelation exp(-dt / T) [-]
+    noise: tuple[float, float]  # largest observation noise std on e [m], e_v [m/s]
+    init: StateRange  # initial states
+    n_buf: int  # command buffer length
+    dt: float  # control step [s]
+
+    @classmethod
+    def of(cls, config: Any, params: ACCParams) -> Domain | None:
+        """The domain of a :class:`~sumo_acc.rl.config.TrainConfig`, or None when nothing varies."""
+        if not config.randomised:
+            return None
+        tau = config.rand_tau if max(config.rand_tau) > 0 else (params.tau, params.tau)
+        init = StateRange(tuple(config.init_e), TRAINING_RANGE.e_v, TRAINING_RANGE.a)
+        return cls(
+            tuple(config.rand_delay),
+            tuple(tau),
+            float(config.rand_lead_std),
+            math.exp(-params.dt / config.rand_lead_tau),
+            tuple(config.rand_noise),
+            init,
+            buffer_length(config.rand_delay[1], params.dt),
+            params.dt,
+        )
+
+
+class Episode(NamedTuple):
+    """One episode's draw and the env's memory beyond [e, e_v, a] (JAX arrays)."""
+
+    m: Any  # delay: whole steps [-] (int32)
+    r: Any  # delay: remainder [s]
+    tau: Any  # powertrain lag [s]
+    lead_std: Any  # OU lead std [m/s^2]
+    noise: Any  # (2,) observation noise std [m, m/s]
+    hist: Any  # (n_buf,) commands sent, newest first [m/s^2]
+    a_lead: Any  # lead acceleration now [m/s^2]
+    obs: Any  # (3,) what the policy sees now
+
+
+def jax_reset(dom: Domain, key: Any, jax: Any, jnp: Any) -> tuple[Any, Episode]:
+    """A fresh episode: the true initial state (3,) and its :class:`Episode` (float32)."""
+    ks = jax.random.split(key, 8)
+    f32 = jnp.float32
+    low, high = jnp.asarray(dom.init.low, f32), jnp.asarray(dom.init.high, f32)
+    x = jax.random.uniform(ks[0], (3,), f32, low, high)
+    delay = jax.random.uniform(ks[1], (), f32, *dom.delay)
+    m, r = split_delay(delay, dom.dt, jnp)
+    tau = jax.random.uniform(ks[2], (), f32, *dom.tau)
+    lead_std = jax.random.uniform(ks[3], (), f32, 0.0, dom.lead_std)
+    noise = jax.random.uniform(ks[4], (2,), f32) * jnp.asarray(dom.noise, f32)
+    a_lead = lead_std * jax.random.normal(ks[5], (), f32)
+    hist = jnp.full((dom.n_buf,), x[2], f32)
+    ep = Episode(m, r.astype(f32), tau, lead_std, noise, hist, a_lead, x)
+    return x, ep._replace(obs=observe(x, ep, ks[6], jax, jnp))
+
+
+def observe(x: Any, ep: Episode, key: Any, jax: Any, jnp: Any) -> Any:
+    """The observation: the true state plus this episode's noise on e and e_v."""
+    kick = jax.random.normal(key, (2,), jnp.float32) * ep.noise
+    return x + jnp.concatenate([kick, jnp.zeros((1,), jnp.float32)])
+
+
+def jax_step(
+    dom: Domain, x: Any, ep: Episode, u: Any, key: Any, p: ACCParams, jax: Any, jnp: Any
+) -> tuple[Any, Episode]:
+    """One step of the randomised env from true state ``x`` with command ``u`` [m/s^2].
+
+    Returns (next true state, next :class:`Episode`); the reward is the caller's (the true
+    state's, :func:`sumo_acc.rl.jax_env.reward`).
+    """
+    obs_key, lead_key = jax.random.split(key)
+    lag = Lag(p.t_g, ep.tau)
+    x_next, hist = delayed_step(x, u, ep.hist, ep.m, ep.r, lag, ep.a_lead, p.dt, jnp)
+    kick = ep.lead_std * math.sqrt(1.0 - dom.lead_phi**2) * jax.random.normal(lead_key, ())
+    ep = ep._replace(hist=hist, a_lead=dom.lead_phi * ep.a_lead + kick)
+    x_next = x_next.astype(jnp.float32)
+    return x_next, ep._replace(obs=observe(x_next, ep, obs_key, jax, jnp))
+
+
+def delayed_costs(
+    policy: Any, states: np.ndarray, params: ACCParams, delay: float = 0.0
+) -> np.ndarray:
+    """Episode costs (n,) of a batch policy behind a constant-speed lead with ``delay`` [s].
+
+    As :func:`sumo_acc.rl.evaluation.com_episode_costs` (float32 observations, actions clipped
+    to [-1, 1], cost of docs/formulation.md section 2 summed over ``n_steps``), on the delayed
+    COM of :func:`delayed_step`; with ``delay = 0`` the same episodes.
+    """
+    p = params
+    x = np.atleast_2d(np.asarray(states, dtype=float)).T.copy()  # (3, n)
+    m, r = delay_split(delay, p.dt)
+    hist = np.repeat(x[2][None], m + 2, axis=0)
+    u0, u1 = p.action_to_u(0.0), p.action_to_u(1.0)
+    costs = np.zeros(x.shape[1])
+    for _ in range(p.n_steps):
+        actions = np.asarray(policy(x.T.astype(np.float32)), dtype=np.float64)
+        if not np.all(np.isfinite(actions)):
+            raise FloatingPointError("policy returned a non-finite action during evaluation")
+        u = u0 + np.clip(actions.reshape(-1), -1.0, 1.0) * (u1 - u0)
+        c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
+        costs += c_e + c_u + c_j
+        x, hist = delayed_step(x, u, hist, m, r, p, 0.0, p.dt, np)
+    return costs
+
+
+def validation_sets(config: Any) -> list[tuple[np.ndarray, float]]:
+    """(states, delay [s]) pairs of the robust validation of a randomised run.
+
+    The fixed validation states of the training ranges and as many from the run's ``init_e``
+    range, each at every delay of :data:`VALIDATION_DELAYS` up to the top of ``rand_delay``.
+    """
+    from sumo_acc.rl.evaluation import validation_states
+
+    wide = StateRange(tuple(config.init_e), TRAINING_RANGE.e_v, TRAINING_RANGE.a)
+    states = np.vstack([validation_states(config.n_val), validation_states(config.n_val, box=wide)])
+    delays = [d for d in VALIDATION_DELAYS if d <= config.rand_delay[1] + 1e-9]
+    return [(states, d) for d in delays]
+
+
+def robust_validation_cost(policy: Any, config: Any, params: ACCParams) -> float:
+    """Mean episode cost over :func:`validation_sets` (the randomised run's model selection)."""
+    costs = [delayed_costs(policy, s, params, d) for s, d in validation_sets(config)]
+    return float(np.mean(np.concatenate(costs)))
