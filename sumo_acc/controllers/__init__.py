@@ -53,6 +53,9 @@ CONTROLLERS = Registry(
         "mpc-cacc": Component(
             "sumo_acc.controllers.cacc_mpc:CACCMPCConfig", "sumo_acc.controllers.cacc_mpc:build"
         ),
+        "drl-safe": Component(
+            "sumo_acc.controllers.drl_safe:DRLSafeConfig", "sumo_acc.controllers.drl_safe:build"
+        ),
         "sumo-acc": Component(
             "sumo_acc.controllers.sumo_builtin:SumoACCConfig",
             "sumo_acc.controllers.sumo_builtin:build",
