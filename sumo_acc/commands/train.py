@@ -49,6 +49,8 @@ def validate(args: argparse.Namespace) -> TrainConfig:
         from sumo_acc.rl.jax_train import check_config  # imports no jax
 
         check_config(config)
+    elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
+        raise UserInputError("--rand-* and --init-e need --backend jax")
     check_output_dir(args.out, "--out")
     return config
 
