@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import typing
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any, Literal
 
 from sumo_acc.errors import UserInputError
@@ -113,6 +114,8 @@ def _check_randomisation(c: TrainConfig) -> None:
             f"TrainConfig.rand_noise must be two stds in [0, 100] (m, m/s), got {c.rand_noise!r}"
         )
     _check_pair(c, "init_e", -MAX_INIT_E, MAX_INIT_E, "m")
+    if c.init_agent and not Path(c.init_agent).is_file():
+        raise UserInputError(f"TrainConfig.init_agent: agent file {c.init_agent} not found")
     lead = c.rand_lead_std
     if not (math.isfinite(lead) and 0 <= lead <= 100):
         raise UserInputError(f"TrainConfig.rand_lead_std must be in [0, 100] m/s^2, got {lead!r}")
@@ -190,6 +193,7 @@ class TrainConfig:
         (0.0, 0.0), "largest per-episode observation noise std on E EV", "m, m/s"
     )
     init_e: tuple[float, float] = _f(TRAINING_RANGE.e, "initial gap error LOW HIGH", "m")
+    init_agent: str = _f("", "warm start: actor and critic of this agent zip; '' = none")
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -285,6 +289,7 @@ class TrainConfig:
             or self.rand_lead_std > 0
             or max(self.rand_noise) > 0
             or tuple(self.init_e) != TRAINING_RANGE.e
+            or bool(self.init_agent)
         )
 
     @property

@@ -45,7 +45,13 @@ from sumo_acc.rl import jax_env
 from sumo_acc.rl.config import TrainConfig
 from sumo_acc.rl.jax_policy import ACCJaxPolicy, set_learning_rate
 from sumo_acc.rl.jax_train import check_config
-from sumo_acc.rl.randomisation import Domain, jax_reset, jax_step, robust_validation_cost
+from sumo_acc.rl.randomisation import (
+    Domain,
+    jax_reset,
+    jax_step,
+    robust_validation_cost,
+    warm_start,
+)
 
 # DDPG as SB3 and SBX define it: target-policy noise of 0.1 clipped to 0, i.e. none.
 TARGET_NOISE, TARGET_NOISE_CLIP = 0.1, 0.0
@@ -154,6 +160,8 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
         reward_params=params if config.reward_critic else None,
     )
     key = policy.build(jax.random.PRNGKey(config.seed), lambda _: config.actor_lr, config.critic_lr)
+    if config.init_agent:
+        warm_start(policy, config.init_agent)
     return policy, key
 
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -161,6 +162,24 @@ def jax_step(
     ep = ep._replace(hist=hist, a_lead=dom.lead_phi * ep.a_lead + kick)
     x_next = x_next.astype(jnp.float32)
     return x_next, ep._replace(obs=observe(x_next, ep, obs_key, jax, jnp))
+
+
+def warm_start(policy: Any, agent: str) -> None:
+    """Start ``policy`` (an :class:`~sumo_acc.rl.jax_policy.ACCJaxPolicy`) from an agent zip.
+
+    The actor, the critic and their targets take the agent's weights (the same architecture:
+    hidden layers, pinning, reward critic); the optimisers start afresh. The curriculum of the
+    robust agent: the nominal agent first, then the randomised domain (docs/rl.md).
+    """
+    from sumo_acc.controllers.drl import load_policy
+    from sumo_acc.rl.jax_policy import from_sb3
+
+    a, q = policy.actor_state, policy.qf_state
+    template = {"actor": a.params, "actor_target": a.target_params}
+    template |= {"qf": q.params, "qf_target": q.target_params}
+    trees = from_sb3(load_policy(Path(agent)), template)
+    policy.actor_state = a.replace(params=trees["actor"], target_params=trees["actor_target"])
+    policy.qf_state = q.replace(params=trees["qf"], target_params=trees["qf_target"])
 
 
 def delayed_costs(
