@@ -82,7 +82,9 @@ def test_unknown_keys_and_wrong_types_are_one_line_errors(registry: Registry, ki
 
 
 def test_an_unknown_kind_names_the_registered_ones() -> None:
-    with pytest.raises(UserInputError, match="unknown controller 'pid'; choose one of drl, ipo"):
+    with pytest.raises(
+        UserInputError, match="unknown controller 'pid'; choose one of drl, drl-safe, ipo"
+    ):
         CONTROLLERS.entry("pid", "f.toml")
 
 
