@@ -1,9 +1,21 @@
-"""The control loop, once: state read-out, sensor, controller, plant, traffic, log and summary.
+"""The control loop, once: sensor, controllers, plants, traffic, log and summary for N vehicles.
 
-Pure COM runs, SUMO runs and both gymnasium environments go through :class:`ControlLoop`; only
-the :class:`~sumo_acc.scene.Scene` and the :class:`~sumo_acc.plants.base.Plant` differ. What the
-controller sees is an :class:`~sumo_acc.observation.Observation` from the loop's one sensor stage
-(:meth:`ControlLoop.observe`, docs/observation.md); the cost always uses the true state.
+:class:`VehicleLoop` is the one implementation of a control step (docs/runner.md section "The
+loop"): the true ACC states of the controlled vehicles, the one sensor stage
+(:mod:`sumo_acc.sensor`, with the V2V channel), the controllers (a controller that drives
+several vehicles and offers ``act_batch`` is called once for all of them), the plants and the
+scene, logged into (N, T) arrays. :func:`run_vehicles` runs an episode of it. Two thin names
+configure it: :class:`ControlLoop` (one ego and a :class:`~sumo_acc.scene.Scene`: pure COM
+runs, SUMO runs, the gymnasium environments; :func:`run_episode`) and
+:class:`~sumo_acc.platoon.PlatoonLoop` (N vehicles and a platoon scene;
+:func:`~sumo_acc.platoon.run_platoon`).
+
+The vehicle set has two representations, chosen by the scene, and every step is written once
+over both by numpy broadcasting: a one-ego scene reports floats (a
+:class:`~sumo_acc.scene.LeadView`, an :class:`~sumo_acc.plants.base.EgoState`; the state has
+shape (3,)), a platoon scene arrays (:class:`~sumo_acc.scene.Leaders`,
+:class:`~sumo_acc.scene.Motion`; shape (N, 3)). The one-ego form keeps the single-ego step at
+plain-float cost (a gymnasium step); the array form makes N cars array work.
 """
 
 from __future__ import annotations
@@ -11,28 +23,60 @@ from __future__ import annotations
 import functools
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sumo_acc.controllers.base import Controller
+from sumo_acc.errors import UserInputError
 from sumo_acc.model import cost_terms, gap_error
-from sumo_acc.observation import EMPTY, Observation
+from sumo_acc.observation import EMPTY, Observation, ObservationBatch, V2VMessage
 from sumo_acc.params import DEFAULT_V0, ACCParams, validate_state
 from sumo_acc.plants.base import EgoState, Plant
 from sumo_acc.safety import safety_metrics
-from sumo_acc.scene import LeadView, Scene, StepEvents
-from sumo_acc.sensor import PERFECT, Sensor, SensorConfig
+from sumo_acc.scene import LeadView, Motion, Scene, StepEvents
+from sumo_acc.sensor import PERFECT, Sensor, SensorConfig, V2VChannel
 
 if TYPE_CHECKING:
     import pandas as pd
 
+__all__ = [
+    "CONSTRAINT_COLUMNS",
+    "DEFAULT_V0",
+    "ControlLoop",
+    "EpisodeResult",
+    "RunLog",
+    "StepOutcome",
+    "VehicleLoop",
+    "acc_state",
+    "commands_wanted",
+    "controller_groups",
+    "run_episode",
+    "run_vehicles",
+    "summarize",
+    "summarize_columns",
+]
 
-def acc_state(lead: LeadView, ego: EgoState, p: ACCParams) -> np.ndarray:
-    """The ACC state [e [m], e_v [m/s], a [m/s^2]] (docs/formulation.md section 1), formed once."""
-    return np.array([gap_error(lead.gap, ego.v, p), lead.v - ego.v, ego.a])
+# How a hard-constrained controller met its constraint (docs/safety.md section 4): summary
+# columns of the controllers that report them, absent for the others.
+CONSTRAINT_COLUMNS = ("constraint_active_steps", "infeasible_steps", "slack_max")
+STATE_COLUMNS = ("t", "e", "e_v", "a", "u", "s_ego", "v_ego", "v_lead", "a_lead", "gap")
+COST_COLUMNS = ("jerk", "c_e", "c_u", "c_j", "cost")
+# the columns of a vehicle's per-step log, in order (plant signals follow)
+ROW_ORDER = ("t", "e", "e_v", "a", "u", *COST_COLUMNS, "s_ego", "v_ego", "v_lead", "a_lead", "gap")
+_SUMMARY_INPUTS = ("cost", "e", "jerk", "gap", "v_ego", "v_lead", "a")
+
+
+def acc_state(lead: Any, ego: Any, p: ACCParams) -> np.ndarray:
+    """The ACC states [e [m], e_v [m/s], a [m/s^2]] (docs/formulation.md section 1), formed once.
+
+    ``lead`` and ``ego`` hold floats (one vehicle: shape (3,)) or arrays of shape (N,) (one row
+    per vehicle: shape (N, 3), C-ordered like every state the loop hands out).
+    """
+    x = np.array((gap_error(lead.gap, ego.v, p), lead.v - ego.v, ego.a))
+    return x if x.ndim == 1 else np.ascontiguousarray(x.T)
 
 
 def commands_wanted(controller: Controller, plant: Plant) -> int:
@@ -47,19 +91,209 @@ def commands_wanted(controller: Controller, plant: Plant) -> int:
     return max(asked, math.ceil(delay / plant.dt - 1e-9))
 
 
+def controller_groups(controllers: Sequence[Controller]) -> list[tuple[Controller, np.ndarray]]:
+    """The distinct controllers and the vehicles each drives (indices), in vehicle order.
+
+    One instance may drive several vehicles only if it offers ``act_batch`` (it then keeps no
+    per-vehicle memory); a controller with warm starts or plans needs one instance per vehicle.
+    """
+    groups: dict[int, tuple[Controller, list[int]]] = {}
+    for i, ctrl in enumerate(controllers):
+        groups.setdefault(id(ctrl), (ctrl, []))[1].append(i)
+    out = []
+    for ctrl, idx in groups.values():
+        if len(idx) > 1 and not hasattr(ctrl, "act_batch"):
+            raise UserInputError(
+                f"controller {ctrl.name!r} drives vehicles {idx} but has no act_batch: "
+                "give each vehicle its own instance"
+            )
+        out.append((ctrl, np.array(idx)))
+    return out
+
+
 @dataclass
 class StepOutcome:
-    """The result of one control step."""
+    """The result of one step of :meth:`ControlLoop.step` (a gymnasium environment's step)."""
 
     state: np.ndarray  # ACC state after the step
-    row: dict[str, float]  # log row of the step (state before, input, cost terms, signals)
+    row: dict[str, float]  # the step's command u and stage cost terms c_e, c_u, c_j, cost
     events: StepEvents
 
 
-class ControlLoop:
-    """One scene and one plant, stepped at ``params.dt``, with the sensor stage ``sensor``.
+class VehicleLoop:
+    """The controlled vehicles of ``scene`` (``plants[i]``, ``controllers[i]``), one sensor stage.
 
-    ``state`` is the true ACC state; :meth:`observe` is what a controller sees of it.
+    ``one`` says the scene is a one-ego :class:`~sumo_acc.scene.Scene` (floats) rather than a
+    platoon scene (arrays, ``scene.vehicles``). ``state`` is the true ACC state; the
+    controllers see :meth:`observe_batch` (:meth:`observe_one` for one ego) of it.
+    """
+
+    def __init__(
+        self,
+        scene: Any,
+        plants: Sequence[Plant],
+        params: ACCParams | None,
+        sensor: SensorConfig,
+        controllers: Sequence[Controller],
+        one: bool,
+    ) -> None:
+        self.scene, self.plants, self.one = scene, list(plants), one
+        self.vehicles: tuple[str, ...] = ("ego",) if one else tuple(scene.vehicles)
+        self.params = params or ACCParams()
+        self.sensor_config = sensor
+        self.bind(controllers)
+        n, m = self.n, max((commands_wanted(c, p) for c, p in self._pairs()), default=0)
+        self.sensor = Sensor(sensor, self.params.dt, n, m)
+        self.channel = V2VChannel(sensor, self.params.dt, n)
+        self.k = 0
+        self.motion: Any = EgoState(0.0, 0.0, 0.0)
+        self.leaders: Any = None
+        self.state = np.zeros(3) if one else np.zeros((n, 3))
+
+    @property
+    def n(self) -> int:
+        """Number of controlled vehicles."""
+        return len(self.plants)
+
+    def bind(self, controllers: Sequence[Controller]) -> None:
+        """Drive the vehicles with ``controllers`` (one per vehicle, or none yet)."""
+        self.controllers = list(controllers)
+        self.groups = controller_groups(self.controllers)
+        self._plans = [getattr(c, "planned_inputs", None) for c in self.controllers]
+
+    def _pairs(self) -> zip[tuple[Controller, Plant]]:
+        return zip(self.controllers, self.plants, strict=False)
+
+    def reset(self, x0: Any, v0: float, seed: int = 0, n_commands: int | None = None) -> Any:
+        """Start from ACC state(s) ``x0`` with (the first) ego speed ``v0`` [m/s]; the state.
+
+        ``seed`` seeds the sensor stage; the observations carry the last ``n_commands`` (default:
+        what the bound controllers and plants want, :func:`commands_wanted`).
+        """
+        p = self.params
+        if self.one:
+            self.motion = self.plants[0].reset(self.scene.reset(validate_state(x0), float(v0), p))
+        else:
+            x0 = np.broadcast_to(np.asarray(x0, dtype=float), (self.n, 3))
+            if not np.all(np.isfinite(x0)):
+                raise UserInputError(f"platoon x0 must be finite, got {x0.tolist()}")
+            motion = self.scene.reset(x0, float(v0), p)
+            starts = zip(self.plants, *(c.tolist() for c in motion), strict=True)
+            self.motion = _motion([plant.reset(EgoState(s, v, a)) for plant, s, v, a in starts])
+        self.k = 0
+        self._observe()
+        m = self.sensor.m if n_commands is None else n_commands
+        self.restart_sensor(self.sensor_config, seed, m)
+        self.channel.reset()
+        return self.state
+
+    def restart_sensor(
+        self, config: SensorConfig, seed: int | np.random.Generator, n_commands: int
+    ) -> None:
+        """Use sensor ``config`` from the current state on (a gymnasium environment's noise)."""
+        if config != self.sensor_config or n_commands != self.sensor.m:
+            self.sensor_config = config
+            self.sensor = Sensor(config, self.params.dt, self.n, n_commands)
+            self.channel = V2VChannel(config, self.params.dt, self.n)
+        self.sensor.reset(self.state, seed)
+
+    def _observe(self) -> None:
+        self.leaders = lead = self.scene.observe()
+        self.state = acc_state(lead, self.motion, self.params)
+
+    def observe_one(self) -> Observation | None:
+        """The one ego's observation, or None when the sample is dropped (docs/observation.md).
+
+        The measurement is ``state`` itself under a perfect sensor.
+        """
+        lead, x, sensor = self.leaders, self.state, self.sensor
+        z, arrived = sensor.measure(x)
+        if not arrived[0]:
+            return None
+        v_lead = lead.v if z is x else lead.v + (z[1] - x[1])
+        commands = sensor.commands[0].copy() if sensor.m else EMPTY  # a snapshot, not the buffer
+        return Observation(z, x, self.k * self.params.dt, self.motion.v, v_lead, lead.a, commands)
+
+    def observe_batch(self) -> tuple[ObservationBatch, np.ndarray]:
+        """Every vehicle's observation (a platoon scene) and a mask of the samples that arrived."""
+        x, lead, sensor = self.state, self.leaders, self.sensor
+        z, arrived = sensor.measure(x)
+        v_lead = lead.v if z is x else lead.v + (z[:, 1] - x[:, 1])
+        v2v = tuple(self.channel.receive(lead.sender, sensor.rng))
+        t = self.k * self.params.dt
+        batch = ObservationBatch(
+            z, x, t, self.motion.v, v_lead, lead.a, sensor.commands.copy(), v2v
+        )
+        return batch, arrived
+
+    def act(self, solve: np.ndarray) -> np.ndarray:
+        """Observe, then every vehicle's command [m/s^2]; each one's controller time in ``solve``.
+
+        A vehicle whose sample was dropped holds its last command (docs/observation.md 2).
+        """
+        u = self.sensor.last_u.copy()
+        if self.one:
+            obs = self.observe_one()
+            if obs is not None:
+                t0 = time.perf_counter()
+                u[0] = float(self.controllers[0].act(obs))
+                solve[0] = time.perf_counter() - t0
+            return u
+        batch, arrived = self.observe_batch()
+        for ctrl, idx in self.groups:
+            live = idx if self.sensor_config.perfect else idx[arrived[idx]]
+            t0 = time.perf_counter()
+            if live.size > 1:  # one call for all (the group was checked to have act_batch)
+                sub = batch if live.size == self.n else batch.take(live)
+                u[live] = ctrl.act_batch(sub)  # type: ignore[attr-defined]
+            elif live.size == 1:  # act, not act_batch: a vehicle alone acts as the one ego
+                u[live[0]] = float(ctrl.act(batch.row(int(live[0]))))
+            if live.size:
+                solve[live] = (time.perf_counter() - t0) / live.size
+        return u
+
+    def advance(self, u: Sequence[float] | np.ndarray) -> StepEvents:
+        """Apply the commands ``u`` (one per vehicle) [m/s^2] for one step: send, move, observe."""
+        us = u.tolist() if isinstance(u, np.ndarray) else list(u)
+        if self.sensor.m or not self.sensor_config.perfect:  # the held commands and the buffer
+            self.sensor.sent(u)
+        if not self.one:  # a one-ego scene's lead sends nothing (docs/observation.md 3)
+            self._broadcast(us)
+        egos = [plant.step(ui) for plant, ui in zip(self.plants, us, strict=True)]
+        self.motion = egos[0] if self.one else _motion(egos)
+        events: StepEvents = self.scene.advance(self.motion)
+        self.k += 1
+        self._observe()
+        return events
+
+    def _broadcast(self, us: list[float]) -> None:
+        t, lead_a = self.k * self.params.dt, self.scene.lead_accel()
+        messages = [V2VMessage(t, lead_a, lead_a)]
+        for a, ui, plan in zip(self.state[:, 2].tolist(), us, self._plans, strict=True):
+            messages.append(V2VMessage(t, a, ui) if plan is None else V2VMessage(t, a, ui, plan()))
+        self.channel.send(messages)
+
+    def close(self) -> None:
+        """Close the scene."""
+        self.scene.close()
+
+    def __enter__(self) -> VehicleLoop:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _motion(egos: Sequence[EgoState]) -> Motion:
+    s, v, a = (np.array(c) for c in zip(*egos, strict=True))
+    return Motion(s, v, a)
+
+
+class ControlLoop(VehicleLoop):
+    """One ego in a one-ego ``scene`` on ``plant``: the :class:`VehicleLoop` with N = 1.
+
+    The gymnasium environments step it themselves (:meth:`step`); :func:`run_episode` runs a
+    controller on it.
     """
 
     def __init__(
@@ -69,106 +303,188 @@ class ControlLoop:
         params: ACCParams | None = None,
         sensor: SensorConfig = PERFECT,
     ) -> None:
-        self.scene = scene
-        self.plant = plant
-        self.params = params or ACCParams()
-        self.sensor_config = sensor
-        self.sensor = Sensor(sensor, self.params.dt)
-        self.k = 0
-        self.ego = EgoState(0.0, 0.0, 0.0)
-        self.lead: LeadView | None = None
-        self.state = np.zeros(3)
+        super().__init__(scene, [plant], params, sensor, (), one=True)
 
-    def reset(
+    @property
+    def plant(self) -> Plant:
+        """The ego's plant."""
+        return self.plants[0]
+
+    @property
+    def ego(self) -> EgoState:
+        """The ego's motion now."""
+        ego: EgoState = self.motion
+        return ego
+
+    @property
+    def lead(self) -> LeadView | None:
+        """What the ego's sensor reports about its leader now (None before ``reset``)."""
+        lead: LeadView | None = self.leaders
+        return lead
+
+    def reset(  # type: ignore[override]
         self, x0: Any, v0: float = DEFAULT_V0, seed: int = 0, n_commands: int = 0
     ) -> np.ndarray:
-        """Start an episode from ACC state ``x0`` with ego speed ``v0`` [m/s]; return the state.
-
-        ``seed`` seeds the sensor stage; the observations carry the last ``n_commands``.
-        """
-        x0 = validate_state(x0)
-        ego = self.scene.reset(x0, float(v0), self.params)
-        self.ego = self.plant.reset(ego)
-        self.k = 0
-        self.lead = self.scene.observe()
-        self.state = acc_state(self.lead, self.ego, self.params)
-        self.restart_sensor(self.sensor_config, seed, n_commands)
-        return self.state
-
-    def restart_sensor(
-        self, config: SensorConfig, seed: int | np.random.Generator, n_commands: int
-    ) -> None:
-        """Use sensor ``config`` from the current state on (a gymnasium environment's noise)."""
-        if config != self.sensor_config or n_commands != self.sensor.m:
-            self.sensor_config = config
-            self.sensor = Sensor(config, self.params.dt, 1, n_commands)
-        self.sensor.reset(self.state, seed)
+        """Start an episode from ACC state ``x0`` with ego speed ``v0`` [m/s]; return the state."""
+        state: np.ndarray = super().reset(x0, v0, seed, n_commands)
+        return state
 
     def observe(self) -> Observation | None:
-        """What the controller sees now, or None when the sample is dropped (docs/observation.md).
-
-        The measurement is ``state`` itself under a perfect sensor.
-        """
-        lead = self.lead
-        assert lead is not None, "reset() first"
-        sensor = self.sensor
-        x = self.state
-        z, arrived = sensor.measure(x)
-        if not arrived[0]:
-            return None
-        v_lead = lead.v if z is x else lead.v + (z[1] - x[1])
-        t = self.k * self.params.dt
-        commands = sensor.commands[0].copy() if sensor.m else EMPTY  # a snapshot, not the buffer
-        return Observation(z, x, t, self.ego.v, v_lead, lead.a, commands)
+        """What the controller sees now (:meth:`VehicleLoop.observe_one`)."""
+        return self.observe_one()
 
     def step(self, u: float) -> StepOutcome:
-        """Apply command ``u`` [m/s^2] for one step; log the stage cost c(x_k, u_k)."""
-        p = self.params
+        """Apply command ``u`` [m/s^2] for one step; the stage cost c(x_k, u_k) with it."""
         x = self.state
-        lead = self.lead
-        assert lead is not None, "reset() first"
-        c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
-        row = {
-            "t": self.k * p.dt,
-            "e": x[0],
-            "e_v": x[1],
-            "a": x[2],
-            "u": u,
-            "jerk": (u - x[2]) / p.tau,
-            "c_e": c_e,
-            "c_u": c_u,
-            "c_j": c_j,
-            "cost": c_e + c_u + c_j,
-            "s_ego": self.ego.s,
-            "v_ego": self.ego.v,
-            "v_lead": lead.v,
-            "a_lead": lead.a,
-            "gap": lead.gap,
-        }
-        self.ego = self.plant.step(u)
-        if self.sensor.m:  # the commands the observation carries (none: skip, the env's path)
-            self.sensor.sent(u)
-        row.update(self.plant.signals())
-        events = self.scene.advance(self.ego)
-        self.k += 1
-        self.lead = self.scene.observe()
-        self.state = acc_state(self.lead, self.ego, p)
+        c_e, c_u, c_j = cost_terms(x[0], u, x[2], self.params)
+        row = {"u": u, "c_e": c_e, "c_u": c_u, "c_j": c_j, "cost": c_e + c_u + c_j}
+        events = self.advance((u,))
         return StepOutcome(self.state, row, events)
-
-    def close(self) -> None:
-        """Close the scene."""
-        self.scene.close()
 
     def __enter__(self) -> ControlLoop:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+
+class RunLog:
+    """Per-step arrays of N vehicles, preallocated for ``steps`` steps (row i = vehicle i).
+
+    Each vehicle's row is contiguous, so its sums add in the order of a one-vehicle log.
+    """
+
+    def __init__(self, n: int, steps: int) -> None:
+        self.n, self.k = n, 0
+        self.columns = {c: np.empty((n, steps)) for c in STATE_COLUMNS}
+        self.solve = np.empty((n, steps))
+        self.plant_columns: dict[str, np.ndarray] = {}
+
+    def record(self, loop: VehicleLoop, u: np.ndarray, solve: np.ndarray) -> None:
+        """The step before it is taken: true states, commands, leaders, controller times."""
+        k, c, x, m, lead = self.k, self.columns, loop.state, loop.motion, loop.leaders
+        c["t"][:, k] = k * loop.params.dt
+        c["e"][:, k], c["e_v"][:, k], c["a"][:, k] = x[..., 0], x[..., 1], x[..., 2]
+        c["u"][:, k] = u
+        c["s_ego"][:, k], c["v_ego"][:, k] = m.s, m.v
+        c["v_lead"][:, k], c["a_lead"][:, k], c["gap"][:, k] = lead.v, lead.a, lead.gap
+        self.solve[:, k] = solve
+
+    def signals(self, plants: Sequence[Plant]) -> None:
+        """The plants' per-step signals of the step just taken."""
+        k = self.k
+        for i, plant in enumerate(plants):
+            for key, value in plant.signals().items():
+                col = self.plant_columns.get(key)
+                if col is None:
+                    col = self.plant_columns[key] = np.full(self.columns["t"].shape, math.nan)
+                col[i, k] = value
+        self.k = k + 1
+
+    def finish(self, params: ACCParams) -> dict[str, np.ndarray]:
+        """All columns over the steps run, stage costs included (shape (N, steps)).
+
+        Stage costs come from :func:`~sumo_acc.model.cost_terms` element by element (the cost
+        does not feed back, so it is computed once, after the run).
+        """
+        k = self.k
+        out = {c: np.ascontiguousarray(v[:, :k]) for c, v in self.columns.items()}
+        e, u, a = out["e"], out["u"], out["a"]
+        out["jerk"] = (u - a) / params.tau
+        terms = np.empty((3, self.n, k))
+        for i in range(self.n):
+            for j, (ej, uj, aj) in enumerate(zip(e[i], u[i].tolist(), a[i], strict=True)):
+                terms[:, i, j] = cost_terms(ej, uj, aj, params)
+        out["c_e"], out["c_u"], out["c_j"] = terms
+        out["cost"] = terms[0] + terms[1] + terms[2]
+        out.update({c: np.ascontiguousarray(v[:, :k]) for c, v in self.plant_columns.items()})
+        return out
+
+
+@dataclass
+class Finished:
+    """How an episode of :func:`run_vehicles` ended, with its log's columns."""
+
+    columns: dict[str, np.ndarray]  # shape (N, steps), see RunLog.finish
+    solve: np.ndarray  # controller time per vehicle and step [s] (NaN: not called)
+    steps_planned: int
+    wall_s: float
+    status: str  # "ok", "collision" or "nonfinite_action"
+    events: StepEvents | None  # the collision's
+    detail: str
+
+
+def run_vehicles(
+    loop: VehicleLoop, x0: Any, v0: float, n_steps: int | None = None, seed: int = 0
+) -> Finished:
+    """Run the bound controllers on ``loop`` for ``n_steps`` (default: the episode length).
+
+    Stops early on a collision or a non-finite command; a non-finite command is reported and
+    never applied. ``seed`` seeds the sensor stage.
+    """
+    n = loop.params.n_steps if n_steps is None else int(n_steps)
+    t_start = time.perf_counter()
+    loop.reset(x0, v0, seed, max((commands_wanted(c, p) for c, p in loop._pairs()), default=0))
+    log = RunLog(loop.n, n)
+    solve = np.zeros(loop.n)
+    status, events, detail = "ok", None, ""
+    for k in range(n):
+        solve[:] = math.nan
+        u = loop.act(solve)
+        bad = np.flatnonzero(~np.isfinite(u))
+        if bad.size:
+            i = int(bad[0])
+            whose = "" if loop.one else f" of {loop.vehicles[i]}"
+            name = loop.controllers[i].name
+            detail = f"controller {name}{whose} returned {u[i]} at t={k * loop.params.dt:.1f} s"
+            status = "nonfinite_action"
+            break
+        log.record(loop, u, solve)
+        out = loop.advance(u)
+        log.signals(loop.plants)
+        if out.collision:
+            status, events = "collision", out
+            break
+    wall = time.perf_counter() - t_start
+    cols = log.finish(loop.params)
+    return Finished(cols, log.solve[:, : log.k], n, wall, status, events, detail)
+
+
+def vehicle_summary(loop: VehicleLoop, run: Finished, i: int) -> dict[str, Any]:
+    """Vehicle ``i``'s summary: :func:`summarize_columns`, how the episode ended, its controller.
+
+    ``collision`` is True for the vehicles the collision names (a one-ego scene's ego always);
+    ``impact_speed`` is the closing speed on the leader after the step [m/s] of the one that ran
+    into it, NaN for the others.
+    """
+    cols, ev = run.columns, run.events
+    times = run.solve[i][np.isfinite(run.solve[i])]
+    row = {c: cols[c][i] for c in _SUMMARY_INPUTS}
+    out = summarize_columns(row, times, run.wall_s, run.steps_planned, loop.params.dt)
+    out["status"] = run.status
+    vid = loop.vehicles[i]
+    hit = ev is not None and (loop.one or vid in ev.vehicles)
+    out["collision"] = hit
+    collider = ev is not None and (loop.one or bool(ev.vehicles) and ev.vehicles[0] == vid)
+    x = loop.state if loop.one else loop.state[i]  # after the step
+    out["impact_speed"] = max(0.0, -float(x[1])) if collider else math.nan
+    if hit and ev is not None:
+        out["collision_time"] = len(cols["t"][i]) * loop.params.dt
+        out["collision_vehicles"] = list(ev.vehicles)
+    detail = run.detail or (ev.detail if ev is not None else "")
+    if detail:
+        out["detail"] = detail
+    if not loop.sensor_config.perfect:  # the default's columns stay today's (batch schema)
+        out["dropped_samples"] = int(loop.sensor.dropped[i])
+    if loop.channel.lost.any():
+        out["v2v_lost"] = int(loop.channel.lost[i])
+    out.update(loop.plants[i].summary())
+    diag = loop.controllers[i].diagnostics()
+    out["solver_failures"] = int(diag.get("solver_failures", 0))
+    out.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
+    return out
 
 
 @dataclass
 class EpisodeResult:
-    """A finished episode: per-step log and summary.
+    """A finished one-ego episode: per-step log and summary.
 
     The log is kept as its rows and becomes a DataFrame on the first read of ``trajectory``, so
     a run that reports only its summary never imports pandas (the CLI's start-up time).
@@ -184,6 +500,37 @@ class EpisodeResult:
         import pandas as pd
 
         return pd.DataFrame(self.rows)
+
+
+def log_order(columns: Mapping[str, np.ndarray]) -> list[str]:
+    """The columns of a vehicle's per-step log in order: :data:`ROW_ORDER`, then the signals."""
+    return [*ROW_ORDER, *(c for c in columns if c not in ROW_ORDER)]
+
+
+def run_episode(
+    controller: Controller,
+    loop: ControlLoop,
+    x0: Any,
+    v0: float = DEFAULT_V0,
+    n_steps: int | None = None,
+    seed: int = 0,
+) -> EpisodeResult:
+    """Run ``controller`` on ``loop`` from ``x0`` for ``n_steps`` (default: the episode length).
+
+    The controller acts on :meth:`ControlLoop.observe`; on a dropped sample it is not called
+    and the last command is held (docs/observation.md section 2). ``seed`` seeds the sensor.
+    The episode stops early on a collision or a non-finite command; the summary says which
+    (``status`` is ``"ok"``, ``"collision"`` or ``"nonfinite_action"``). A non-finite command is
+    reported and never applied.
+    """
+    controller.reset()
+    loop.bind([controller])
+    run = run_vehicles(loop, x0, v0, n_steps, seed)
+    cols = run.columns
+    order = log_order(cols)
+    rows = [dict(zip(order, r, strict=True)) for r in zip(*(cols[c][0].tolist() for c in order))]
+    summary = vehicle_summary(loop, run, 0)
+    return EpisodeResult(rows, summary, controller.diagnostics())
 
 
 def _stats(values: np.ndarray, prefix: str) -> dict[str, float]:
@@ -208,8 +555,9 @@ def summarize(
     def column(key: str) -> np.ndarray:
         return np.array([r[key] for r in rows], dtype=float)
 
-    keys = ("cost", "e", "jerk", "gap", "v_ego", "v_lead", "a")
-    return summarize_columns({k: column(k) for k in keys}, solve_s, wall_s, steps_planned, dt)
+    return summarize_columns(
+        {k: column(k) for k in _SUMMARY_INPUTS}, solve_s, wall_s, steps_planned, dt
+    )
 
 
 def summarize_columns(
@@ -244,81 +592,3 @@ def summarize_columns(
         out["solve_s_max"] = float(solve_s.max())
         out["solve_s_total"] = float(solve_s.sum())
     return out
-
-
-# How a hard-constrained controller met its constraint (docs/safety.md section 4): summary
-# columns of the controllers that report them, absent for the others.
-CONSTRAINT_COLUMNS = ("constraint_active_steps", "infeasible_steps", "slack_max")
-
-
-def run_episode(
-    controller: Controller,
-    loop: ControlLoop,
-    x0: Any,
-    v0: float = DEFAULT_V0,
-    n_steps: int | None = None,
-    seed: int = 0,
-) -> EpisodeResult:
-    """Run ``controller`` on ``loop`` from ``x0`` for ``n_steps`` (default: the episode length).
-
-    The controller acts on :meth:`ControlLoop.observe`; on a dropped sample it is not called
-    and the last command is held (docs/observation.md section 2). ``seed`` seeds the sensor.
-    The episode stops early on a collision or a non-finite command; the summary says which
-    (``status`` is ``"ok"``, ``"collision"`` or ``"nonfinite_action"``). A non-finite command is
-    reported and never applied.
-    """
-    n = loop.params.n_steps if n_steps is None else int(n_steps)
-    t_start = time.perf_counter()
-    controller.reset()
-    state = loop.reset(x0, v0, seed, commands_wanted(controller, loop.plant))
-    rows: list[dict[str, float]] = []
-    solve = np.empty(n)
-    solved = 0
-    status, detail = "ok", ""
-    collision: StepEvents | None = None
-    u = float(state[2])  # held on a dropped sample: the steady state's command before t = 0
-    for k in range(n):
-        obs = loop.observe()
-        if obs is not None:
-            t0 = time.perf_counter()
-            u = float(controller.act(obs))
-            solve[solved] = time.perf_counter() - t0
-            solved += 1
-        if not math.isfinite(u):
-            status, detail = (
-                "nonfinite_action",
-                f"controller {controller.name} returned {u} at t={k * loop.params.dt:.1f} s",
-            )
-            break
-        out = loop.step(u)
-        rows.append(out.row)
-        state = out.state
-        if out.events.collision:
-            status, collision = "collision", out.events
-            break
-    wall = time.perf_counter() - t_start
-    summary = summarize(rows, solve[: min(solved, len(rows))], wall, n, loop.params.dt)
-    summary["status"] = status
-    summary.update(_collision_fields(collision, len(rows) * loop.params.dt, state))
-    detail = collision.detail if collision is not None else detail
-    if detail:
-        summary["detail"] = detail
-    if not loop.sensor_config.perfect:  # the default's columns stay today's (batch schema)
-        summary["dropped_samples"] = int(loop.sensor.dropped[0])
-    summary.update(loop.plant.summary())
-    diag = controller.diagnostics()
-    summary["solver_failures"] = int(diag.get("solver_failures", 0))
-    summary.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
-    return EpisodeResult(rows, summary, diag)
-
-
-def _collision_fields(events: StepEvents | None, t: float, state: np.ndarray) -> dict[str, Any]:
-    """``collision``, ``impact_speed`` and, after one, its time [s] and vehicles."""
-    if events is None:
-        return {"collision": False, "impact_speed": math.nan}
-    return {
-        "collision": True,
-        "impact_speed": max(0.0, -float(state[1])),  # closing speed after the step [m/s]
-        "collision_time": t,
-        "collision_vehicles": list(events.vehicles),
-    }

@@ -28,6 +28,25 @@ class LeadView(NamedTuple):
     vehicle: str = "lead"  # leader id ('' when no real vehicle is in range)
 
 
+class Leaders(NamedTuple):
+    """What the N controlled vehicles' range sensors report, one entry per vehicle."""
+
+    gap: np.ndarray  # bumper-to-bumper distance to the leader [m], shape (N,)
+    v: np.ndarray  # leader speed [m/s], shape (N,)
+    a: np.ndarray  # leader acceleration [m/s^2], shape (N,)
+    # the leader as a V2V sender: 0 = the scene's lead, j = controlled vehicle j - 1 (0-based
+    # position j - 1 in the arrays); -1 = a vehicle that sends nothing
+    sender: np.ndarray
+
+
+class Motion(NamedTuple):
+    """The N controlled vehicles' motion, as arrays of shape (N,)."""
+
+    s: np.ndarray  # front bumper position [m]
+    v: np.ndarray  # speed [m/s]
+    a: np.ndarray  # acceleration [m/s^2]
+
+
 @dataclass(frozen=True)
 class StepEvents:
     """What happened in the traffic during one step."""

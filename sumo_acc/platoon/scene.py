@@ -10,34 +10,16 @@ one lane, car i's leader car i - 1.
 
 from __future__ import annotations
 
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
-from sumo_acc.scene import NO_EVENTS, LeadAccel, PointLead, StepEvents
+from sumo_acc.scene import NO_EVENTS, LeadAccel, Leaders, Motion, PointLead, StepEvents
 
 LEAD = "lead"
-
-
-class Leaders(NamedTuple):
-    """What the N controlled vehicles' range sensors report, one entry per vehicle."""
-
-    gap: np.ndarray  # bumper-to-bumper distance to the leader [m], shape (N,)
-    v: np.ndarray  # leader speed [m/s], shape (N,)
-    a: np.ndarray  # leader acceleration [m/s^2], shape (N,)
-    # the leader as a V2V sender: 0 = the scene's lead, j = controlled vehicle j - 1 (0-based
-    # position j - 1 in the arrays); -1 = a vehicle that sends nothing
-    sender: np.ndarray
-
-
-class Motion(NamedTuple):
-    """The N controlled vehicles' motion, as arrays of shape (N,)."""
-
-    s: np.ndarray  # front bumper position [m]
-    v: np.ndarray  # speed [m/s]
-    a: np.ndarray  # acceleration [m/s^2]
+__all__ = ["LEAD", "ComPlatoonScene", "Leaders", "Motion", "PlatoonScene"]
 
 
 @runtime_checkable
