@@ -140,15 +140,12 @@ class VehicleLoop:
         self.scene, self.plants, self.one = scene, list(plants), one
         self.vehicles: tuple[str, ...] = ("ego",) if one else tuple(scene.vehicles)
         self.params = params or ACCParams()
-        self.sensor_config = sensor
         self.bind(controllers)
-        n, m = self.n, max((commands_wanted(c, p) for c, p in self._pairs()), default=0)
-        self.sensor = Sensor(sensor, self.params.dt, n, m)
-        self.channel = V2VChannel(sensor, self.params.dt, n)
+        self._use_sensor(sensor, max((commands_wanted(c, p) for c, p in self._pairs()), default=0))
         self.k = 0
         self.motion: Any = EgoState(0.0, 0.0, 0.0)
         self.leaders: Any = None
-        self.state = np.zeros(3) if one else np.zeros((n, 3))
+        self.state = np.zeros(3) if one else np.zeros((self.n, 3))
 
     @property
     def n(self) -> int:
@@ -192,10 +189,16 @@ class VehicleLoop:
     ) -> None:
         """Use sensor ``config`` from the current state on (a gymnasium environment's noise)."""
         if config != self.sensor_config or n_commands != self.sensor.m:
-            self.sensor_config = config
-            self.sensor = Sensor(config, self.params.dt, self.n, n_commands)
-            self.channel = V2VChannel(config, self.params.dt, self.n)
+            self._use_sensor(config, n_commands)
         self.sensor.reset(self.state, seed)
+
+    def _use_sensor(self, config: SensorConfig, n_commands: int) -> None:
+        self.sensor_config = config
+        self.sensor = Sensor(config, self.params.dt, self.n, n_commands)
+        self.channel = V2VChannel(config, self.params.dt, self.n)
+        self._perfect = config.perfect
+        # the commands are recorded only where they are read: the buffer, or a held command
+        self._record = bool(n_commands) or not self._perfect
 
     def _observe(self) -> None:
         self.leaders = lead = self.scene.observe()
@@ -241,7 +244,7 @@ class VehicleLoop:
             return u
         batch, arrived = self.observe_batch()
         for ctrl, idx in self.groups:
-            live = idx if self.sensor_config.perfect else idx[arrived[idx]]
+            live = idx if self._perfect else idx[arrived[idx]]
             t0 = time.perf_counter()
             if live.size > 1:  # one call for all (the group was checked to have act_batch)
                 sub = batch if live.size == self.n else batch.take(live)
@@ -254,8 +257,8 @@ class VehicleLoop:
 
     def advance(self, u: Sequence[float] | np.ndarray) -> StepEvents:
         """Apply the commands ``u`` (one per vehicle) [m/s^2] for one step: send, move, observe."""
-        us = u.tolist() if isinstance(u, np.ndarray) else list(u)
-        if self.sensor.m or not self.sensor_config.perfect:  # the held commands and the buffer
+        us = u.tolist() if isinstance(u, np.ndarray) else u
+        if self._record:
             self.sensor.sent(u)
         if not self.one:  # a one-ego scene's lead sends nothing (docs/observation.md 3)
             self._broadcast(us)
@@ -266,7 +269,7 @@ class VehicleLoop:
         self._observe()
         return events
 
-    def _broadcast(self, us: list[float]) -> None:
+    def _broadcast(self, us: Sequence[float]) -> None:
         t, lead_a = self.k * self.params.dt, self.scene.lead_accel()
         messages = [V2VMessage(t, lead_a, lead_a)]
         for a, ui, plan in zip(self.state[:, 2].tolist(), us, self._plans, strict=True):
