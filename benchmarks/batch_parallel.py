@@ -27,6 +27,7 @@ import numpy as np
 import psutil
 
 from sumo_acc.batch import load_batch, run_batch
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.params import GRIDS, TRAINING_RANGE
 
 
@@ -42,12 +43,12 @@ def _states_toml(states: np.ndarray) -> str:
 
 def _raw_work(states: np.ndarray) -> float:
     """Episodes in a bare process, no batch runner: the machine's own baseline."""
-    from sumo_acc.controllers import ControllerSpec, make_controller
+    from sumo_acc.controllers import make_controller
     from sumo_acc.experiment import com_episode
     from sumo_acc.threads import single_threaded_blas
 
     with single_threaded_blas():
-        ctrl = make_controller(ControllerSpec("mpc", horizon=5.0))
+        ctrl = make_controller(MPCConfig(horizon=5.0))
         t0 = time.perf_counter()
         for x0 in states:
             com_episode(ctrl, x0)

@@ -27,21 +27,24 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.controllers import make_controller
+from sumo_acc.controllers.drl import DRLConfig
+from sumo_acc.controllers.linear import LinearACCConfig
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.highway import HighwayScenario
 from sumo_acc.highway.runner import highway_episode
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant, plant_config
 from sumo_acc.scene import PointLeadScene
 from sumo_acc.traffic import load_scenario, sumo_episode
 from sumo_acc.traffic.runner import initial_speed
 
 CONTROLLERS = (
-    ("MPC h=5 s", ControllerSpec("mpc", horizon=5.0)),
-    ("linear", ControllerSpec("linear")),
-    ("DRL", ControllerSpec("drl")),
+    ("MPC h=5 s", MPCConfig(horizon=5.0)),
+    ("linear", LinearACCConfig()),
+    ("DRL", DRLConfig()),
 )
 TARGET = 1e-6  # relative cost difference where the ego is written back from the plant [-]
 
@@ -73,19 +76,19 @@ def profiles(duration: float) -> list[dict[str, Any]]:
     return out
 
 
-def com(spec: ControllerSpec, prof: dict[str, Any], plant: PlantSpec) -> EpisodeResult:
+def com(spec: Any, prof: dict[str, Any], plant: Any) -> EpisodeResult:
     p = prof["params"]
     scene = PointLeadScene(prof["accel"])
     with ControlLoop(scene, make_plant(plant, p), p) as loop:
         return run_episode(make_controller(spec, p), loop, np.array(prof["x0"]), prof["v0"])
 
 
-def sumo(spec: ControllerSpec, prof: dict[str, Any], plant: PlantSpec) -> EpisodeResult:
+def sumo(spec: Any, prof: dict[str, Any], plant: Any) -> EpisodeResult:
     p = prof["params"]
     return sumo_episode(make_controller(spec, p), prof["sumo"], plant, prof["x0"], prof["v0"], p)
 
 
-def highway(spec: ControllerSpec, prof: dict[str, Any], plant: PlantSpec) -> EpisodeResult:
+def highway(spec: Any, prof: dict[str, Any], plant: Any) -> EpisodeResult:
     p = prof["params"]
     ctrl = make_controller(spec, p)
     return highway_episode(ctrl, prof["highway"], plant, prof["x0"], prof["v0"], p)
@@ -106,7 +109,7 @@ def main() -> None:
     ap.add_argument("--plant", default="com", choices=("com", "hfm"))
     ap.add_argument("--seeds", type=int, default=3, help="dense-traffic seeds")
     args = ap.parse_args()
-    plant = PlantSpec(args.plant)
+    plant = plant_config(args.plant)
     print(f"load average {os.getloadavg()[0]:.2f} (1 min); plant {args.plant}")
     head = f"{'profile':10} {'controller':10} {'COM':>14} {'SUMO':>14} {'highway':>14}"
     head += f" {'SUMO rel':>9} {'hw rel':>9} {'SUMO gap m':>10} {'hw gap m':>9}"
@@ -133,7 +136,7 @@ def main() -> None:
     frequency_table(plant, args.seeds)
 
 
-def frequency_table(plant: PlantSpec, seeds: int) -> None:
+def frequency_table(plant: Any, seeds: int) -> None:
     """Dense traffic: highway-env's own vehicles integrate at 1/f, so f changes the traffic.
 
     The named cause of any difference between highway-env runs at different
@@ -147,7 +150,7 @@ def frequency_table(plant: PlantSpec, seeds: int) -> None:
         costs = []
         for f in (10, 20, 30):
             sc = HighwayScenario(vehicles=20, density=1.5, simulation_frequency=f)
-            ctrl = make_controller(ControllerSpec("linear"), p)
+            ctrl = make_controller(LinearACCConfig(), p)
             res = highway_episode(ctrl, sc, plant, (5.0, 0.0, 0.0), 20.0, p, seed=seed)
             costs.append(res.summary["cost"])
         rel = [abs(c - costs[0]) / costs[0] for c in costs[1:]]

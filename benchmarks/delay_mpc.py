@@ -32,7 +32,7 @@ from sumo_acc.commands._common import format_table
 from sumo_acc.controllers import IPO, MPC, Controller
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import GRIDS, ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants import plant_config
 from sumo_acc.threads import single_threaded_blas
 
 
@@ -40,7 +40,7 @@ def run(ctrl: Controller, states: np.ndarray, delay: float, params: ACCParams) -
     """Mean cost over ``states`` and the per-step times of ``ctrl`` on the delayed COM."""
     costs, steps = [], []
     for x0 in states:
-        res = com_episode(ctrl, x0, PlantSpec("com", delay), params=params)
+        res = com_episode(ctrl, x0, plant_config("com", delay=delay), params=params)
         if not res.summary["completed"] or res.summary["solver_failures"]:
             raise RuntimeError(f"{ctrl.name} from {x0} at delay {delay}: {res.summary}")
         costs.append(res.summary["cost"])

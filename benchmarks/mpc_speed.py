@@ -43,7 +43,7 @@ from sumo_acc.experiment import com_episode
 from sumo_acc.model import com_step, stage_cost
 from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0, ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants import plant_config
 from sumo_acc.threads import single_threaded_blas
 
 METHODS = {  # label: (newton_method, compiled)
@@ -165,7 +165,7 @@ def delay_table(p: ACCParams) -> dict[str, float]:
     costs = {}
     for label, (method, compiled) in METHODS.items():
         mpc = MPC(p, 5.0, newton_method=method, compiled=compiled)
-        res = com_episode(mpc, x0, plant=PlantSpec("com", delay), params=p)
+        res = com_episode(mpc, x0, plant=plant_config("com", delay=delay), params=p)
         costs[label] = res.summary["cost"]
     ref = costs["numpy dense"]
     return {label: abs(c - ref) / ref for label, c in costs.items()}

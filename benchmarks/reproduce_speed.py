@@ -94,11 +94,12 @@ _PRECOMPILE = """
 import numpy as np
 from sumo_acc.controllers._shooting import NewtonShooting
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant
 from sumo_acc.plants.base import EgoState
+from sumo_acc.plants.prius.params import HFMConfig
 for method in ("dense", "riccati"):
     NewtonShooting(5, ACCParams(), method=method, compiled=True).solve(np.array([5.0, 5.0, 0.0]))
-plant = make_plant(PlantSpec("hfm"), ACCParams())
+plant = make_plant(HFMConfig(), ACCParams())
 plant.reset(EgoState(0.0, 10.0, 0.0))
 plant.step(0.5)
 """

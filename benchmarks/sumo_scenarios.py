@@ -10,25 +10,26 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from typing import Any
 
 import numpy as np
 
 from sumo_acc.commands._common import format_table
-from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
+from sumo_acc.controllers import CONTROLLERS, controller_config, make_controller
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
-from sumo_acc.plants import PLANTS, PlantSpec
+from sumo_acc.plants import PLANTS, plant_config
 from sumo_acc.traffic import load_scenario, scenario_params, sumo_episode
 
 
-def cut_in(controllers: list[str], plant: PlantSpec) -> list[dict]:
+def cut_in(controllers: list[str], plant: Any) -> list[dict]:
     rows = []
     route = data_dir("routes") / "cutin.rou.xml"
     for name in controllers:
         sc = load_scenario(route)
         p = scenario_params(sc, ACCParams())
         # Open-loop IPO cannot know about the cut-in; it re-plans when the state jumps.
-        spec = ControllerSpec(name, replan_tol=0.5 if name == "ipo" else None)
+        spec = controller_config(name, replan_tol=0.5 if name == "ipo" else None)
         res = sumo_episode(make_controller(spec, p), sc, plant, params=p)
         s = res.summary
         rows.append(
@@ -50,14 +51,14 @@ def cut_in(controllers: list[str], plant: PlantSpec) -> list[dict]:
     return rows
 
 
-def cycles(names: list[str], controllers: list[str], plant: PlantSpec) -> list[dict]:
+def cycles(names: list[str], controllers: list[str], plant: Any) -> list[dict]:
     rows = []
     for cyc in names:
         sc = load_scenario(data_dir("routes") / f"{cyc}.rou.xml")
         p = scenario_params(sc, ACCParams())
         speeds = sc.lead_cycle.resample(p.dt)
         for name in controllers:
-            res = sumo_episode(make_controller(ControllerSpec(name), p), sc, plant, params=p)
+            res = sumo_episode(make_controller(controller_config(name), p), sc, plant, params=p)
             s, traj = res.summary, res.trajectory
             n = len(traj)
             rows.append(
@@ -91,7 +92,7 @@ def main() -> None:
     ap.add_argument("--plant", choices=sorted(PLANTS), default="com")
     ap.add_argument("--delay", type=float, default=None, help="plant actuation delay [s]")
     args = ap.parse_args()
-    plant = PlantSpec(args.plant, args.delay)
+    plant = plant_config(args.plant, delay=args.delay)
     print(f"load average at start: {os.getloadavg()}")
     t0 = time.perf_counter()
     print(f"plant: {plant.kind}, delay: {plant.delay}")

@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 import torch as th
 
+from sumo_acc.controllers.drl import DRLConfig
 from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
@@ -196,10 +197,10 @@ def env_rate(n: int = 4000) -> float:
 
 def drl_episode_s(agent: Path | None) -> dict[str, float]:
     """Wall time of a 200-step DRL episode (loop summary) and of 200 actions alone."""
-    from sumo_acc.controllers import ControllerSpec, make_controller
+    from sumo_acc.controllers import make_controller
     from sumo_acc.experiment import com_episode
 
-    ctrl = make_controller(ControllerSpec("drl", agent=agent))
+    ctrl = make_controller(DRLConfig(agent=agent))
     walls = [com_episode(ctrl, [5.0, 5.0, 0.0]).summary["wall_s"] for _ in range(5)]
     state = np.array([5.0, 5.0, 0.0])
     t0 = time.perf_counter()

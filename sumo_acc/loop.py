@@ -145,7 +145,7 @@ class VehicleLoop:
         self.k = 0
         self.motion: Any = EgoState(0.0, 0.0, 0.0)
         self.leaders: Any = None
-        self.state = np.zeros(3) if one else np.zeros((self.n, 3))
+        self.state: np.ndarray = np.zeros(3) if one else np.zeros((self.n, 3))
 
     @property
     def n(self) -> int:
@@ -259,7 +259,7 @@ class VehicleLoop:
         """Apply the commands ``u`` (one per vehicle) [m/s^2] for one step: send, move, observe."""
         us = u.tolist() if isinstance(u, np.ndarray) else u
         if self._record:
-            self.sensor.sent(u)
+            self.sensor.sent(np.asarray(u, dtype=float))
         if not self.one:  # a one-ego scene's lead sends nothing (docs/observation.md 3)
             self._broadcast(us)
         egos = [plant.step(ui) for plant, ui in zip(self.plants, us, strict=True)]
@@ -531,7 +531,8 @@ def run_episode(
     run = run_vehicles(loop, x0, v0, n_steps, seed)
     cols = run.columns
     order = log_order(cols)
-    rows = [dict(zip(order, r, strict=True)) for r in zip(*(cols[c][0].tolist() for c in order))]
+    columns = (cols[c][0].tolist() for c in order)
+    rows = [dict(zip(order, r, strict=True)) for r in zip(*columns, strict=True)]
     summary = vehicle_summary(loop, run, 0)
     return EpisodeResult(rows, summary, controller.diagnostics())
 

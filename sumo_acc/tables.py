@@ -1,8 +1,11 @@
 """The paper's COM tables (docs/experiments.md sections 4.1, 4.2): presets over the batch engine.
 
-Each table is a list of methods (a label and a :class:`ControllerSpec`), run as a batch built in
-code (:mod:`sumo_acc.batch.presets`) with no results folder. The paper's figures from
-:mod:`sumo_acc.paper` are printed beside ours, never used to compute.
+Each table is a list of methods (a label and a registered controller config), run as a batch
+built in code (:mod:`sumo_acc.batch.presets`) with no results folder. Rows are told apart by
+their columns as the report tells them (:func:`sumo_acc.report.results.with_methods`: the
+controller kind and horizon), and compared with IPO by the report's own
+:func:`~sumo_acc.report.results.pct`; the paper's figures (:mod:`sumo_acc.paper`, keyed by the
+same method identity) are printed beside ours, never used to compute.
 """
 
 from __future__ import annotations
@@ -17,50 +20,42 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 from sumo_acc import paper
 from sumo_acc.batch import presets
 from sumo_acc.batch.runner import WorkerPool
-from sumo_acc.controllers import ControllerSpec
+from sumo_acc.controllers import CONTROLLERS
+from sumo_acc.controllers.drl import DRLConfig
+from sumo_acc.controllers.ipo_config import IPOConfig
+from sumo_acc.controllers.mpc_config import MPCConfig, Solver
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import DEFAULT_V0, GRIDS, SINGLE_X0, ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
+from sumo_acc.report.results import IPO, pct, with_methods
 
 SINGLE_HORIZONS = (2.5, 2.7, 2.8, 3.0, 5.0)  # docs/experiments.md section 4.1 [s]
-_COM = PlantSpec("com")
 _EPISODE_KEYS = ("cost", "e_min", "e_max", "solver_failures", "wall_s", "status")
 
 
 @dataclass(frozen=True)
 class Method:
-    """A row of a comparison table."""
+    """A row of a comparison table: its label and its controller's registered config."""
 
     label: str
-    spec: ControllerSpec
-
-    @property
-    def paper_key(self) -> tuple[str, float | None]:
-        """The key of :mod:`sumo_acc.paper`'s tables: (kind, MPC horizon or None)."""
-        return (self.spec.kind, self.spec.horizon if self.spec.kind == "mpc" else None)
+    config: Any
 
 
 def default_methods(
-    horizons: Sequence[float] = (5.0,), agent: Path | None = None, solver: str = "newton"
+    horizons: Sequence[float] = (5.0,), agent: Path | None = None, solver: Solver = "newton"
 ) -> list[Method]:
     """DRL, MPC at each horizon, and IPO last (the reference)."""
-    mpc = [
-        Method(f"MPC h={h:g} s", ControllerSpec("mpc", horizon=h, solver=solver)) for h in horizons
-    ]
+    mpc = [Method(f"MPC h={h:g} s", MPCConfig(horizon=h, solver=solver)) for h in horizons]
     return [
-        Method("DRL", ControllerSpec("drl", agent=agent)),
+        Method("DRL", DRLConfig(agent=agent)),
         *mpc,
-        Method("IPO", ControllerSpec("ipo", solver=solver)),
+        Method("IPO", IPOConfig(solver=solver)),
     ]
-
-
-def _pct(cost: Any, ref: Any) -> Any:
-    """Increase of ``cost`` over ``ref`` [%] (numbers or arrays)."""
-    return 100.0 * (cost - ref) / ref
 
 
 def _episode(record: dict[str, Any]) -> dict[str, Any]:
@@ -72,15 +67,25 @@ def _runs(
     methods: Sequence[Method],
     scenario: dict[str, Any],
     params: ACCParams | None,
-    plant: PlantSpec = _COM,
+    plant: Any = None,
     pool: WorkerPool | None = None,
-) -> list[tuple[int, int, dict[str, Any]]]:
-    """(method index, state index, row) of every episode of ``methods`` on ``scenario``."""
-    tables = [presets.controller_table(m.spec, name=f"m{i}") for i, m in enumerate(methods)]
-    doc = presets.batch_doc("table", [scenario], tables, [presets.plant_table(plant)], params)
-    return [
-        (r.controller, r.episode.case.state_index, r.outcome.record) for r in presets.run(doc, pool)
-    ]
+) -> pd.DataFrame:
+    """Every episode of ``methods`` on ``scenario``: columns ``record``, ``m`` (method index)."""
+    tables = [presets.controller_table(m.config, name=f"m{i}") for i, m in enumerate(methods)]
+    plants = [presets.plant_table(plant or COMConfig())]
+    doc = presets.batch_doc("table", [scenario], tables, plants, params)
+    runs = presets.run(doc, pool)
+    df = pd.DataFrame([r.outcome.record for r in runs]).assign(m=[r.controller for r in runs])
+    df["record"] = [r.outcome.record for r in runs]
+    return with_methods(df)
+
+
+def _ipo(methods: Sequence[Method]) -> list[int]:
+    """The methods that are the IPO reference (by controller kind), or a one-line error."""
+    ipo = [i for i, m in enumerate(methods) if CONTROLLERS.kind_of(m.config) == IPO.kind]
+    if not ipo:
+        raise UserInputError("a comparison table needs the IPO reference among its methods")
+    return ipo
 
 
 def com_single(
@@ -91,22 +96,21 @@ def com_single(
     """Section 4.1: every method from one initial state, cost vs IPO and wall time."""
     p = params or ACCParams()
     methods = list(methods or default_methods(SINGLE_HORIZONS))
-    _require_ipo(methods)
-    builds = [presets.build_first(m.spec, p) for m in methods]
+    _ipo(methods)
+    builds = [presets.build_first(m.config, p) for m in methods]
     scenario = {"name": "single", "kind": "com", "x0": [float(v) for v in x0], "v0": DEFAULT_V0}
+    df = _runs(methods, scenario, params)
+    ref = df["record"][df["method"] == IPO].iloc[0]["cost"]
     rows = []
-    for i, _, record in _runs(methods, scenario, params):
-        r = _episode(record)
+    for r in df.itertuples():
+        e = _episode(r.record)
+        ours = {"method": methods[r.m].label, "cost": e.pop("cost"), "wall_s": e.pop("wall_s")}
+        ref_row = paper.COM_SINGLE.get(r.method, {})
         rows.append(
-            {"method": methods[i].label, "cost": r.pop("cost"), "wall_s": r.pop("wall_s")}
-            | {"build_s": builds[i], **r}
+            ours
+            | {"build_s": builds[r.m], **e, "vs_ipo_pct": pct(ours["cost"], ref)}
+            | {"paper_vs_ipo_pct": ref_row.get("vs_ipo_pct"), "paper_wall_s": ref_row.get("wall_s")}
         )
-    ref = next(r["cost"] for r in rows if r["method"] == "IPO")
-    for r, m in zip(rows, methods, strict=True):
-        r["vs_ipo_pct"] = _pct(r["cost"], ref)
-        ref_row = paper.COM_SINGLE.get(m.paper_key, {})
-        r["paper_vs_ipo_pct"] = ref_row.get("vs_ipo_pct")
-        r["paper_wall_s"] = ref_row.get("wall_s")
     return {"x0": list(map(float, x0)), "rows": rows, "collapse": collapse_horizon(ref, x0, params)}
 
 
@@ -129,8 +133,8 @@ def collapse_horizon(
     scenario = {"name": "single", "kind": "com", "x0": [float(v) for v in x0], "v0": DEFAULT_V0}
 
     def ok(n: int) -> bool:
-        [(_, _, row)] = _runs([Method("MPC", ControllerSpec("mpc", n * p.dt))], scenario, params)
-        return bool(row["cost"] < factor * ipo_cost)
+        [cost] = _runs([Method("MPC", MPCConfig(horizon=n * p.dt))], scenario, params)["cost"]
+        return bool(cost < factor * ipo_cost)
 
     if ok(n_lo) or not ok(n_hi):
         return {"collapsed_s": math.nan, "recovered_s": math.nan}
@@ -140,50 +144,42 @@ def collapse_horizon(
     return {"collapsed_s": round(n_lo * p.dt, 10), "recovered_s": round(n_hi * p.dt, 10)}
 
 
-def _require_ipo(methods: Sequence[Method]) -> None:
-    if not any(m.label == "IPO" for m in methods):
-        raise UserInputError("a comparison table needs the IPO reference among its methods")
-
-
 def grid_runs(
     scenario: str,
     methods: Sequence[Method],
     params: ACCParams | None,
     delay: float | None,
     workers: int,
-) -> list[list[dict[str, Any]]]:
-    """Each method's rows over the grid, in state order; IPO on the undelayed COM.
+) -> pd.DataFrame:
+    """Every method's episodes over the grid (see :func:`_runs`); IPO on the undelayed COM.
 
     ``workers`` processes (1 = in this process) run both batches (delayed methods, IPO).
     """
     grid = {"name": scenario, "kind": "com", "grid": scenario, "v0": DEFAULT_V0}
-    ipo = [i for i, m in enumerate(methods) if m.label == "IPO"]
-    groups = (
-        [ipo, [i for i in range(len(methods)) if i not in ipo]]
-        if delay is not None
-        else [list(range(len(methods)))]
-    )
-    out: list[list[dict[str, Any]]] = [[] for _ in methods]
+    ipo = _ipo(methods)
+    others = [i for i in range(len(methods)) if i not in ipo]
+    groups = [(ipo, COMConfig()), (others, COMConfig(delay=delay))] if delay is not None else []
+    groups = groups or [(list(range(len(methods))), COMConfig())]
+    parts = []
     with WorkerPool(workers) if workers > 1 else contextlib.nullcontext() as pool:
-        for g, plant in zip(groups, (PlantSpec("com"), PlantSpec("com", delay)), strict=False):
-            for i, _k, r in _runs([methods[i] for i in g], grid, params, plant, pool):
-                out[g[i]].append(_episode(r))
-    return out
+        for g, plant in groups:
+            df = _runs([methods[i] for i in g], grid, params, plant, pool)
+            parts.append(df.assign(m=[g[i] for i in df["m"]]))
+    return pd.concat(parts, ignore_index=True).sort_values("m", kind="stable")
 
 
-def _grid_row(
-    label: str, rows: list[dict[str, Any]], ref: np.ndarray, paper_pct: float | None
-) -> dict[str, Any]:
-    """A method's summary over a grid; ``ref``: IPO's cost per state."""
-    c = np.array([r["cost"] for r in rows])
+def _grid_row(label: str, rows: pd.DataFrame, ref: np.ndarray, paper_pct: Any) -> dict[str, Any]:
+    """A method's summary over a grid; ``ref``: IPO's cost per state (state order)."""
+    c = np.array(rows["cost"].tolist())
+    per_state = [pct(ci, ri) for ci, ri in zip(c.tolist(), ref.tolist(), strict=True)]
     return {
         "method": label,
         "mean_cost": float(c.mean()),
-        "solver_failures": int(sum(r["solver_failures"] for r in rows)),
-        "episode_s_total": float(sum(r["wall_s"] for r in rows)),
-        "vs_ipo_pct": _pct(float(c.mean()), float(ref.mean())),
-        "mean_state_vs_ipo_pct": float(np.mean(_pct(c, ref))),
-        "worst_state_vs_ipo_pct": float(np.max(_pct(c, ref))),
+        "solver_failures": int(sum(rows["solver_failures"])),
+        "episode_s_total": float(sum(rows["episode_wall_s"])),
+        "vs_ipo_pct": pct(float(c.mean()), float(ref.mean())),
+        "mean_state_vs_ipo_pct": float(np.mean(per_state)),
+        "worst_state_vs_ipo_pct": float(np.max(per_state)),
         "paper_vs_ipo_pct": paper_pct,
     }
 
@@ -207,20 +203,21 @@ def com_grid(
     if n_workers < 1:
         raise UserInputError(f"workers must be >= 1, got {n_workers}")
     methods = list(methods or default_methods())
-    _require_ipo(methods)
     states = GRIDS[scenario].states()
     t0 = time.perf_counter()
-    results = grid_runs(scenario, methods, params, delay, n_workers)
+    df = grid_runs(scenario, methods, params, delay, n_workers)
     wall = time.perf_counter() - t0
-    ref = np.array([r["cost"] for r in results[[m.label for m in methods].index("IPO")]])
+    ref = np.array(df[df["m"] == _ipo(methods)[0]]["cost"].tolist())
     summary, per_state = [], []
-    for m, rows in zip(methods, results, strict=True):
-        paper_pct = paper.COM_GRID.get(scenario, {}).get(m.paper_key) if delay is None else None
+    for i, m in enumerate(methods):
+        rows = df[df["m"] == i]
+        key = rows["method"].iloc[0]
+        paper_pct = paper.COM_GRID.get(scenario, {}).get(key) if delay is None else None
         summary.append(_grid_row(m.label, rows, ref, paper_pct))
         per_state += [
-            {"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **r}
-            | {"vs_ipo_pct": _pct(r["cost"], float(ref[k]))}
-            for k, (x0, r) in enumerate(zip(states, rows, strict=True))
+            {"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **_episode(rec)}
+            | {"vs_ipo_pct": pct(rec["cost"], float(ref[k]))}
+            for k, (x0, rec) in enumerate(zip(states, rows["record"], strict=True))
         ]
     return {
         "scenario": scenario,

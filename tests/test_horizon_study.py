@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from sumo_acc.controllers import ControllerSpec
+from sumo_acc.controllers.ipo_config import IPOConfig
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import SINGLE_X0, ACCParams
 from sumo_acc.studies.horizon import VARIANTS, closed_loop_cost, ipo_cost, threshold
@@ -14,13 +15,13 @@ OURS = VARIANTS[0]
 
 
 def test_independent_ipo_equals_ours():
-    ours = com_episode(ControllerSpec("ipo"), SINGLE_X0).summary["cost"]
+    ours = com_episode(IPOConfig(), SINGLE_X0).summary["cost"]
     assert ipo_cost(SINGLE_X0, P) == pytest.approx(ours, rel=1e-8)
 
 
 @pytest.mark.parametrize("horizon", [3.2])
 def test_independent_mpc_equals_ours_on_both_sides_of_the_threshold(horizon):
-    ours = com_episode(ControllerSpec("mpc", horizon=horizon), SINGLE_X0).summary["cost"]
+    ours = com_episode(MPCConfig(horizon=horizon), SINGLE_X0).summary["cost"]
     assert closed_loop_cost(OURS, P.steps(horizon), SINGLE_X0, P) == pytest.approx(ours, rel=1e-6)
 
 

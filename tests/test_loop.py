@@ -8,8 +8,8 @@ import pytest
 from sumo_acc.controllers import IPO, MPC
 from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.model import com_step, stage_cost
-from sumo_acc.plants import PlantSpec, make_plant
-from sumo_acc.plants.com import COMPlant
+from sumo_acc.plants import make_plant
+from sumo_acc.plants.com import COMConfig, COMPlant
 from sumo_acc.scene import PointLeadScene
 
 COLUMNS = {"t", "e", "e_v", "a", "u", "jerk", "c_e", "c_u", "c_j", "cost", "v_ego", "v_lead", "gap"}
@@ -56,7 +56,7 @@ def _controllers(params):
 
 
 @pytest.mark.parametrize("controller", ["mpc", "ipo"])
-@pytest.mark.parametrize("plant", [PlantSpec("com"), PlantSpec("com", 0.2)])
+@pytest.mark.parametrize("plant", [COMConfig(), COMConfig(delay=0.2)])
 def test_episode_summary_and_log(params, controller, plant):
     ctrl = _controllers(params)[controller]()
     with ControlLoop(PointLeadScene(), make_plant(plant, params), params) as loop:

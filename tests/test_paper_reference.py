@@ -19,10 +19,10 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.controllers import controller_config, make_controller
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants import plant_config
 
 REFERENCE = json.loads((Path(__file__).parent / "data" / "paper_com_reference.json").read_text())
 EPISODES = REFERENCE["episodes"]
@@ -40,7 +40,7 @@ def controllers() -> dict:
     cache: dict = {}
     for ep in EPISODES:
         if _key(ep) not in cache:
-            spec = ControllerSpec(kind=ep["controller"], horizon=ep["horizon"] or 5.0)
+            spec = controller_config(ep["controller"], horizon=ep["horizon"])
             cache[_key(ep)] = make_controller(spec, params)
     return cache
 
@@ -51,7 +51,7 @@ def test_com_results_unchanged(section: str, controllers: dict) -> None:
     assert rows
     for ep in rows:
         res = com_episode(
-            controllers[_key(ep)], ep["x0"], PlantSpec(kind="com", delay=ep["delay"]), v0=ep["v0"]
+            controllers[_key(ep)], ep["x0"], plant_config("com", delay=ep["delay"]), v0=ep["v0"]
         )
         got = res.summary
         assert got["steps"] == ep["steps"], ep

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sumo_acc.controllers import ControllerSpec
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.loop import ControlLoop, run_episode
@@ -64,7 +64,7 @@ def test_bad_threshold():
 
 
 def test_episode_summary_carries_the_metrics_of_its_log():
-    res = com_episode(ControllerSpec(kind="mpc"), [-5.0, -5.0, 0.0])
+    res = com_episode(MPCConfig(), [-5.0, -5.0, 0.0])
     tr, s = res.trajectory, res.summary
     assert s["gap_min"] == pytest.approx(tr["gap"].min())
     assert s["decel_peak"] == pytest.approx(max(0.0, -tr["a"].min()))

@@ -32,10 +32,11 @@ def _newton(method: str) -> None:
 
 def _hfm() -> None:
     from sumo_acc.params import ACCParams
-    from sumo_acc.plants import PlantSpec, make_plant
+    from sumo_acc.plants import make_plant
     from sumo_acc.plants.base import EgoState
+    from sumo_acc.plants.prius.params import HFMConfig
 
-    plant = make_plant(PlantSpec("hfm"), ACCParams())
+    plant = make_plant(HFMConfig(), ACCParams())
     plant.reset(EgoState(0.0, 10.0, 0.0))
     plant.step(0.5)
 

@@ -6,16 +6,16 @@ import collections
 import time
 from typing import Any
 
-from sumo_acc.controllers import Controller, as_config, make_controller
+from sumo_acc.controllers import Controller, make_controller
 from sumo_acc.params import ACCParams
 
 CACHE_SIZE = 16  # controllers kept per process (one solver each)
 _cache: collections.OrderedDict[tuple[Any, ACCParams], Controller] = collections.OrderedDict()
 
 
-def cached_controller(spec: Any, params: ACCParams) -> tuple[Controller, float]:
+def cached_controller(config: Any, params: ACCParams) -> tuple[Controller, float]:
     """This process's controller for a config (built on first use) and its build time [s]."""
-    key = (as_config(spec), params)
+    key = (config, params)
     ctrl = _cache.get(key)
     if ctrl is not None:
         _cache.move_to_end(key)

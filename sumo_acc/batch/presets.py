@@ -33,12 +33,11 @@ def _plain(value: Any) -> Any:
     return str(value) if isinstance(value, Path) else value
 
 
-def controller_table(spec: Any, name: str | None = None) -> dict[str, Any]:
+def controller_table(config: Any, name: str | None = None) -> dict[str, Any]:
     """A ``[[controllers]]`` table for a controller config: its kind and the fields it sets.
 
     A horizon is always written (labels say ``mpc h=5`` whether the default was given or not).
     """
-    config = controllers.as_config(spec)
     table: dict[str, Any] = {"kind": controllers.CONTROLLERS.kind_of(config)}
     if name is not None:
         table["name"] = name
@@ -48,9 +47,8 @@ def controller_table(spec: Any, name: str | None = None) -> dict[str, Any]:
     return table
 
 
-def plant_table(spec: Any) -> dict[str, Any]:
+def plant_table(config: Any) -> dict[str, Any]:
     """A ``[[plants]]`` table for a plant config: its kind and the fields it sets."""
-    config = plants.as_config(spec)
     return {
         "kind": plants.PLANTS.kind_of(config),
         **{k: _plain(v) for k, v in given_fields(config).items()},
@@ -83,15 +81,14 @@ def parse(doc: dict[str, Any]) -> BatchSpec:
     return parse_batch(doc, Path.cwd() / f"sumo-acc {doc['batch']['name']}")
 
 
-def build_first(spec: Any, params: ACCParams) -> float:
-    """Build (and cache) the controller the batch engine will use for ``spec``; its build [s].
+def build_first(config: Any, params: ACCParams) -> float:
+    """Build (and cache) the controller the batch engine will use for ``config``; its build [s].
 
     Checking a batch builds its controllers, so a command that reports the build time builds
     first, here (an agent path keyed as the batch records it: resolved).
     """
     from sumo_acc.batch.cache import cached_controller
 
-    config = controllers.as_config(spec)
     if getattr(config, "agent", None) is not None:
         config = dataclasses.replace(config, agent=Path(config.agent).resolve())
     return cached_controller(config, params)[1]

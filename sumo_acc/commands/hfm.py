@@ -15,12 +15,13 @@ import argparse
 from pathlib import Path
 
 from sumo_acc.commands._common import dump_json, finite_float, format_table, positive_float
-from sumo_acc.controllers import ControllerSpec, check_spec
+from sumo_acc.controllers import check_config
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_dir
 from sumo_acc.params import SINGLE_X0, ACCParams, check_speed
-from sumo_acc.plants import PlantSpec
-from sumo_acc.plants import check_spec as check_plant
+from sumo_acc.plants import check_config as check_plant
+from sumo_acc.plants import check_delay_bound, plant_config
 
 MAX_RUNS = 100  # --v0 speeds in one call (each is a 20 s HFM episode)
 
@@ -91,8 +92,9 @@ def validate(args: argparse.Namespace) -> None:
             check_speed(v + lead, f"--v0 {v:g} (lead at v0 + {lead:g} m/s)")
             check_speed(v, "--v0")
     if args.horizon is not None:
-        check_spec(ControllerSpec("mpc", horizon=args.horizon), params)
-    check_plant(PlantSpec("hfm", args.delay), params, "--delay")
+        check_config(MPCConfig(horizon=args.horizon), params, "--horizon")
+    check_delay_bound(args.delay, params, "--delay")
+    check_plant(plant_config("hfm", "--delay", delay=args.delay), params, "--delay")
     if args.out is not None:
         check_output_dir(args.out, "--out")
 

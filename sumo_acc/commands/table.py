@@ -12,11 +12,10 @@ from sumo_acc.commands._common import (
     finite_float,
     format_table,
 )
-from sumo_acc.controllers import ControllerSpec, check_spec
+from sumo_acc.controllers import check_config
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import GRIDS, ACCParams
-from sumo_acc.plants import PlantSpec
-from sumo_acc.plants import check_spec as check_plant
+from sumo_acc.plants import check_delay_bound
 
 _SINGLE_COLS = (
     "method",
@@ -78,9 +77,11 @@ def validate(args: argparse.Namespace) -> None:
                 )
         if args.workers is not None:
             raise UserInputError("--workers applies to com-grid only (com-single runs in order)")
+    from sumo_acc.controllers.drl import DRLConfig  # numpy: imported to check, not to parse
+
     params = ACCParams()
-    check_plant(PlantSpec("com", args.delay), params, "--delay")
-    check_spec(ControllerSpec("drl", agent=args.agent), params)
+    check_delay_bound(args.delay, params, "--delay")
+    check_config(DRLConfig(agent=args.agent), params, "--agent")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -10,14 +10,11 @@ config is parsed and the factory's when a controller is built, so naming the con
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from sumo_acc._lazy import lazy_attributes
 from sumo_acc.controllers.base import Controller, NonFiniteActionError
 from sumo_acc.controllers.mpc_config import check_horizon
-from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.registry import Component, Registry
 
@@ -61,61 +58,31 @@ CONTROLLERS = Registry(
 )
 
 
-@dataclass(frozen=True)
-class ControllerSpec:
-    """Compatibility constructor: a kind plus the fields of the old flat spec.
-
-    Kept for the commands still written against it; :meth:`config` turns it into the kind's
-    own config (only the fields that kind declares). New code uses the config classes.
-    """
-
-    kind: str
-    horizon: float = 5.0
-    agent: Path | None = None
-    n_steps: int | None = None
-    solver: str = "newton"
-    replan_tol: float | None = None
-    model_delay: float | str | None = None
-    model_tau: float | None = None
-
-    def config(self) -> Any:
-        """The registered config of this kind, built from the fields it declares.
-
-        A model delay or lag given to a kind that has none is a one-line error (the old flat
-        fields stay lenient, as the commands written against them expect).
-        """
-        cls = CONTROLLERS.config_class(self.kind)
-        names = {f.name for f in dataclasses.fields(cls)}
-        for f in dataclasses.fields(self):
-            strict = f.name in ("model_delay", "model_tau")
-            if strict and f.name not in names and getattr(self, f.name) is not None:
-                raise UserInputError(f"controller field {f.name} does not apply to {self.kind}")
-        mine = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
-        return cls(**{k: v for k, v in mine.items() if k in names})
-
-
 def with_plant_delay(config: Any, plant_delay: float | None) -> Any:
     """``config`` with ``model_delay = "auto"`` replaced by the plant's delay [s] (None: none)."""
-    config = as_config(config)
     if getattr(config, "model_delay", None) != "auto":
         return config
     return dataclasses.replace(config, model_delay=plant_delay or None)
 
 
-def as_config(spec: Any) -> Any:
-    """A registered config, from itself or from a :class:`ControllerSpec`."""
-    return spec.config() if isinstance(spec, ControllerSpec) else spec
+def controller_config(kind: str, where: str = "", **fields: Any) -> Any:
+    """The registered config of controller ``kind`` with ``fields`` (a None value: the default).
+
+    Unknown fields and wrong types are one-line errors prefixed by ``where`` (the registry's
+    loader, as for a batch table).
+    """
+    given = {k: v for k, v in fields.items() if v is not None}
+    return CONTROLLERS.load(kind, given, where or f"controller {kind}")
 
 
-def check_spec(spec: Any, params: ACCParams) -> None:
-    """Validate a controller config (or spec) against ``params`` without building anything."""
-    config = as_config(spec)
-    CONTROLLERS.check(config, params)
+def check_config(config: Any, params: ACCParams, where: str = "") -> None:
+    """Validate a controller config against ``params`` without building anything."""
+    CONTROLLERS.check(config, params, where)
 
 
-def make_controller(spec: Any, params: ACCParams | None = None) -> Controller:
-    """Build the controller a config (or a :class:`ControllerSpec`) names."""
-    controller: Controller = CONTROLLERS.build(as_config(spec), params or ACCParams())
+def make_controller(config: Any, params: ACCParams | None = None) -> Controller:
+    """Build the controller a registered config describes."""
+    controller: Controller = CONTROLLERS.build(config, params or ACCParams())
     return controller
 
 
@@ -134,12 +101,11 @@ __all__ = [
     "IPO",
     "MPC",
     "Controller",
-    "ControllerSpec",
     "NonFiniteActionError",
     "SumoBuiltinACC",
-    "as_config",
+    "check_config",
     "check_horizon",
-    "check_spec",
+    "controller_config",
     "make_controller",
     "with_plant_delay",
 ]

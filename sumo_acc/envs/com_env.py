@@ -17,7 +17,7 @@ from sumo_acc.envs.config import ComEnvConfig, ComEpisode, LeadProfile
 from sumo_acc.envs.observation import OBS_BOUND
 from sumo_acc.loop import ControlLoop
 from sumo_acc.params import ACCParams, StateRange, validate_state
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant, plant_config
 from sumo_acc.scene import PointLeadScene
 
 __all__ = ["OBS_BOUND", "CarFollowingEnv"]
@@ -74,7 +74,7 @@ class CarFollowingEnv(CarFollowingBase):
     def _make_loop(self, delay: float | None, lead_accel: LeadProfile) -> ControlLoop:
         cfg = self.config
         scene = PointLeadScene(lead_accel, detect_collisions=cfg.detect_collisions)
-        plant = make_plant(PlantSpec(cfg.plant, delay), self.params)
+        plant = make_plant(plant_config(cfg.plant, delay=delay), self.params)
         return ControlLoop(scene, plant, self.params)
 
     def reset(

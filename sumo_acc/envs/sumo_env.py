@@ -23,7 +23,7 @@ from sumo_acc.envs.config import SumoEnvConfig, SumoEpisode
 from sumo_acc.envs.render import Frame
 from sumo_acc.loop import ControlLoop
 from sumo_acc.params import ACCParams, validate_state
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant, plant_config
 from sumo_acc.traffic.runner import initial_speed, scenario_params
 from sumo_acc.traffic.scenario import EGO_ID, Scenario, load_scenario
 from sumo_acc.traffic.scene import SumoScene
@@ -98,7 +98,7 @@ class SumoCarFollowingEnv(CarFollowingBase):
     def _set_plant(self, delay: float | None) -> None:
         key = (self._route, delay)
         if key != self._plant_key:
-            plant = make_plant(PlantSpec(self.config.plant, delay), self.params)
+            plant = make_plant(plant_config(self.config.plant, delay=delay), self.params)
             self._loop = ControlLoop(self._scene, plant, self.params)
             self._plant_key = key
 

@@ -25,7 +25,7 @@ from sumo_acc.highway.runner import highway_params
 from sumo_acc.highway.scene import HighwayScene
 from sumo_acc.loop import ControlLoop
 from sumo_acc.params import ACCParams, validate_state
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant, plant_config
 
 SEED_BOUND = 2**31 - 1  # highway-env seeds numpy's generator; kept in SUMO's range for symmetry
 
@@ -115,7 +115,7 @@ class HighwayCarFollowingEnv(CarFollowingBase):
 
     def _set_plant(self, delay: float | None) -> None:
         if self._delay_key != (delay,):
-            plant = make_plant(PlantSpec(self.config.plant, delay), self.params)
+            plant = make_plant(plant_config(self.config.plant, delay=delay), self.params)
             self._loop = ControlLoop(self._scene, plant, self.params)
             self._delay_key = (delay,)
 

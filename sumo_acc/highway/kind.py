@@ -26,7 +26,6 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.highway.config import HighwayScenario
 from sumo_acc.loop import EpisodeResult
 from sumo_acc.params import MAX_SPEED, ACCParams
-from sumo_acc.plants import PlantSpec
 from sumo_acc.validation import numbers
 
 _FIELDS = tuple(f.name for f in fields(HighwayScenario))
@@ -114,7 +113,7 @@ def _duration(sc: HighwayScenario, params: ACCParams, where: str) -> float:
 
 
 def episode(
-    case: ScenarioCase, controller: Controller, plant: PlantSpec, params: ACCParams, seed: int
+    case: ScenarioCase, controller: Controller, plant: Any, params: ACCParams, seed: int
 ) -> EpisodeResult:
     """One highway-env episode of ``case``; ``seed`` seeds the traffic."""
     from sumo_acc.highway.runner import highway_episode

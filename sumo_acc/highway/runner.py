@@ -12,7 +12,8 @@ from sumo_acc.highway.config import HighwayScenario
 from sumo_acc.highway.scene import HighwayScene
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import ACCParams, validate_state
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant
+from sumo_acc.plants.com import COMConfig
 
 
 def highway_params(scenario: HighwayScenario, params: ACCParams | None = None) -> ACCParams:
@@ -42,7 +43,7 @@ def highway_summary(scene: HighwayScene) -> dict[str, Any]:
 def highway_episode(
     controller: Controller,
     scenario: HighwayScenario,
-    plant: PlantSpec | None = None,
+    plant: Any = None,
     x0: Any = (0.0, 0.0, 0.0),
     v0: float | None = None,
     params: ACCParams | None = None,
@@ -59,7 +60,7 @@ def highway_episode(
     state = (float(x[0]), float(x[1]), float(x[2]))
     v = scenario.initial_speed(p, state) if v0 is None else float(v0)
     scene = HighwayScene(scenario, seed=seed)
-    with ControlLoop(scene, make_plant(plant or PlantSpec(), p), p) as loop:
+    with ControlLoop(scene, make_plant(plant or COMConfig(), p), p) as loop:
         res = run_episode(controller, loop, x, v)
         res.summary.update(highway_summary(scene))
         for row, leader in zip(res.rows, scene.leaders, strict=False):

@@ -7,8 +7,6 @@ checks) imports neither CasADi nor the HFM's compiled kernel.
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
 from typing import Any
 
 from sumo_acc._lazy import lazy_attributes
@@ -28,41 +26,24 @@ PLANTS = Registry(
 )
 
 
-@dataclass(frozen=True)
-class PlantSpec:
-    """Compatibility constructor: a kind and a delay (None = the plant's default).
+def plant_config(kind: str = "com", where: str = "", **fields: Any) -> Any:
+    """The registered config of plant ``kind`` with ``fields`` (a None value: the default).
 
-    Kept for the commands still written against it; :meth:`config` turns it into the kind's
-    own config. New code uses the config classes (``COMConfig``, ``HFMConfig``).
+    Unknown fields and wrong types are one-line errors prefixed by ``where`` (the registry's
+    loader, as for a batch table).
     """
-
-    kind: str = "com"
-    delay: float | None = None
-
-    def config(self) -> Any:
-        """The registered config of this kind (the delay, if given)."""
-        cls = PLANTS.config_class(self.kind)
-        names = {f.name for f in dataclasses.fields(cls)}
-        given = {"delay": self.delay} if self.delay is not None else {}
-        return cls(**{k: v for k, v in given.items() if k in names})
+    given = {k: v for k, v in fields.items() if v is not None}
+    return PLANTS.load(kind, given, where or f"plant {kind}")
 
 
-def as_config(spec: Any) -> Any:
-    """A registered config, from itself or from a :class:`PlantSpec`."""
-    return spec.config() if isinstance(spec, PlantSpec) else spec
+def check_config(config: Any, params: ACCParams, where: str = "") -> None:
+    """Validate a plant config against ``params`` without building the plant."""
+    PLANTS.check(config, params, where)
 
 
-def check_spec(spec: Any, params: ACCParams, what: str = "delay") -> None:
-    """Validate a plant config (or spec) against ``params`` without building the plant."""
-    if isinstance(spec, PlantSpec):
-        PLANTS.entry(spec.kind)
-        check_delay_bound(spec.delay, params, what)
-    PLANTS.check(as_config(spec), params)
-
-
-def make_plant(spec: Any, params: ACCParams | None = None) -> Plant:
-    """Build the plant a config (or a :class:`PlantSpec`) names."""
-    plant: Plant = PLANTS.build(as_config(spec), params or ACCParams())
+def make_plant(config: Any, params: ACCParams | None = None) -> Plant:
+    """Build the plant a registered config describes."""
+    plant: Plant = PLANTS.build(config, params or ACCParams())
     return plant
 
 
@@ -77,10 +58,9 @@ __all__ = [
     "EgoState",
     "PLANTS",
     "Plant",
-    "PlantSpec",
     "PriusPlant",
-    "as_config",
+    "check_config",
     "check_delay_bound",
-    "check_spec",
+    "plant_config",
     "make_plant",
 ]

@@ -48,9 +48,7 @@ class PlatoonLoop(VehicleLoop):
             )
         super().__init__(scene, plants, params, sensor, controllers, one=False)
 
-    def reset(  # type: ignore[override]
-        self, x0: Any, v0: float, seed: int = 0, n_commands: int | None = None
-    ) -> np.ndarray:
+    def reset(self, x0: Any, v0: float, seed: int = 0, n_commands: int | None = None) -> np.ndarray:
         """Start from ACC states ``x0`` (shape (N, 3), or one (3,) for all), first speed ``v0``.
 
         Resets the controllers too (an environment's agents are reset with the loop).

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.controllers import make_controller
+from sumo_acc.controllers.ipo_config import IPOConfig
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.provenance import provenance
@@ -37,7 +38,7 @@ def ipo_costs(
     for x0 in np.atleast_2d(states):
         key = _key(x0)
         if key not in data["costs"]:
-            ipo = ipo or make_controller(ControllerSpec("ipo"), params)
+            ipo = ipo or make_controller(IPOConfig(), params)
             summary = com_episode(ipo, x0, params=params).summary
             data["costs"][key] = float(summary["cost"])
             data["status"][key] = summary["status"]

@@ -28,8 +28,9 @@ import numpy as np
 from sumo_acc.controllers.base import Controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams, validate_state
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant
 from sumo_acc.plants.base import Plant
+from sumo_acc.plants.com import COMConfig
 from sumo_acc.platoon import PlatoonLoop, PlatoonResult, run_platoon
 from sumo_acc.platoon.disturbance import LeadDisturbance, parse_disturbance
 from sumo_acc.platoon.scene import Leaders, Motion
@@ -363,13 +364,13 @@ def route_controllers(
 
     DRL cars of one config share an actor (called once for all of them, ``act_batch``).
     """
-    from sumo_acc.controllers import CONTROLLERS, ControllerSpec, make_controller
+    from sumo_acc.controllers import CONTROLLERS, make_controller
 
     shared: dict[Any, Controller] = {}
     out = []
     configs = platoon.controller_configs or (None,) * len(platoon.vehicles)
     for name, config in zip(platoon.controllers, configs, strict=True):
-        config = config if config is not None else ControllerSpec(name or default).config()
+        config = config if config is not None else CONTROLLERS.config_class(name or default)()
         if CONTROLLERS.kind_of(config) == "drl":
             out.append(shared.setdefault(config, make_controller(config, params)))
         else:
@@ -378,7 +379,7 @@ def route_controllers(
 
 
 def route_plants(platoon: PlatoonScenario, default: Any, params: ACCParams) -> list[Plant]:
-    """Each car's plant from its ``plant`` params, ``default`` (a config or spec) otherwise."""
+    """Each car's plant from its ``plant`` params, ``default`` (a plant config) otherwise."""
     configs = platoon.plant_configs or (None,) * len(platoon.vehicles)
     return [make_plant(default if c is None else c, params) for c in configs]
 
@@ -386,7 +387,7 @@ def route_plants(platoon: PlatoonScenario, default: Any, params: ACCParams) -> l
 def sumo_platoon_episode(
     route: str | Path | PlatoonScenario,
     controllers: Sequence[Controller] | None = None,
-    plant: PlantSpec | None = None,
+    plant: Any = None,
     params: ACCParams | None = None,
     seed: int = 0,
     sensor: SensorConfig = PERFECT,
@@ -416,7 +417,7 @@ def sumo_platoon_episode(
     plants = (
         [make_plant(plant, p) for _ in ctrls]
         if plant is not None
-        else route_plants(platoon, PlantSpec(), p)
+        else route_plants(platoon, COMConfig(), p)
     )
     v0 = initial_speed(sc, platoon.x0[0])
     with PlatoonLoop(scene, ctrls, plants, p, sensor) as loop:

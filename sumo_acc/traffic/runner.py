@@ -12,7 +12,8 @@ from sumo_acc.controllers.base import Controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import ACCParams, validate_state
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant
+from sumo_acc.plants.com import COMConfig
 from sumo_acc.traffic.options import SumoSetup
 from sumo_acc.traffic.scenario import Scenario, load_scenario
 from sumo_acc.traffic.scene import SumoScene
@@ -113,7 +114,7 @@ def trajectory_columns(scene: SumoScene, steps: int) -> dict[str, list[str]]:
 def sumo_episode(
     controller: Controller,
     route: str | Path | Scenario,
-    plant: PlantSpec | None = None,
+    plant: Any = None,
     x0: Any = None,
     v0: float | None = None,
     params: ACCParams | None = None,
@@ -133,7 +134,7 @@ def sumo_episode(
     v = initial_speed(scenario, x0, v0)
     setup = sumo or SumoSetup()
     scene = SumoScene(scenario, seed, setup.session(), setup.sumo_options())
-    with ControlLoop(scene, make_plant(plant or PlantSpec(), p), p) as loop:
+    with ControlLoop(scene, make_plant(plant or COMConfig(), p), p) as loop:
         bind_scene(controller, scene)
         res = run_episode(controller, loop, x0, v, n_steps=scenario.n_steps(p.dt))
         steps = len(res.rows)

@@ -15,7 +15,7 @@ from sumo_acc.controllers.linear import LinearACC, LinearACCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
 
 SCEN = "[[scenarios]]\nname='s'\nkind='com'\nx0=[5.0, 5.0, 0.0]\n"
 
@@ -127,6 +127,6 @@ def test_a_linear_gain_sweep_runs_end_to_end(write, tmp_path: Path) -> None:
     for row in table.itertuples():
         config = LinearACCConfig(k_e=row.k_e, k_v=row.k_v, k_a=row.k_a)
         ctrl = LinearACC(params, config)
-        direct = com_episode(ctrl, [1.0, 0.5, 0.0], PlantSpec(), params=params)
+        direct = com_episode(ctrl, [1.0, 0.5, 0.0], COMConfig(), params=params)
         assert row.cost == pytest.approx(direct.summary["cost"], rel=1e-12)
     assert table["cost"].nunique() == 4  # the gains reach the controller

@@ -4,26 +4,30 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
+from typing import Any
 
 import pytest
 
-from sumo_acc import controllers, plants
 from sumo_acc.batch import load_batch, presets
-from sumo_acc.controllers import ControllerSpec
+from sumo_acc.controllers.drl import DRLConfig
+from sumo_acc.controllers.ipo_config import IPOConfig
+from sumo_acc.controllers.linear import LinearACCConfig
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
+from sumo_acc.plants.prius.params import HFMConfig
 
 SPECS = [
-    (ControllerSpec("mpc", horizon=2.0), PlantSpec("com", 0.2)),
-    (ControllerSpec("ipo", solver="ipopt"), PlantSpec("com")),
-    (ControllerSpec("drl"), PlantSpec("hfm")),
-    (ControllerSpec("linear"), PlantSpec("com", 0.1)),
+    (MPCConfig(horizon=2.0), COMConfig(delay=0.2)),
+    (IPOConfig(solver="ipopt"), COMConfig()),
+    (DRLConfig(), HFMConfig()),
+    (LinearACCConfig(), COMConfig(delay=0.1)),
 ]
 IDS = ["mpc", "ipo-ipopt", "drl-hfm", "linear"]
 
 
-def _doc(spec: ControllerSpec, plant: PlantSpec) -> dict:
+def _doc(spec: Any, plant: Any) -> dict:
     scenario = {"name": "one", "kind": "com", "x0": [2.0, 1.0, 0.0], "v0": 15.0}
     tables = [presets.controller_table(spec)], [presets.plant_table(plant)]
     return presets.batch_doc("preset", [scenario], *tables, ACCParams(episode_s=5.0))
@@ -51,8 +55,8 @@ def test_a_mapping_is_the_batch_file_it_writes(spec, plant, tmp_path: Path):
     assert tomllib.loads(path.read_text()) == doc
     from_code, from_file = presets.parse(doc), load_batch(path)
     assert [e.id for e in from_code.episodes()] == [e.id for e in from_file.episodes()]
-    assert from_code.controllers[0].config == controllers.as_config(spec)
-    assert from_code.plants[0].config == plants.as_config(plant)
+    assert from_code.controllers[0].config == spec
+    assert from_code.plants[0].config == plant
 
 
 @pytest.mark.parametrize("spec, plant", SPECS, ids=IDS)
@@ -68,7 +72,7 @@ def test_in_process_run_equals_the_episode_function(spec, plant):
 
 def test_an_episode_error_is_raised_in_process_and_recorded_otherwise():
     # IPO with a 5-step plan in a 10-step episode fails at step 5 (a real run-time failure)
-    doc = _doc(ControllerSpec("ipo", n_steps=5), PlantSpec("com"))
+    doc = _doc(IPOConfig(n_steps=5), COMConfig())
     doc["params"]["episode_s"] = 1.0
     [run] = presets.run(doc)
     assert run.outcome.record["status"] == "failed" and run.outcome.record["error"]

@@ -15,10 +15,10 @@ from sumo_acc.batch import WorkerPool, load_batch, load_episodes, load_trajector
 from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.runner import run_batches
 from sumo_acc.cli import main
-from sumo_acc.controllers import ControllerSpec
+from sumo_acc.controllers.mpc_config import MPCConfig
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
 
 
 def test_serial_run_matches_single_episodes(small_batch: Path, tmp_path: Path) -> None:
@@ -30,9 +30,9 @@ def test_serial_run_matches_single_episodes(small_batch: Path, tmp_path: Path) -
     params = ACCParams(episode_s=1.0)
     for row in df.itertuples():
         res = com_episode(
-            ControllerSpec("mpc", horizon=row.horizon),
+            MPCConfig(horizon=row.horizon),
             (row.e0, row.ev0, row.a0),
-            PlantSpec("com", row.delay),
+            COMConfig(delay=row.delay),
             params=params,
         )
         assert row.cost == pytest.approx(res.summary["cost"], rel=1e-9)
@@ -114,9 +114,9 @@ def test_process_pool_equals_serial(small_batch: Path, tmp_path: Path, stable) -
 
 def test_controller_cache_reuses_solvers() -> None:
     p = ACCParams(episode_s=0.7)  # a key no other test of this process has used
-    a, build_a = cached_controller(ControllerSpec("mpc", horizon=0.3), p)
-    b, build_b = cached_controller(ControllerSpec("mpc", horizon=0.3), p)
-    c, _ = cached_controller(ControllerSpec("mpc", horizon=0.4), p)
+    a, build_a = cached_controller(MPCConfig(horizon=0.3), p)
+    b, build_b = cached_controller(MPCConfig(horizon=0.3), p)
+    c, _ = cached_controller(MPCConfig(horizon=0.4), p)
     assert a is b and build_a > 0 and build_b == 0.0 and c is not a
 
 
@@ -152,7 +152,7 @@ def test_lead_acceleration_matches_closed_form(write, tmp_path: Path) -> None:
     rep = run_batch(load_batch(path), tmp_path, workers=0, progress=False)
     row = rep.table.iloc[0]
     res = com_episode(
-        ControllerSpec("mpc", horizon=1.0),
+        MPCConfig(horizon=1.0),
         (0.0, 0.0, 0.0),
         params=ACCParams(episode_s=2.0),
         lead_accel=lambda t: -1.0,

@@ -5,8 +5,8 @@ import pytest
 import torch as th
 from stable_baselines3 import DDPG
 
-from sumo_acc.controllers import CONTROLLERS, Controller, ControllerSpec, make_controller
-from sumo_acc.controllers.drl import DRLController, default_agent_path, numpy_actor
+from sumo_acc.controllers import CONTROLLERS, Controller, make_controller
+from sumo_acc.controllers.drl import DRLConfig, DRLController, default_agent_path, numpy_actor
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.observation import Observation
@@ -31,7 +31,7 @@ def agent(tmp_path_factory):
 
 def test_registered_and_protocol(agent):
     assert "drl" in CONTROLLERS
-    ctrl = make_controller(ControllerSpec("drl", agent=agent[1]))
+    ctrl = make_controller(DRLConfig(agent=agent[1]))
     assert isinstance(ctrl, Controller) and ctrl.name == "drl"
 
 
@@ -78,7 +78,7 @@ def test_save_load_round_trip_identical_actions(agent, tmp_path):
 
 
 def test_episode_uses_controller_on_the_com(agent):
-    res = com_episode(ControllerSpec("drl", agent=agent[1]), [5.0, 5.0, 0.0])
+    res = com_episode(DRLConfig(agent=agent[1]), [5.0, 5.0, 0.0])
     assert res.summary["status"] == "ok" and res.summary["steps"] == 200
     assert np.isfinite(res.summary["cost"])
 
@@ -135,7 +135,7 @@ def test_folded_actor_has_three_affine_layers(agent):
 
 
 def test_shipped_agent_is_the_default():
-    ctrl = make_controller(ControllerSpec("drl"))
+    ctrl = make_controller(DRLConfig())
     assert ctrl.agent == default_agent_path()
     assert default_agent_path().stat().st_size < 1_000_000
     assert ctrl.metadata["seed"] is not None and "validation" in ctrl.metadata

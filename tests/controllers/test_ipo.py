@@ -8,6 +8,7 @@ from sumo_acc.controllers import IPO
 from sumo_acc.controllers._shooting import shooting_cost_expr
 from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0
+from sumo_acc.plants import plant_config
 
 
 @pytest.fixture(scope="module")
@@ -134,9 +135,8 @@ class _Replay:
 
 def _closed_loop_cost(ctrl, params, delay, x0=SINGLE_X0):
     from sumo_acc.experiment import com_episode
-    from sumo_acc.plants import PlantSpec
 
-    res = com_episode(ctrl, x0, PlantSpec("com", delay), params=params)
+    res = com_episode(ctrl, x0, plant_config("com", delay=delay), params=params)
     assert res.summary["completed"]
     return res.summary["cost"]
 

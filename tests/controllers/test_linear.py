@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sumo_acc.cli import main
-from sumo_acc.controllers import CONTROLLERS, Controller, ControllerSpec, make_controller
+from sumo_acc.controllers import CONTROLLERS, Controller, make_controller
 from sumo_acc.controllers.linear import LinearACC, LinearACCConfig, closed_loop_matrix
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
@@ -25,7 +25,7 @@ PRESETS = {
 
 def test_registered_and_follows_the_protocol(params):
     assert "linear" in CONTROLLERS
-    ctrl = make_controller(ControllerSpec("linear"), params)
+    ctrl = make_controller(LinearACCConfig(), params)
     assert isinstance(ctrl, Controller)
     assert isinstance(ctrl, LinearACC) and ctrl.config == LinearACCConfig()
 

@@ -3,11 +3,20 @@
 import numpy as np
 import pytest
 
-from sumo_acc.controllers import CONTROLLERS, IPO, MPC, Controller, ControllerSpec, make_controller
+from sumo_acc.controllers import (
+    CONTROLLERS,
+    IPO,
+    MPC,
+    Controller,
+    controller_config,
+    make_controller,
+)
+from sumo_acc.controllers.ipo_config import IPOConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0
+from sumo_acc.plants.com import COMConfig
 
 
 @pytest.fixture(scope="module")
@@ -62,10 +71,10 @@ def test_reset_clears_warm_start_and_counters(params):
     assert mpc.diagnostics()["solves"] == 0 and mpc._warm is None
 
 
-@pytest.mark.parametrize("kind", ["mpc", "ipo"])
-def test_registered_controllers_follow_the_protocol(params, kind):
+@pytest.mark.parametrize("kind, fields", [("mpc", {"horizon": 1.0}), ("ipo", {})])
+def test_registered_controllers_follow_the_protocol(params, kind, fields):
     assert kind in CONTROLLERS
-    ctrl = make_controller(ControllerSpec(kind, horizon=1.0), params)
+    ctrl = make_controller(controller_config(kind, **fields), params)
     assert isinstance(ctrl, Controller)
 
 
@@ -77,7 +86,7 @@ def test_bad_horizon(params, horizon):
 
 def test_unknown_controller_and_solver(params):
     with pytest.raises(UserInputError, match="unknown controller 'pid'"):
-        make_controller(ControllerSpec("pid"), params)
+        make_controller(controller_config("pid"), params)
     with pytest.raises(UserInputError, match="solver"):
         MPC(params, 1.0, solver="qp")
 
@@ -95,9 +104,8 @@ def _loop(params, delay):
 
 @pytest.mark.parametrize("mpc_kwargs", [{"delay": 0.0}, {"delay": None, "tau": None}])
 def test_delay_zero_is_the_paper_mpc_bitwise(params, mpc_kwargs):
-    from sumo_acc.plants import PlantSpec
 
-    plant = PlantSpec("com", 0.4)
+    plant = COMConfig(delay=0.4)
     a = com_episode(MPC(params), SINGLE_X0, plant, params=params)
     b = com_episode(MPC(params, **mpc_kwargs), SINGLE_X0, plant, params=params)
     assert a.rows == b.rows
@@ -148,9 +156,8 @@ def test_mismatched_mpc_predicts_with_its_assumed_delay_and_tau(params):
 
 
 def test_delay_aware_mpc_is_near_the_delayed_optimum(params):
-    from sumo_acc.plants import PlantSpec
 
-    plant = PlantSpec("com", 0.4)
+    plant = COMConfig(delay=0.4)
     best = com_episode(IPO(params, delay=0.4), SINGLE_X0, plant, params=params).summary["cost"]
     paper = com_episode(MPC(params), SINGLE_X0, plant, params=params).summary["cost"]
     aware = com_episode(MPC(params, delay=0.4), SINGLE_X0, plant, params=params).summary["cost"]
@@ -160,9 +167,8 @@ def test_delay_aware_mpc_is_near_the_delayed_optimum(params):
 
 @pytest.mark.parametrize("method", ["riccati", "dense"])
 def test_delay_aware_newton_and_ipopt_give_the_same_episode(params, method):
-    from sumo_acc.plants import PlantSpec
 
-    plant = PlantSpec("com", 0.25)
+    plant = COMConfig(delay=0.25)
     costs = [
         com_episode(
             MPC(params, horizon=2.0, delay=0.25, solver=s, newton_method=method),
@@ -180,16 +186,14 @@ def test_bad_mpc_delay_and_tau(params):
         MPC(params, delay=-1.0)
     with pytest.raises(UserInputError, match="MPC tau"):
         MPC(params, tau=0.0)
-    with pytest.raises(UserInputError, match="does not apply to drl"):
-        from sumo_acc.controllers import check_spec
-
-        check_spec(ControllerSpec("drl", model_delay=0.2), params)
+    with pytest.raises(UserInputError, match="model_delay"):
+        controller_config("drl", model_delay=0.2)
 
 
 def test_auto_delay_is_the_plants(params):
     from sumo_acc.controllers import with_plant_delay
 
-    spec = ControllerSpec("ipo", model_delay="auto")
+    spec = IPOConfig(model_delay="auto")
     assert with_plant_delay(spec, 0.4).model_delay == 0.4
     assert with_plant_delay(spec, None).model_delay is None
-    assert with_plant_delay(ControllerSpec("ipo", model_delay=0.1), 0.4).model_delay == 0.1
+    assert with_plant_delay(IPOConfig(model_delay=0.1), 0.4).model_delay == 0.1

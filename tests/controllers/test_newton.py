@@ -15,14 +15,14 @@ from sumo_acc.controllers._newton import NewtonSolver
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.observation import Observation
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants import plant_config
 
 STATES = [[5, 5, 0], [-5, -5, -3], [-20, 2.5, 2], [2.5, -5, 2]]
 
 
 def _episode_cost(params, horizon, x0, method, compiled, delay=0.0):
     mpc = MPC(params, horizon, newton_method=method, compiled=compiled)
-    res = com_episode(mpc, x0, plant=PlantSpec("com", delay), params=params)
+    res = com_episode(mpc, x0, plant=plant_config("com", delay=delay), params=params)
     assert res.summary["solver_failures"] == 0
     return res.summary["cost"]
 

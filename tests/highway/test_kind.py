@@ -7,14 +7,15 @@ from pathlib import Path
 import pytest
 
 from sumo_acc.batch import SCENARIO_KINDS, load_batch, run_batch
-from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.controllers import make_controller
+from sumo_acc.controllers.linear import LinearACCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.highway import HighwayScenario
 from sumo_acc.highway import kind as hw_kind
 from sumo_acc.highway.kind import HIGHWAY_KEYS, HighwayCase
 from sumo_acc.highway.runner import highway_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
 
 BATCH = """
 [batch]
@@ -53,9 +54,9 @@ def test_batch_row_equals_direct_episode(tmp_path: Path) -> None:
     assert list(table["highway_vehicles"]) == [8, 8]
     assert table["episode_id"].nunique() == 2
     sc = HighwayScenario(lanes=3, vehicles=8, density=2.0, duration_s=2.0)
-    ctrl = make_controller(ControllerSpec("linear"), ACCParams())
+    ctrl = make_controller(LinearACCConfig(), ACCParams())
     for row in table.itertuples():
-        direct = highway_episode(ctrl, sc, PlantSpec("com"), (5.0, 0.0, 0.0), 20.0, seed=row.seed)
+        direct = highway_episode(ctrl, sc, COMConfig(), (5.0, 0.0, 0.0), 20.0, seed=row.seed)
         assert row.cost == pytest.approx(direct.summary["cost"], rel=1e-12)
 
 

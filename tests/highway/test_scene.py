@@ -7,14 +7,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sumo_acc.controllers import Controller, ControllerSpec, make_controller
+from sumo_acc.controllers import Controller, controller_config, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.highway import HighwayScenario
 from sumo_acc.highway.runner import highway_episode, highway_params
 from sumo_acc.highway.scene import HighwayScene, ScriptedVehicle
 from sumo_acc.loop import ControlLoop, EpisodeResult, run_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant, plant_config
+from sumo_acc.plants.com import COMConfig
+from sumo_acc.plants.prius.params import HFMConfig
 from sumo_acc.scene import PointLeadScene, Scene
 
 CONTROLLERS = ("linear", "mpc", "drl")
@@ -37,7 +39,7 @@ def com_episode(
     """The same controller behind ``PointLeadScene`` with the scripted acceleration."""
     p = params or ACCParams()
     ctrl = _controller(kind, p)
-    with ControlLoop(PointLeadScene(profile), make_plant(PlantSpec(plant), p), p) as loop:
+    with ControlLoop(PointLeadScene(profile), make_plant(plant_config(plant), p), p) as loop:
         return run_episode(ctrl, loop, np.array(x0), v0)
 
 
@@ -48,7 +50,8 @@ DENSE = HighwayScenario(vehicles=12, density=2.0, duration_s=6.0)
 
 
 def _controller(kind: str, p: ACCParams) -> Controller:
-    return make_controller(ControllerSpec(kind, horizon=2.0), p)
+    fields = {"horizon": 2.0} if kind == "mpc" else {}
+    return make_controller(controller_config(kind, **fields), p)
 
 
 def test_is_a_scene() -> None:
@@ -60,7 +63,7 @@ def test_equals_com_scene_on_an_empty_road(kind: str) -> None:
     """Ego written back from the plant, lead scripted: highway-env = PointLeadScene to rounding."""
     p = highway_params(EMPTY)
     ref = com_episode(kind, PROFILE, X0, V0, params=p)
-    res = highway_episode(_controller(kind, p), EMPTY, PlantSpec("com"), X0, V0, p)
+    res = highway_episode(_controller(kind, p), EMPTY, COMConfig(), X0, V0, p)
     assert res.summary["status"] == "ok" and res.summary["steps"] == 100
     assert res.summary["cost"] == pytest.approx(ref.summary["cost"], rel=1e-9)
     for col in ("gap", "e", "e_v", "u", "v_lead", "v_ego"):
@@ -77,7 +80,7 @@ def test_hfm_plant_and_substeps_change_nothing_but_rounding() -> None:
     fine = replace(EMPTY, simulation_frequency=30)
     p = highway_params(fine)
     ref = com_episode("linear", PROFILE, X0, V0, plant="hfm", params=p)
-    res = highway_episode(_controller("linear", p), fine, PlantSpec("hfm"), X0, V0, p)
+    res = highway_episode(_controller("linear", p), fine, HFMConfig(), X0, V0, p)
     assert res.summary["cost"] == pytest.approx(ref.summary["cost"], rel=1e-9)
 
 
@@ -90,7 +93,7 @@ def test_lead_cycle_is_the_sumo_replay_profile() -> None:
     speeds = sc.cycle_speeds(p)
     assert speeds is not None
     np.testing.assert_allclose(speeds[0] + np.cumsum(profile) * p.dt, speeds[1:], atol=1e-9)
-    res = highway_episode(_controller("linear", p), sc, PlantSpec("com"), (0.0, 0.0, 0.0), None, p)
+    res = highway_episode(_controller("linear", p), sc, COMConfig(), (0.0, 0.0, 0.0), None, p)
     ref = com_episode("linear", tuple(profile), (0.0, 0.0, 0.0), float(speeds[0]), params=p)
     assert res.summary["cost"] == pytest.approx(ref.summary["cost"], rel=1e-9)
     np.testing.assert_allclose([r["v_lead"] for r in res.rows], speeds[:300], atol=1e-9)
@@ -99,7 +102,7 @@ def test_lead_cycle_is_the_sumo_replay_profile() -> None:
 def _loop(sc: HighwayScenario, seed: int) -> tuple[HighwayScene, ControlLoop]:
     p = highway_params(sc)
     scene = HighwayScene(sc, seed=seed)
-    return scene, ControlLoop(scene, make_plant(PlantSpec("com"), p), p)
+    return scene, ControlLoop(scene, make_plant(COMConfig(), p), p)
 
 
 def test_ego_in_highway_env_is_the_plant_and_leader_is_nearest_ahead() -> None:
@@ -133,8 +136,8 @@ def test_traffic_is_seeded() -> None:
     """Same seed: the same episode; another seed: other traffic (its start positions differ)."""
     p = highway_params(DENSE)
     ctrl = _controller("linear", p)
-    a = highway_episode(ctrl, DENSE, PlantSpec("com"), X0, V0, p, seed=7)
-    b = highway_episode(ctrl, DENSE, PlantSpec("com"), X0, V0, p, seed=7)
+    a = highway_episode(ctrl, DENSE, COMConfig(), X0, V0, p, seed=7)
+    b = highway_episode(ctrl, DENSE, COMConfig(), X0, V0, p, seed=7)
     assert a.rows == b.rows
     starts = []
     for seed in (7, 8):
@@ -154,7 +157,7 @@ def test_leader_ids_logged_and_changes_recorded() -> None:
         res = highway_episode(
             _controller("linear", ACCParams()),
             sc,
-            PlantSpec("com"),
+            COMConfig(),
             (20.0, 5.0, 0.0),
             20.0,
             seed=seed,
@@ -179,7 +182,7 @@ def test_ego_collision_ends_the_episode() -> None:
     """Closing at 15 m/s from a 2.5 m gap: no controller within [-3, 2] m/s^2 stops in time."""
     sc = HighwayScenario(vehicles=0, lead_model="scripted", duration_s=5.0)
     res = highway_episode(
-        _controller("linear", ACCParams()), sc, PlantSpec("com"), (-20.0, -15.0, 0.0), 20.0
+        _controller("linear", ACCParams()), sc, COMConfig(), (-20.0, -15.0, 0.0), 20.0
     )
     s = res.summary
     assert s["status"] == "collision" and s["collision_vehicles"] == ["ego", "lead"]

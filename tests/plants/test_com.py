@@ -7,8 +7,8 @@ import pytest
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.model import ego_step
-from sumo_acc.plants import PLANTS, EgoState, Plant, PlantSpec, make_plant
-from sumo_acc.plants.com import COMPlant
+from sumo_acc.plants import PLANTS, EgoState, Plant, make_plant, plant_config
+from sumo_acc.plants.com import COMConfig, COMPlant
 
 
 def test_is_a_plant(params):
@@ -73,10 +73,10 @@ def test_bad_delay(params, delay):
 
 def test_registry(params):
     assert "com" in PLANTS
-    plant = make_plant(PlantSpec("com", 0.2), params)
+    plant = make_plant(COMConfig(delay=0.2), params)
     assert plant.delay == 0.2
     with pytest.raises(UserInputError, match="unknown plant 'nope'"):
-        make_plant(PlantSpec("nope"), params)
+        make_plant(plant_config("nope"), params)
 
 
 def _lag(t: float, s0: float, v0: float, a0: float, u: float, tau: float) -> tuple[float, float]:

@@ -11,9 +11,10 @@ import pytest
 from sumo_acc.cli import main
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec, make_plant
+from sumo_acc.plants import make_plant, plant_config
 from sumo_acc.plants.base import EgoState, Plant
 from sumo_acc.plants.prius import PriusParams, PriusPlant
+from sumo_acc.plants.prius.params import HFMConfig
 from sumo_acc.plants.prius.validation import (
     CYCLES,
     accel_at_speed,
@@ -28,17 +29,17 @@ from sumo_acc.plants.prius.validation import (
 
 
 def test_registered_and_satisfies_protocol():
-    plant = make_plant(PlantSpec("hfm"))
+    plant = make_plant(HFMConfig())
     assert isinstance(plant, PriusPlant)
     assert isinstance(plant, Plant)
     assert plant.delay == pytest.approx(0.2)  # None = the paper's 0.2 s
-    assert make_plant(PlantSpec("hfm", 0.0)).delay == 0.0
+    assert make_plant(HFMConfig(delay=0.0)).delay == 0.0
 
 
 @pytest.mark.parametrize("delay", [0.015, -0.1, float("nan"), 0.2001])
 def test_bad_delay_is_one_line_error(delay):
     with pytest.raises(UserInputError) as err:
-        make_plant(PlantSpec("hfm", delay))
+        make_plant(HFMConfig(delay=delay))
     assert "\n" not in str(err.value)
 
 
@@ -204,7 +205,7 @@ def test_free_delay_fit_finds_the_plant_delay():
 
 @pytest.mark.parametrize("kind", ["com", "hfm"])
 def test_plants_share_the_protocol(kind):
-    plant = make_plant(PlantSpec(kind, 0.2))
+    plant = make_plant(plant_config(kind, delay=0.2))
     ego = plant.reset(EgoState(1.0, 20.0, 0.0))
     assert ego == EgoState(1.0, 20.0, 0.0) or ego.a == pytest.approx(0.0, abs=1e-9)
     for _ in range(30):

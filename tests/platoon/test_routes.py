@@ -6,8 +6,7 @@ import pytest
 from sumo_acc.controllers.linear import LinearACC
 from sumo_acc.errors import UserInputError
 from sumo_acc.paths import project_root
-from sumo_acc.plants import PlantSpec
-from sumo_acc.plants.com import COMPlant
+from sumo_acc.plants.com import COMConfig, COMPlant
 from sumo_acc.traffic.platoon import (
     load_platoon,
     route_controllers,
@@ -29,7 +28,7 @@ def test_each_car_gets_its_params():
     platoon = load_platoon(ROUTES / "platoon5_dip.rou.xml")
     p = platoon.scenario
     ctrls = route_controllers(platoon, "mpc", _params(p))
-    plants = route_plants(platoon, PlantSpec(), _params(p))
+    plants = route_plants(platoon, COMConfig(), _params(p))
     lin = ctrls[2]
     assert isinstance(lin, LinearACC) and (lin.config.k_e, lin.config.k_v) == (0.2, 1.0)
     assert isinstance(plants[3], COMPlant) and plants[3].delay == 0.2

@@ -10,8 +10,8 @@ import pytest
 from stable_baselines3.common.logger import configure
 
 from sumo_acc.cli import main
-from sumo_acc.controllers import ControllerSpec, make_controller
-from sumo_acc.controllers.drl import numpy_actor
+from sumo_acc.controllers import make_controller
+from sumo_acc.controllers.drl import DRLConfig, numpy_actor
 from sumo_acc.envs.com_env import CarFollowingEnv
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import TRAINING_RANGE, ACCParams
@@ -230,7 +230,7 @@ def test_cli_end_to_end_files_and_agent(jax_run):
     costs = [float(r["val_cost"]) for r in rows] + [float(r["val_cost_avg"]) for r in rows]
     assert run["best_val_cost"] == pytest.approx(min(costs))
     # the agent file works unchanged in the DRL controller, and scores what validation said
-    ctrl = make_controller(ControllerSpec("drl", agent=out / BEST))
+    ctrl = make_controller(DRLConfig(agent=out / BEST))
     assert com_episode(ctrl, [5.0, 5.0, 0.0]).summary["status"] == "ok"
     cost = episode_costs(ctrl.actor, validation_states(2)).mean()
     assert cost == pytest.approx(run["best_val_cost"], rel=1e-9)

@@ -4,6 +4,7 @@ import torch as th
 from stable_baselines3 import DDPG
 from torch import nn
 
+from sumo_acc.controllers.drl import DRLConfig
 from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
 from sumo_acc.rl.policies import ScaledAdam, ScaledObs
@@ -157,7 +158,7 @@ def test_n_step_returns_use_sb3_n_step_buffer(tiny_config):
 def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(
     tiny_config, tmp_path, dead_zone
 ):
-    from sumo_acc.controllers import ControllerSpec, make_controller
+    from sumo_acc.controllers import make_controller
     from sumo_acc.rl.policies import PinnedMLP
 
     params = ACCParams()
@@ -170,7 +171,7 @@ def test_pinned_actor_gives_u_zero_at_equilibrium_before_and_after_training(
         assert params.action_to_u(float(action[0])) == pytest.approx(0.0, abs=1e-6)
         model.learn(400)
     model.save(tmp_path / "pinned.zip")
-    ctrl = make_controller(ControllerSpec("drl", agent=tmp_path / "pinned.zip"))
+    ctrl = make_controller(DRLConfig(agent=tmp_path / "pinned.zip"))
     assert ctrl.act(Observation.exact(np.zeros(3))) == pytest.approx(0.0, abs=1e-6)
     # the numpy actor (offset folded into the last bias) is the torch actor
     obs = np.random.default_rng(0).uniform(-5, 5, (50, 3)).astype(np.float32)

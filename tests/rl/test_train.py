@@ -11,7 +11,8 @@ import pytest
 import torch as th
 from stable_baselines3 import DDPG
 
-from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.controllers import make_controller
+from sumo_acc.controllers.drl import DRLConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import GRIDS, TRAINING_RANGE
@@ -63,7 +64,7 @@ def test_best_model_is_the_validated_one(run_dir):
 
 
 def test_trained_agent_runs_as_controller(run_dir):
-    ctrl = make_controller(ControllerSpec("drl", agent=run_dir / BEST))
+    ctrl = make_controller(DRLConfig(agent=run_dir / BEST))
     res = com_episode(ctrl, [5.0, 5.0, 0.0])
     assert res.summary["status"] == "ok" and res.summary["steps"] == 200
     # the controller's episode cost is the evaluator's (same env, same policy)
@@ -140,7 +141,7 @@ def test_other_algorithms_train_and_control(algo, tiny_config, tmp_path):
         tensorboard=False,
     )
     assert np.isfinite(res.best_val_cost)
-    ctrl = make_controller(ControllerSpec("drl", agent=tmp_path / BEST))
+    ctrl = make_controller(DRLConfig(agent=tmp_path / BEST))
     assert com_episode(ctrl, [0.0, 0.0, 0.0]).summary["status"] == "ok"
 
 

@@ -12,7 +12,7 @@ from sumo_acc.batch.scenarios import SCENARIO_KINDS
 from sumo_acc.controllers import SumoBuiltinACC
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
 from sumo_acc.traffic import EGO_ID, SumoSetup, sumo_episode
 from sumo_acc.traffic.options import LOOP_OPTIONS, check_options, parse_options
 from sumo_acc.traffic.scenario import sumo_options
@@ -73,7 +73,7 @@ def _run(tmp_path: Path, options: dict[str, str], backend: str = "libsumo", **se
     res = sumo_episode(
         SumoBuiltinACC(P),
         ROUTES / "cutin.rou.xml",
-        PlantSpec("com"),
+        COMConfig(),
         seed=2,
         sumo=SumoSetup(backend, options=tuple(check_options(options, "test").items()), **setup),
     )
@@ -149,7 +149,7 @@ def test_batch_sumo_options_reach_sumo(tmp_path: Path) -> None:
     }
     (case,) = kind.expand(table, "b.toml [[scenarios]] s", tmp_path, P)
     assert case.config()["sumo_options"].startswith("fcd-output=")
-    res = kind.episode(case, SumoBuiltinACC(P), PlantSpec("com"), P, 0)
+    res = kind.episode(case, SumoBuiltinACC(P), COMConfig(), P, 0)
     assert res.summary["status"] == "ok"
     assert all(v.get("acceleration") is not None for ts in _steps(fcd) for v in ts)
     bad = {**table, "sumo_options": {"step-length": 0.2}}

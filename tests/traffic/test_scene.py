@@ -6,6 +6,7 @@ Real SUMO through libsumo; each test closes its simulation (one per process).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -15,7 +16,8 @@ from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PLANTS, PlantSpec, make_plant
+from sumo_acc.plants import PLANTS, make_plant, plant_config
+from sumo_acc.plants.com import COMConfig
 from sumo_acc.traffic import SumoScene, load_scenario, sumo_episode
 from sumo_acc.traffic.runner import bind_scene, initial_speed, scenario_params
 
@@ -24,24 +26,24 @@ from .conftest import ROUTES, Scripted, route_text, write_cycle_route, write_rou
 P = ACCParams()
 
 
-COM = PlantSpec("com")
+COM = COMConfig()
 
 
-def _loop(route: Path | str, plant: PlantSpec = COM, seed: int = 0) -> ControlLoop:
+def _loop(route: Path | str, plant: Any = COM, seed: int = 0) -> ControlLoop:
     sc = load_scenario(route)
     p = scenario_params(sc, P)
     return ControlLoop(SumoScene(sc, seed=seed), make_plant(plant, p), p)
 
 
-WRITE_BACK_PLANTS = [PlantSpec("com", delay=0.2), PlantSpec("com", delay=0.15)] + [
-    PlantSpec(kind) for kind in sorted(PLANTS)
+WRITE_BACK_PLANTS = [COMConfig(delay=0.2), COMConfig(delay=0.15)] + [
+    plant_config(kind) for kind in sorted(PLANTS)
 ]
 
 
 @pytest.mark.parametrize(
     "plant", WRITE_BACK_PLANTS, ids=[f"{p.kind}-delay{p.delay}" for p in WRITE_BACK_PLANTS]
 )
-def test_sumo_ego_matches_the_plant_every_step(plant: PlantSpec) -> None:
+def test_sumo_ego_matches_the_plant_every_step(plant: Any) -> None:
     """SUMO's ego position and speed equal the plant's integration to 1 cm and 1e-6 m/s."""
     t = np.arange(200) * P.dt
     u = -0.5 + 2.0 * np.sin(2 * np.pi * t / 4.0)  # [m/s^2], within [-3, 2] once clipped
@@ -68,7 +70,7 @@ def test_lead_replays_its_cycle_exactly_and_the_cycle_completes(name: str) -> No
     speeds = sc.lead_cycle.resample(p.dt)
     dist = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * p.dt)])
     ctrl = SumoBuiltinACC(p)
-    with ControlLoop(SumoScene(sc), make_plant(PlantSpec(), p), p) as loop:
+    with ControlLoop(SumoScene(sc), make_plant(COMConfig(), p), p) as loop:
         bind_scene(ctrl, loop.scene)
         loop.reset(sc.x0, sc.v0)
         s0 = loop.scene.sumo_vehicle("lead")[0]
@@ -89,8 +91,8 @@ def test_consistency_with_the_pure_com_episode_mpc() -> None:
     """Constant-speed lead, COM plant, MPC h = 5 s: SUMO cost = pure-COM cost within 0.1 %."""
     mpc = MPC(P, horizon=5.0)
     x0 = [5.0, 5.0, 0.0]
-    sumo = sumo_episode(mpc, ROUTES / "constant.rou.xml", PlantSpec("com"), x0, 20.0)
-    com = com_episode(mpc, x0, PlantSpec("com"), v0=20.0)
+    sumo = sumo_episode(mpc, ROUTES / "constant.rou.xml", COMConfig(), x0, 20.0)
+    com = com_episode(mpc, x0, COMConfig(), v0=20.0)
     assert sumo.summary["status"] == "ok" and sumo.summary["steps"] == com.summary["steps"] == 200
     rel = abs(sumo.summary["cost"] - com.summary["cost"]) / com.summary["cost"]
     assert rel < 1e-3
@@ -99,10 +101,10 @@ def test_consistency_with_the_pure_com_episode_mpc() -> None:
 
 @pytest.mark.parametrize(
     "plant",
-    [PlantSpec("com", delay=0.2), *(PlantSpec(k) for k in sorted(PLANTS) if k != "com")],
+    [COMConfig(delay=0.2), *(plant_config(k) for k in sorted(PLANTS) if k != "com")],
     ids=lambda p: f"{p.kind}-delay{p.delay}",
 )
-def test_consistency_with_other_plants_scripted_commands(plant: PlantSpec) -> None:
+def test_consistency_with_other_plants_scripted_commands(plant: Any) -> None:
     """Same check with a delayed COM or the HFM and a fixed command sequence (no solver)."""
     u = list(-0.4 + 0.6 * np.sin(np.arange(200) * 0.07))  # [m/s^2], the ego falls back: no contact
     x0 = [2.0, -1.0, 0.5]
@@ -256,10 +258,10 @@ def test_a_cutter_departing_later_cuts_in_too(tmp_path: Path) -> None:
     assert s["cutin_t"] == pytest.approx(8.9 + 3.0, abs=0.15)
 
 
-@pytest.mark.parametrize("plant", [PlantSpec(k) for k in sorted(PLANTS)] + [PlantSpec("com", 0.2)])
-def test_stop_and_go_never_reverses_in_the_plant_or_in_sumo(
-    tmp_path: Path, plant: PlantSpec
-) -> None:
+@pytest.mark.parametrize(
+    "plant", [plant_config(k) for k in sorted(PLANTS)] + [COMConfig(delay=0.2)]
+)
+def test_stop_and_go_never_reverses_in_the_plant_or_in_sumo(tmp_path: Path, plant: Any) -> None:
     """Stop-and-go lead, SUMO's ACC: the ego stops and is held (v = 0, a = 0), never backwards,
     and SUMO's ego shows the same standstill (docs/plants.md, "Standstill")."""
     stops = [(0, 0), (6, 8), (10, 8), (16, 0), (24, 0), (30, 6), (34, 0), (40, 0)]

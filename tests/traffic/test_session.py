@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sumo_acc.controllers import ControllerSpec, make_controller
+from sumo_acc.controllers import controller_config, make_controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.loop import EpisodeResult
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants import plant_config
 from sumo_acc.plants.base import EgoState
 from sumo_acc.traffic import SumoScene, SumoSession, SumoSetup, load_scenario, sumo_episode
 from sumo_acc.traffic.session import SessionBusyError, check_display, session_open
@@ -78,11 +78,11 @@ def test_gui_without_a_display_is_one_line(monkeypatch: pytest.MonkeyPatch) -> N
 
 
 def _episode(backend: str, controller: str, plant: str, route: str) -> EpisodeResult:
-    spec = ControllerSpec(controller, horizon=2.0)
+    spec = controller_config(controller, horizon=2.0 if controller == "mpc" else None)
     return sumo_episode(
         make_controller(spec, P),
         ROUTES / f"{route}.rou.xml",
-        PlantSpec(plant),
+        plant_config(plant),
         seed=7,
         sumo=SumoSetup(backend=backend),
     )

@@ -7,7 +7,7 @@ from sumo_acc.controllers.drl import DRLController
 from sumo_acc.controllers.linear import LinearACC
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants.com import COMConfig
 from sumo_acc.traffic import sumo_episode
 from sumo_acc.traffic.platoon import load_platoon, sumo_platoon_episode
 
@@ -23,7 +23,7 @@ def test_route_file_convention():
     assert load_platoon(ROUTES / "constant.rou.xml").vehicles == ("ego",)
 
 
-@pytest.mark.parametrize("plant", [PlantSpec("com"), PlantSpec("com", 0.3)])
+@pytest.mark.parametrize("plant", [COMConfig(), COMConfig(delay=0.3)])
 def test_one_controlled_vehicle_is_the_sumo_episode(plant):
     """A scenario file without followers runs as sumo_episode does, to the bit."""
     p = ACCParams()
