@@ -67,7 +67,8 @@ def test_grid_table_is_the_batch_files_episodes_under_the_reports_arithmetic(tmp
     from sumo_acc.controllers.ipo_config import IPOConfig
     from sumo_acc.controllers.linear import LinearACCConfig
     from sumo_acc.params import ACCParams
-    from sumo_acc.report.results import IPO, Method as Key, pct, pick, with_methods
+    from sumo_acc.report.results import IPO, pct, pick, with_methods
+    from sumo_acc.report.results import Method as Key
     from sumo_acc.report.sec42 import per_state_increase
 
     methods = [Method("linear", LinearACCConfig()), Method("IPO", IPOConfig())]
