@@ -349,56 +349,74 @@ class ControlLoop(VehicleLoop):
 
 
 class RunLog:
-    """Per-step arrays of N vehicles, preallocated for ``steps`` steps (row i = vehicle i).
+    """The per-step log of N vehicles, stacked into (N, T) arrays by :meth:`finish`.
 
-    Each vehicle's row is contiguous, so its sums add in the order of a one-vehicle log.
+    A step keeps its values as the loop made them (floats for one ego, arrays for N): the loop
+    and the scenes build new ones every step, so nothing is copied per step. Each vehicle's row
+    of the stacked arrays is contiguous, so its sums add in the order of a one-vehicle log.
     """
 
-    def __init__(self, n: int, steps: int) -> None:
-        self.n, self.k = n, 0
-        self.columns = {c: np.empty((n, steps)) for c in STATE_COLUMNS}
-        self.solve = np.empty((n, steps))
-        self.plant_columns: dict[str, np.ndarray] = {}
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self._steps: list[tuple[Any, ...]] = []
+        self._signals: list[list[dict[str, float]]] = []
+
+    @property
+    def k(self) -> int:
+        """Steps logged."""
+        return len(self._signals)
 
     def record(self, loop: VehicleLoop, u: np.ndarray, solve: np.ndarray) -> None:
         """The step before it is taken: true states, commands, leaders, controller times."""
-        k, c, x, m, lead = self.k, self.columns, loop.state, loop.motion, loop.leaders
-        c["t"][:, k] = k * loop.params.dt
-        c["e"][:, k], c["e_v"][:, k], c["a"][:, k] = x[..., 0], x[..., 1], x[..., 2]
-        c["u"][:, k] = u
-        c["s_ego"][:, k], c["v_ego"][:, k] = m.s, m.v
-        c["v_lead"][:, k], c["a_lead"][:, k], c["gap"][:, k] = lead.v, lead.a, lead.gap
-        self.solve[:, k] = solve
+        m, lead = loop.motion, loop.leaders
+        self._steps.append((loop.state, u, m.s, m.v, lead.v, lead.a, lead.gap, solve))
 
     def signals(self, plants: Sequence[Plant]) -> None:
         """The plants' per-step signals of the step just taken."""
-        k = self.k
-        for i, plant in enumerate(plants):
-            for key, value in plant.signals().items():
-                col = self.plant_columns.get(key)
-                if col is None:
-                    col = self.plant_columns[key] = np.full(self.columns["t"].shape, math.nan)
-                col[i, k] = value
-        self.k = k + 1
+        self._signals.append([plant.signals() for plant in plants])
 
-    def finish(self, params: ACCParams) -> dict[str, np.ndarray]:
-        """All columns over the steps run, stage costs included (shape (N, steps)).
+    def _stacked(self, values: Sequence[Any], *shape: int) -> np.ndarray:
+        """Per-step values as one array of shape (N, steps, *shape), each row contiguous."""
+        arr = np.array(values, dtype=float).reshape(len(values), self.n, *shape)
+        return np.ascontiguousarray(arr.swapaxes(0, 1))
 
-        Stage costs come from :func:`~sumo_acc.model.cost_terms` element by element (the cost
-        does not feed back, so it is computed once, after the run).
+    def finish(self, params: ACCParams) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """All columns over the steps run (shape (N, steps)) and the controller times [s].
+
+        A controller time is NaN where the controller was not called. Stage costs come from
+        :func:`~sumo_acc.model.cost_terms` element by element (the cost does not feed back, so
+        it is computed once, after the run).
         """
-        k = self.k
-        out = {c: np.ascontiguousarray(v[:, :k]) for c, v in self.columns.items()}
-        e, u, a = out["e"], out["u"], out["a"]
-        out["jerk"] = (u - a) / params.tau
-        terms = np.empty((3, self.n, k))
-        for i in range(self.n):
-            for j, (ej, uj, aj) in enumerate(zip(e[i], u[i].tolist(), a[i], strict=True)):
+        k, n = self.k, self.n
+        x, u, s, v, v_lead, a_lead, gap, solve = zip(*self._steps, strict=True) if k else [()] * 8
+        xs = self._stacked(x, 3)
+        t = np.broadcast_to([j * params.dt for j in range(k)], (n, k))
+        out = {"t": np.ascontiguousarray(t)}
+        out.update(e=xs[..., 0].copy(), e_v=xs[..., 1].copy(), a=xs[..., 2].copy())
+        named = {"u": u, "s_ego": s, "v_ego": v, "v_lead": v_lead, "a_lead": a_lead, "gap": gap}
+        out.update({c: self._stacked(values) for c, values in named.items()})
+        out["jerk"] = (out["u"] - out["a"]) / params.tau
+        terms = np.empty((3, n, k))
+        for i in range(n):
+            rows = zip(out["e"][i], out["u"][i].tolist(), out["a"][i], strict=True)
+            for j, (ej, uj, aj) in enumerate(rows):
                 terms[:, i, j] = cost_terms(ej, uj, aj, params)
         out["c_e"], out["c_u"], out["c_j"] = terms
         out["cost"] = terms[0] + terms[1] + terms[2]
-        out.update({c: np.ascontiguousarray(v[:, :k]) for c, v in self.plant_columns.items()})
-        return out
+        out.update(self._signal_columns())
+        return out, self._stacked(solve)
+
+    def _signal_columns(self) -> dict[str, np.ndarray]:
+        """Each plant signal as (N, steps), NaN where a plant did not report it."""
+        cols: dict[str, np.ndarray] = {}
+        for j, step in enumerate(self._signals):
+            for i, signals in enumerate(step):
+                for key, value in signals.items():
+                    col = cols.get(key)
+                    if col is None:
+                        col = cols[key] = np.full((self.n, self.k), math.nan)
+                    col[i, j] = value
+        return cols
 
 
 @dataclass
@@ -425,29 +443,29 @@ def run_vehicles(
     n = loop.params.n_steps if n_steps is None else int(n_steps)
     t_start = time.perf_counter()
     loop.reset(x0, v0, seed, max((commands_wanted(c, p) for c, p in loop._pairs()), default=0))
-    log = RunLog(loop.n, n)
-    solve = np.zeros(loop.n)
+    log = RunLog(loop.n)
     status, events, detail = "ok", None, ""
+    unsolved = np.full(loop.n, math.nan)
     for k in range(n):
-        solve[:] = math.nan
+        solve = unsolved.copy()  # a new array per step: the log keeps it
         u = loop.act(solve)
-        bad = np.flatnonzero(~np.isfinite(u))
-        if bad.size:
-            i = int(bad[0])
+        us = u.tolist()
+        if not all(map(math.isfinite, us)):
+            i = next(i for i, ui in enumerate(us) if not math.isfinite(ui))
             whose = "" if loop.one else f" of {loop.vehicles[i]}"
             name = loop.controllers[i].name
-            detail = f"controller {name}{whose} returned {u[i]} at t={k * loop.params.dt:.1f} s"
+            detail = f"controller {name}{whose} returned {us[i]} at t={k * loop.params.dt:.1f} s"
             status = "nonfinite_action"
             break
         log.record(loop, u, solve)
-        out = loop.advance(u)
+        out = loop.advance(us)
         log.signals(loop.plants)
         if out.collision:
             status, events = "collision", out
             break
     wall = time.perf_counter() - t_start
-    cols = log.finish(loop.params)
-    return Finished(cols, log.solve[:, : log.k], n, wall, status, events, detail)
+    cols, times = log.finish(loop.params)
+    return Finished(cols, times, n, wall, status, events, detail)
 
 
 def vehicle_summary(loop: VehicleLoop, run: Finished, i: int) -> dict[str, Any]:

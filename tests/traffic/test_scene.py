@@ -41,7 +41,9 @@ WRITE_BACK_PLANTS = [COMConfig(delay=0.2), COMConfig(delay=0.15)] + [
 
 
 @pytest.mark.parametrize(
-    "plant", WRITE_BACK_PLANTS, ids=[f"{p.kind}-delay{p.delay}" for p in WRITE_BACK_PLANTS]
+    "plant",
+    WRITE_BACK_PLANTS,
+    ids=[f"{PLANTS.kind_of(p)}-delay{p.delay}" for p in WRITE_BACK_PLANTS],
 )
 def test_sumo_ego_matches_the_plant_every_step(plant: Any) -> None:
     """SUMO's ego position and speed equal the plant's integration to 1 cm and 1e-6 m/s."""
@@ -102,7 +104,7 @@ def test_consistency_with_the_pure_com_episode_mpc() -> None:
 @pytest.mark.parametrize(
     "plant",
     [COMConfig(delay=0.2), *(plant_config(k) for k in sorted(PLANTS) if k != "com")],
-    ids=lambda p: f"{p.kind}-delay{p.delay}",
+    ids=lambda p: f"{PLANTS.kind_of(p)}-delay{p.delay}",
 )
 def test_consistency_with_other_plants_scripted_commands(plant: Any) -> None:
     """Same check with a delayed COM or the HFM and a fixed command sequence (no solver)."""
