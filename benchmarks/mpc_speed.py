@@ -44,7 +44,7 @@ from sumo_acc.experiment import com_episode
 from sumo_acc.model import com_step, stage_cost
 from sumo_acc.observation import Observation
 from sumo_acc.params import SINGLE_X0, ACCParams
-from sumo_acc.plants import PlantSpec
+from sumo_acc.plants import plant_config
 from sumo_acc.threads import single_threaded_blas
 
 METHODS = {  # label: (newton_method, compiled)
@@ -166,7 +166,7 @@ def delay_table(p: ACCParams) -> dict[str, float]:
     costs = {}
     for label, (method, compiled) in METHODS.items():
         mpc = MPC(p, 5.0, newton_method=method, compiled=compiled)
-        res = com_episode(mpc, x0, plant=PlantSpec("com", delay), params=p)
+        res = com_episode(mpc, x0, plant=plant_config("com", delay=delay), params=p)
         costs[label] = res.summary["cost"]
     ref = costs["numpy dense"]
     return {label: abs(c - ref) / ref for label, c in costs.items()}
@@ -188,7 +188,7 @@ def tolerance_table(p: ACCParams) -> dict[str, dict[str, float]]:
         runs = {}
         for method in ("dense", "riccati"):
             mpc = MPC(p, 5.0, newton_method=method, compiled=True, newton_tol=tol)
-            res = com_episode(mpc, x0, plant=PlantSpec("com", delay), params=p)
+            res = com_episode(mpc, x0, plant=plant_config("com", delay=delay), params=p)
             runs[method] = (res.summary["cost"], np.array([r["u"] for r in res.rows]))
         (cost_d, u_d), (cost_r, u_r) = runs["dense"], runs["riccati"]
         du = np.abs(u_d - u_r)
