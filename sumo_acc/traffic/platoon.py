@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,14 +35,19 @@ from sumo_acc.platoon.disturbance import LeadDisturbance, parse_disturbance
 from sumo_acc.platoon.scene import Leaders, Motion
 from sumo_acc.scene import NO_EVENTS, StepEvents
 from sumo_acc.sensor import PERFECT, SensorConfig
+from sumo_acc.traffic.platoon_events import Collision, LeaderChange, PlatoonEvents
 from sumo_acc.traffic.runner import initial_speed, scenario_params
 from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario, load_scenario, sumo_args
+from sumo_acc.traffic.scene import CONTROLLED_COLOURS
 from sumo_acc.traffic.session import SumoSession
 from sumo_acc.traffic.xmltree import parse
 
 CONTROLLER_PARAM = "controller"
 PLANT_PARAM = "plant"
 DISTURBANCE_PARAM = "disturbance"
+YIELD_PARAM = "yield"  # on the lead: true = SUMO keeps it from running into cars cutting in
+# SUMO's default speed mode (every safety check on): the yielding lead brakes for cut-ins
+_SAFE_SPEED_MODE = 31
 
 
 def _typed(text: str) -> Any:
@@ -109,6 +114,7 @@ class PlatoonScenario:
     controller_configs: tuple[Any, ...] = ()
     plant_configs: tuple[Any, ...] = ()
     disturbance: LeadDisturbance | None = None  # the lead's scripted disturbance, if any
+    lead_yields: bool = False  # the lead's ``yield`` param (docs/traffic.md, "Mixed traffic")
 
 
 def _follower_x0(params: dict[str, tuple[str, int]], where: str) -> list[float]:
@@ -140,7 +146,7 @@ def _check_between(sc: Scenario, others: list[Any], front: float, back: float) -
 
 def load_platoon(route_file: str | Path) -> PlatoonScenario:
     """Read a platoon route file (see the module docstring); one-line errors naming the line."""
-    sc, disturbance = _lead_disturbance(load_scenario(route_file))
+    sc, disturbance = _lead_disturbance(load_scenario(route_file, multi_edge=True))
     nodes = parse(sc.route_file, "route file").iter("vehicle")
     ego_route = next(n.attrib.get("route", "") for n in nodes if n.attrib.get("id") == EGO_ID)
     found: list[tuple[Any, ...]] = []
@@ -170,6 +176,7 @@ def load_platoon(route_file: str | Path) -> PlatoonScenario:
     if found[0][1] != EGO_ID:
         raise UserInputError(f"{sc.route_file}: controlled vehicle {found[0][1]!r} is ahead of ego")
     _check_between(sc, others, -found[0][0], -found[-1][0])
+    yields = _lead_yields(sc)
     return PlatoonScenario(
         sc,
         tuple(f[1] for f in found),
@@ -178,16 +185,33 @@ def load_platoon(route_file: str | Path) -> PlatoonScenario:
         tuple(f[4] for f in found),
         tuple(f[5] for f in found),
         disturbance,
+        yields,
     )
+
+
+def _lead_yields(sc: Scenario) -> bool:
+    """The lead's ``yield`` param: ``true`` or ``false`` (default)."""
+    text, line = sc.lead.params.get(YIELD_PARAM, ("false", sc.lead.line))
+    value = _typed(text)
+    if not isinstance(value, bool):
+        raise UserInputError(
+            f"{sc.where(line)}: lead param yield must be true or false, got {text!r}"
+        )
+    return value
 
 
 class SumoPlatoonScene:
     """The :class:`~sumo_acc.platoon.PlatoonScene` of a platoon route file, in SUMO."""
 
     def __init__(
-        self, platoon: PlatoonScenario, seed: int = 0, session: SumoSession | None = None
+        self,
+        platoon: PlatoonScenario,
+        seed: int = 0,
+        session: SumoSession | None = None,
+        sumo_options: Mapping[str, str] | None = None,
     ) -> None:
         self.platoon = platoon
+        self.sumo_options = dict(sumo_options or {})
         self.vehicles = platoon.vehicles
         self.seed = int(seed)
         self.session = session or SumoSession()
@@ -203,6 +227,7 @@ class SumoPlatoonScene:
         self._min_gap = np.zeros(n)
         self._ids: tuple[str, ...] = ("",) * n  # the leaders' ids now ('' = virtual)
         self.leaders: list[tuple[str, ...]] = []  # the leaders' ids at the start of each step
+        self.events = PlatoonEvents(self.vehicles)  # leader changes and collisions
 
     def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> Motion:
         """Load SUMO and place every controlled car and the lead so the states are ``x0``."""
@@ -210,7 +235,7 @@ class SumoPlatoonScene:
         x0 = np.asarray(x0, dtype=float).reshape(len(self.vehicles), 3)
         sc.check(params, (float(x0[0, 0]), float(x0[0, 1]), float(x0[0, 2])), v0)
         self._dt, self._k, self._params = params.dt, 0, params
-        self._ls = ls = self.session.load(sumo_args(sc, params, self.seed))
+        self._ls = ls = self.session.load(sumo_args(sc, params, self.seed, self.sumo_options))
         ls.simulationStep()  # inserts the vehicles departing at 0: episode time 0
         missing = set(self.vehicles) | {LEAD_ID}
         missing -= set(ls.vehicle.getIDList())
@@ -224,9 +249,15 @@ class SumoPlatoonScene:
         self._lead_v0 = v[0] + x0[0, 1]
         lead = (float(x0[0, 0]), float(x0[0, 1]), float(x0[0, 2]))
         self._drive(LEAD_ID, sc.lead_start(lead, float(v0), params), self._lead_v0, 0.0)
+        if self.platoon.lead_yields:
+            ls.vehicle.setSpeedMode(LEAD_ID, _SAFE_SPEED_MODE)
+        if self.session.gui:
+            for vid in (LEAD_ID, *self.vehicles):
+                ls.vehicle.setColor(vid, CONTROLLED_COLOURS.get(vid, CONTROLLED_COLOURS[EGO_ID]))
         self._motion = Motion(s, v, x0[:, 2].copy())
         self._leaders = self._read_leaders()
         self.leaders = [self._ids]
+        self.events = PlatoonEvents(self.vehicles)
         return self._motion
 
     def _place(self, x0: np.ndarray, v0: float, p: ACCParams) -> tuple[np.ndarray, np.ndarray]:
@@ -286,7 +317,12 @@ class SumoPlatoonScene:
         return self._leaders
 
     def lead_accel(self) -> float:
-        """The lead's acceleration over this step [m/s^2] (its cycle's, or 0)."""
+        """The lead's acceleration over this step [m/s^2] (its cycle's, or 0).
+
+        A yielding lead broadcasts its acceleration of the last step, as SUMO drove it.
+        """
+        if self.platoon.lead_yields:
+            return float(self._ls.vehicle.getAcceleration(LEAD_ID))
         speeds = self._lead_speeds
         if speeds is None:
             return 0.0
@@ -314,28 +350,29 @@ class SumoPlatoonScene:
         ls.simulationStep()
         for vid, v, a in zip(self.vehicles, motion.v.tolist(), motion.a.tolist(), strict=True):
             vehicle.setPreviousSpeed(vid, v, a)
-        if speeds is not None:
+        if speeds is not None and not self.platoon.lead_yields:
             vehicle.setPreviousSpeed(LEAD_ID, speeds[k + 1], (speeds[k + 1] - speeds[k]) / dt)
         self._k, self._motion = k + 1, motion
         events = self._collisions() if ls.simulation.getCollidingVehiclesNumber() else NO_EVENTS
+        old_ids, old_gap = self._ids, self._leaders.gap
         self._leaders = self._read_leaders()
         self.leaders.append(self._ids)
+        if old_ids != self._ids:
+            gaps = (old_gap, self._leaders.gap)
+            self.events.leaders(self._k, self._k * dt, old_ids, self._ids, gaps)
         return events
 
     def _collisions(self) -> StepEvents:
-        """A collision of a controlled car ends the episode (collider first)."""
-        controlled = set(self.vehicles)
-        mine = [
-            c
-            for c in self._ls.simulation.getCollisions()
-            if c.collider in controlled or c.victim in controlled
-        ]
+        """Every collision logged; one of a controlled car ends the episode (collider first)."""
+        t = self._k * self._dt
+        mine = self.events.contacts(self._ls.simulation.getCollisions(), t)
         if not mine:
             return NO_EVENTS
         c = mine[0]
-        t = self._k * self._dt
         return StepEvents(
-            True, (c.collider, c.victim), f"collision at t = {t:.1f} s: {c.collider} hit {c.victim}"
+            True,
+            (c.collider, c.victim),
+            f"collision at t = {t:.1f} s: {c.collider} hit {c.victim} ({c.kind}, {c.fault} fault)",
         )
 
     def follow_speed(self, i: int) -> tuple[float, float]:
@@ -391,7 +428,8 @@ def sumo_platoon_episode(
     seed: int = 0,
     sensor: SensorConfig = PERFECT,
     default_controller: str = "mpc",
-) -> PlatoonResult:
+    sumo_options: Mapping[str, str] | None = None,
+) -> SumoPlatoonResult:
     """Run the platoon of ``route`` for the scenario's length (docs/platoons.md section 5.1).
 
     ``controllers`` (one per controlled vehicle, in :attr:`PlatoonScenario.vehicles` order)
@@ -408,7 +446,7 @@ def sumo_platoon_episode(
         if controllers is not None
         else route_controllers(platoon, default_controller, p)
     )
-    scene = SumoPlatoonScene(platoon, seed=seed)
+    scene = SumoPlatoonScene(platoon, seed=seed, sumo_options=sumo_options)
     for i, ctrl in enumerate(ctrls):
         bind = getattr(ctrl, "bind_follow_speed", None)
         if bind is not None:
@@ -422,22 +460,48 @@ def sumo_platoon_episode(
     with PlatoonLoop(scene, ctrls, plants, p, sensor) as loop:
         res = run_platoon(loop, platoon.x0, v0, n_steps=sc.n_steps(p.dt), seed=seed)
     res.summary["scenario"] = sc.name
+    res.summary["seed"] = int(seed)
     if platoon.disturbance is not None:
         res.summary["disturbance"] = platoon.disturbance.describe()
-    for i, vid in enumerate(platoon.vehicles):
-        ids = [step[i] for step in scene.leaders]
-        res.summaries[vid]["leader_changes"] = sum(
-            a != b for a, b in zip(ids[:-1], ids[1:], strict=True)
-        )
-    return res
+    return with_events(res, scene.events, p.dt)
+
+
+@dataclass
+class SumoPlatoonResult(PlatoonResult):
+    """A SUMO platoon's :class:`PlatoonResult` with its event logs (docs/traffic.md).
+
+    ``leader_log``: every leader change of every controlled car, in time order;
+    ``collisions``: every collision SUMO reported, attributed (:class:`Collision`). Their counts
+    are in the summaries (``leader_changes``, ``collisions_at_fault``, ...).
+    """
+
+    leader_log: tuple[LeaderChange, ...] = ()
+    collisions: tuple[Collision, ...] = ()
+
+    def leader_changes(self, vehicle: str) -> list[LeaderChange]:
+        """``vehicle``'s leader changes in time order."""
+        return [c for c in self.leader_log if c.vehicle == vehicle]
+
+
+def with_events(res: PlatoonResult, events: PlatoonEvents, dt: float) -> SumoPlatoonResult:
+    """``res`` with the scene's event logs and their counts in the summaries."""
+    for vid in res.vehicles:
+        res.summaries[vid].update(events.vehicle_summary(vid))
+    res.summary.update(events.episode_summary(res.summary["steps"] * dt))
+    base = {f.name: getattr(res, f.name) for f in dataclasses.fields(PlatoonResult)}
+    return SumoPlatoonResult(
+        **base, leader_log=tuple(events.leader_changes), collisions=tuple(events.collisions)
+    )
 
 
 __all__ = [
     "CONTROLLER_PARAM",
     "PlatoonScenario",
+    "SumoPlatoonResult",
     "SumoPlatoonScene",
     "load_platoon",
     "route_controllers",
     "route_plants",
     "sumo_platoon_episode",
+    "with_events",
 ]

@@ -125,8 +125,13 @@ class Scenario:
 
     @property
     def road_length(self) -> float:
-        """Length of the ego's lane [m]."""
-        return self.network.edges[self.edge][self.lane]
+        """Length of the ego's road [m]: its lane, then every further edge of its route.
+
+        A later edge counts with its shortest lane (the junctions between are left out), so on
+        a route over several edges this is a lower bound of the distance SUMO can drive.
+        """
+        rest = sum(min(self.network.edges[e]) for e in self.ego.edges[1:])
+        return self.network.edges[self.edge][self.lane] + rest
 
     @property
     def lane_id(self) -> str:
@@ -346,8 +351,12 @@ def resolve_route(route_file: str | Path) -> Path:
     return path
 
 
-def load_scenario(route_file: str | Path) -> Scenario:
-    """Parse and validate a route file and its network (see the module docstring)."""
+def load_scenario(route_file: str | Path, multi_edge: bool = False) -> Scenario:
+    """Parse and validate a route file and its network (see the module docstring).
+
+    ``multi_edge``: ego and lead may drive a route over several edges (the platoon scene,
+    docs/traffic.md "Networks"); they still start on its first edge.
+    """
     path = resolve_route(route_file)
     root = parse(path, "route file")
     if root.tag != "routes":
@@ -373,7 +382,7 @@ def load_scenario(route_file: str | Path) -> Scenario:
     )
     _check_edges(root, network, path)
     for veh in (ego, lead):
-        _check_start(veh, network, path)
+        _check_start(veh, network, path, multi_edge)
     if (lead.edges, lead.lane) != (ego.edges, ego.lane):
         raise UserInputError(f"{path}:{lead.line}: the lead must start on the ego's edge and lane")
     edge, lane = ego.edges[0], ego.lane
@@ -421,10 +430,10 @@ def _check_edges(root: Node, network: Network, path: Path) -> None:
                 )
 
 
-def _check_start(veh: VehicleDef, network: Network, path: Path) -> None:
-    """Ego and lead: one straight edge, departing at 0 on an existing lane, inside it."""
+def _check_start(veh: VehicleDef, network: Network, path: Path, multi_edge: bool) -> None:
+    """Ego and lead: one edge (or a route), departing at 0 on an existing lane, inside it."""
     w = f"{path}:{veh.line}"
-    if len(veh.edges) != 1:
+    if not veh.edges or (len(veh.edges) != 1 and not multi_edge):
         raise UserInputError(
             f"{w}: vehicle {veh.id!r} must drive on one straight edge, its route has "
             f"{len(veh.edges)}"

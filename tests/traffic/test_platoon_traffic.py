@@ -1,0 +1,140 @@
+"""SUMO platoons in mixed traffic: leader-change log, collisions, routes over several edges."""
+
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from sumo_acc.controllers.linear import LinearACC
+from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
+from sumo_acc.traffic.platoon import load_platoon, sumo_platoon_episode
+from sumo_acc.traffic.platoon_events import PlatoonEvents
+
+from .conftest import NETWORKS, ROUTES, route_text, write_route
+
+
+def _shortened(tmp_path, name, seconds, network="highway"):
+    text = route_text(name).replace(
+        '<param key="duration" value="600"/>', f'<param key="duration" value="{seconds}"/>'
+    )
+    return write_route(tmp_path, text, network=NETWORKS / f"{network}.net.xml")
+
+
+def _linear(platoon):
+    p = ACCParams()
+    return [LinearACC(p) for _ in platoon.vehicles]
+
+
+def _lanes(fcd, vehicles):
+    """Every lane each of ``vehicles`` was on, from SUMO's fcd output."""
+    lanes = {v: set() for v in vehicles}
+    for veh in ET.parse(fcd).getroot().iter("vehicle"):
+        if veh.get("id") in lanes:
+            lanes[veh.get("id")].add(veh.get("lane"))
+    return lanes
+
+
+def test_mixed_traffic_leader_changes_are_logged(tmp_path):
+    """Humans change into the platoon's lane; every change is logged with the gaps around it."""
+    route = _shortened(tmp_path, "mixed5", 90)
+    platoon = load_platoon(route)
+    fcd = tmp_path / "fcd.xml"
+    res = sumo_platoon_episode(
+        platoon, _linear(platoon), seed=0, sumo_options={"fcd-output": str(fcd)}
+    )
+    assert res.summary["status"] == "ok"
+    assert len(res.leader_log) >= 1
+    gap = res.columns["gap"]
+    for c in res.leader_log:
+        i = res.vehicles.index(c.vehicle)
+        assert c.old != c.new
+        assert c.gap_before == gap[i, c.k - 1] and c.gap_after == gap[i, c.k]
+        assert c.t == pytest.approx(c.k * 0.1)
+    humans = {c.new for c in res.leader_log} - {"", "lead", *res.vehicles}
+    assert humans, "no SUMO-driven car became a leader"
+    for vid in res.vehicles:
+        assert res.summaries[vid]["leader_changes"] == len(res.leader_changes(vid))
+    assert res.summary["leader_changes"] == len(res.leader_log)
+    # the controlled cars keep their lane (SUMO's lane changes are off for them)
+    assert all(lanes == {"road_1"} for lanes in _lanes(fcd, res.vehicles).values())
+
+
+def test_platoon_over_the_onramp_edges(tmp_path):
+    """A route over three edges: the platoon crosses the merge; ramp cars cut in."""
+    route = ROUTES / "platoon5_onramp.rou.xml"
+    platoon = load_platoon(route)
+    assert platoon.scenario.ego.edges == ("main_in", "merge_zone", "main_out")
+    fcd = tmp_path / "fcd.xml"
+    res = sumo_platoon_episode(
+        platoon, _linear(platoon), seed=0, sumo_options={"fcd-output": str(fcd)}
+    )
+    assert res.summary["status"] == "ok" and res.summary["completed"]
+    lanes = _lanes(fcd, res.vehicles)
+    assert all(lanes[v] >= {"main_in_0", "merge_zone_1", "main_out_0"} for v in res.vehicles)
+    assert any(c.new.startswith("ramp") for c in res.leader_log)
+    # the road is the route: the platoon drove past the first edge's end
+    assert res.columns["s_ego"][0, -1] > platoon.scenario.network.edges["main_in"][0]
+
+
+def test_one_edge_is_still_required_for_one_ego(tmp_path):
+    from sumo_acc.traffic.scenario import load_scenario
+
+    route = ROUTES / "platoon5_onramp.rou.xml"
+    with pytest.raises(UserInputError, match="must drive on one straight edge"):
+        load_scenario(route)
+
+
+def test_bad_yield_param_is_one_line(tmp_path):
+    text = route_text("mixed5").replace(
+        '<param key="yield" value="true"/>', '<param key="yield" value="maybe"/>'
+    )
+    with pytest.raises(UserInputError, match="lead param yield must be true or false"):
+        load_platoon(write_route(tmp_path, text))
+
+
+class _Hit:
+    def __init__(self, collider, victim):
+        self.collider, self.victim, self.type, self.lane, self.pos = (
+            collider,
+            victim,
+            "collision",
+            "road_0",
+            1.0,
+        )
+
+
+def test_collisions_are_attributed_and_counted_once():
+    """SUMO's collider is at fault; a contact over several steps is one collision."""
+    ev = PlatoonEvents(("ego", "car2"))
+    assert ev.contacts([_Hit("h1", "h2")], 1.0) == []  # background: logged, episode goes on
+    assert ev.contacts([_Hit("h1", "h2")], 1.1) == []  # the same contact
+    mine = ev.contacts([_Hit("h1", "h2"), _Hit("car2", "h3")], 1.2)
+    assert [(c.collider, c.fault) for c in mine] == [("car2", "controlled")]
+    assert ev.contacts([_Hit("h4", "ego")], 1.3)[0].fault == "background"
+    s = ev.episode_summary(60.0)
+    assert s["background_collisions"] == 1
+    assert s["collisions_controlled_fault"] == 1 and s["collisions_background_fault"] == 1
+    assert ev.vehicle_summary("car2")["collisions_at_fault"] == 1
+    assert ev.vehicle_summary("ego")["collisions_as_victim"] == 1
+
+
+def test_a_controlled_collision_ends_the_episode_attributed(tmp_path):
+    """A controlled car at full throttle runs into the one ahead: the collision is its fault."""
+    route = _shortened(tmp_path, "mixed5", 120)
+    platoon = load_platoon(route)
+    ctrls = _linear(platoon)
+    ctrls[3] = _Throttle(ACCParams())
+    res = sumo_platoon_episode(platoon, ctrls, seed=0)
+    assert res.summary["status"] == "collision"
+    hits = [c for c in res.collisions if c.controlled]
+    assert hits and hits[0].collider == "car4" and hits[0].fault == "controlled"
+    assert res.summaries["car4"]["collisions_at_fault"] == 1
+    assert res.summary["collisions_controlled_fault"] == 1
+    assert res.summaries["car4"]["impact_speed"] > 0
+
+
+class _Throttle(LinearACC):
+    """Full throttle whatever it sees (u_max)."""
+
+    def act(self, obs):
+        return self.params.u_max
