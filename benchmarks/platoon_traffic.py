@@ -1,0 +1,101 @@
+"""Leader changes per controlled car in mixed traffic, against the same platoon without traffic.
+
+Runs ``routes/mixed5.rou.xml`` (docs/traffic.md, "Mixed traffic": five controlled cars in the
+highway's left lane at 25 m/s, human drivers and trucks in the right lane changing into the
+platoon's gaps by SUMO's LC2013) for 10 minutes per seed (SUMO's seed is the episode seed),
+with the route file's controllers, and prints per car and seed the leader changes per 10 min
+against the target of 3, the collisions by fault, and the run's wall time. The baseline,
+measured in the same run, is the same file with the right lane's traffic removed: no leader
+changes. The right lane's density is computed from the file (vehicles per km at t = 0, the
+flow in veh/h).
+
+Usage: ``nice python benchmarks/platoon_traffic.py [--seeds 0 1 2 3] [--duration 600]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from sumo_acc.paths import project_root
+from sumo_acc.traffic.platoon import load_platoon, sumo_platoon_episode
+
+TARGET = 3.0  # leader changes per controlled car per 10 min (docs/traffic.md)
+
+
+def density(route: Path) -> tuple[float, float]:
+    """Background vehicles per km at t = 0 over their span, and the flows' total veh/h."""
+    root = ET.parse(route).getroot()
+    platoon = load_platoon(route)
+    skip = {"lead", *platoon.vehicles}
+    pos = [
+        float(v.get("departPos", "0"))
+        for v in root.iter("vehicle")
+        if v.get("id") not in skip and v.get("depart") == "0"
+    ]
+    span = (max(pos) - min(pos)) / 1000.0 if len(pos) > 1 else 0.0
+    flow = sum(float(f.get("vehsPerHour", "0")) for f in root.iter("flow"))
+    return (len(pos) / span if span else 0.0), flow
+
+
+def variant(route: Path, folder: Path, duration: float, traffic: bool) -> Path:
+    """The route file with its duration (and without its background traffic, the baseline)."""
+    text = route.read_text().replace(
+        'value="../networks/', f'value="{route.parent.parent}/networks/'
+    )
+    text = re.sub(
+        r'<param key="duration" value="[^"]*"/>',
+        f'<param key="duration" value="{duration:g}"/>',
+        text,
+    )
+    if not traffic:
+        text = re.sub(r'\s*<vehicle id="h\d+"[^>]*/>', "", text)
+        text = re.sub(r"\s*<flow [^>]*/>", "", text)
+    out = folder / f"{route.stem}_{'traffic' if traffic else 'empty'}.rou.xml"
+    out.write_text(text)
+    return out
+
+
+def run(route: Path, seed: int) -> tuple[dict[str, float], dict, float]:
+    t0 = time.perf_counter()
+    res = sumo_platoon_episode(route, seed=seed)
+    wall = time.perf_counter() - t0
+    minutes = res.summary["steps"] * 0.1 / 600.0
+    rates = {v: res.summaries[v]["leader_changes"] / minutes for v in res.vehicles}
+    return rates, res.summary, wall
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--route", type=Path, default=project_root() / "routes" / "mixed5.rou.xml")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
+    ap.add_argument("--duration", type=float, default=600.0)
+    args = ap.parse_args()
+    print(f"load average at start: {os.getloadavg()}")
+    per_km, flow = density(args.route)
+    print(f"{args.route.name}: background {per_km:.1f} veh/km at t = 0, flows {flow:.0f} veh/h")
+    with tempfile.TemporaryDirectory() as tmp:
+        full = variant(args.route, Path(tmp), args.duration, True)
+        empty = variant(args.route, Path(tmp), args.duration, False)
+        for seed in args.seeds:
+            for name, route in (("baseline (no traffic)", empty), ("mixed traffic", full)):
+                rates, s, wall = run(route, seed)
+                cars = " ".join(f"{v} {r:4.1f}" for v, r in rates.items())
+                low = sum(r < TARGET for r in rates.values())
+                print(
+                    f"seed {seed} {name:22s} per car per 10 min: {cars} | mean "
+                    f"{sum(rates.values()) / len(rates):.1f}, cars below {TARGET:g}: {low} | "
+                    f"collisions controlled-fault {s['collisions_controlled_fault']}, "
+                    f"background-fault {s['collisions_background_fault']}, background "
+                    f"{s['background_collisions']} | {s['status']} | wall {wall:.1f} s"
+                )
+    print(f"load average at end: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    main()
