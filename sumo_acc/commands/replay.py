@@ -32,14 +32,14 @@ def validate(args: argparse.Namespace) -> None:
     """Output folder writable, files exist, a display unless only writing (one-line errors)."""
     from sumo_acc.errors import UserInputError
     from sumo_acc.fileio import check_output_dir
-    from sumo_acc.traffic.scenario import load_scenario
+    from sumo_acc.traffic.replay import replayed
     from sumo_acc.traffic.session import check_display
 
     if args.out is not None:
         check_output_dir(args.out, "--out")
     if not args.fcd.is_file():
         raise UserInputError(f"--fcd {args.fcd} does not exist")
-    load_scenario(args.route)
+    replayed(args.route)
     if args.delay < 0:
         raise UserInputError(f"--delay must be >= 0 ms, got {args.delay}")
     if args.out is None:

@@ -4,9 +4,11 @@ An episode run with ``--sumo-option fcd-output=ep.fcd.xml`` records every vehicl
 lane and speed at every step. :func:`write_replay` turns that file and the episode's route file
 into a SUMO configuration that plays it back with SUMO's fcd-replay device
 (``--device.fcd-replay.files``): every vehicle of the fcd file is inserted and moved along its
-recorded trajectory, nothing is simulated. The ego and the lead get their own vTypes (copies of
-the route file's) coloured :data:`~sumo_acc.traffic.scene.CONTROLLED_COLOURS`, so the cars the
-loop drove stand out; the other vehicles keep their route file's colours.
+recorded trajectory, nothing is simulated. The cars the loop drove get their own vTypes
+(copies of the route file's, id ``sumo_acc.<vehicle id>``) coloured
+:data:`~sumo_acc.traffic.scene.CONTROLLED_COLOURS`: the lead blue, the ego and every other
+controlled car of a platoon route file (``routes/README.md``, "Platoons") red, so they stand
+out; the other vehicles keep their route file's colours.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, load_scenario
+from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario
 from sumo_acc.traffic.scene import CONTROLLED_COLOURS
 
 REPLAY_TYPE = "sumo_acc.{}"  # vType id of a controlled vehicle in the replay
@@ -45,23 +47,39 @@ def _times(root: ET.Element) -> tuple[float, float, float]:
     return times[0], times[-1], step
 
 
+def replayed(route: Path) -> tuple[Scenario, tuple[str, ...]]:
+    """The route file's scenario and the vehicles the loop drove (lead, ego, followers)."""
+    from sumo_acc.traffic.platoon import load_platoon
+
+    platoon = load_platoon(route)
+    return platoon.scenario, (LEAD_ID, *platoon.vehicles)
+
+
+def _vtype_of(scenario: Scenario, vid: str) -> str:
+    """The route file's vType id of vehicle ``vid``."""
+    if vid == LEAD_ID:
+        return scenario.lead.vtype.id
+    vehicles = ET.parse(scenario.route_file).getroot().iter("vehicle")
+    node = next(v for v in vehicles if v.get("id") == vid)
+    return node.get("type", "DEFAULT_VEHTYPE")
+
+
 def write_replay(fcd: Path, route: Path, out: Path) -> Path:
     """Write ``out/<fcd stem>.replay.sumocfg`` (and its fcd and vType files); return its path.
 
     ``route`` is the episode's route file (its network and vTypes). ``sumo-gui -c`` on the
     result shows the episode; ``sumo -c`` replays it headless (what the test compares).
     """
-    scenario = load_scenario(route)
+    scenario, controlled = replayed(route)
     tree, root = _fcd(fcd)
     types = {t.get("id"): t for t in ET.parse(scenario.route_file).getroot().iter("vType")}
     add = ET.Element("additional")
     add.extend(types.values())
-    for vid in (EGO_ID, LEAD_ID):
-        veh = next(v for v in (scenario.ego, scenario.lead) if v.id == vid)
-        base = types.get(veh.vtype.id)
+    for vid in controlled:
+        base = types.get(_vtype_of(scenario, vid))
         own = ET.SubElement(add, "vType", dict(base.attrib) if base is not None else {})
         own.set("id", REPLAY_TYPE.format(vid))
-        own.set("color", _colour(CONTROLLED_COLOURS[vid]))
+        own.set("color", _colour(CONTROLLED_COLOURS.get(vid, CONTROLLED_COLOURS[EGO_ID])))
         for v in root.iter("vehicle"):
             if v.get("id") == vid:
                 v.set("type", REPLAY_TYPE.format(vid))
@@ -98,6 +116,6 @@ def _config(net: Path, add: Path, fcd: Path, begin: float, end: float, step: flo
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         "<!-- A stored sumo-acc episode replayed from its fcd output (sumo-acc replay):\n"
         "     SUMO's fcd-replay device moves every vehicle along its recorded trajectory;\n"
-        "     the ego is red, the lead blue (docs/traffic.md, 'Watching an episode'). -->\n"
+        "     controlled cars red, the lead blue (docs/traffic.md, 'Watching an episode'). -->\n"
         f"<configuration>\n{lines}\n</configuration>\n"
     )

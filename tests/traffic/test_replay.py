@@ -83,3 +83,39 @@ def test_replay_command_writes_or_needs_a_display(
     assert "needs a display" in err and "--out DIR" in err and "\n" not in err
     assert main([*args[:2], str(tmp_path / "none.xml"), *args[3:]]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_a_platoon_replays_with_every_controlled_car_coloured(tmp_path: Path) -> None:
+    """A SUMO platoon over three edges, recorded and replayed: same lanes and positions."""
+    from sumo_acc.controllers.linear import LinearACC
+    from sumo_acc.traffic.platoon import load_platoon, sumo_platoon_episode
+
+    route = ROUTES / "platoon5_onramp.rou.xml"
+    platoon = load_platoon(route)
+    fcd = tmp_path / "onramp.fcd.xml"
+    ctrls = [LinearACC() for _ in platoon.vehicles]
+    sumo_platoon_episode(platoon, ctrls, seed=1, sumo_options={"fcd-output": str(fcd)})
+    cfg = write_replay(fcd, route, tmp_path / "replay")
+    again = tmp_path / "again.fcd.xml"
+    subprocess.run(
+        [str(sumo_binary("sumo")), "-c", str(cfg), "--fcd-output", str(again)],
+        env=sumo_env(),
+        check=True,
+        capture_output=True,
+    )
+    recorded, replayed = _positions(fcd), _positions(again)
+    for key, (pos, lane) in recorded.items():
+        if key[1] in platoon.vehicles:
+            assert replayed[key][1] == lane, key
+            assert abs(replayed[key][0] - pos) <= 0.011, key
+    kinds = {
+        v.get("id"): v.get("type")
+        for v in ET.parse(cfg.with_name("onramp.fcd.replay.fcd.xml")).getroot().iter("vehicle")
+    }
+    red = ",".join(str(c) for c in CONTROLLED_COLOURS[EGO_ID])
+    add = ET.parse(cfg.with_name("onramp.fcd.replay.add.xml")).getroot()
+    types = {t.get("id"): t for t in add.iter("vType")}
+    for vid in platoon.vehicles:
+        assert kinds[vid] == REPLAY_TYPE.format(vid)
+        assert types[kinds[vid]].get("color") == red
+    assert any(t == "human" for t in kinds.values())  # the traffic keeps its own vType
