@@ -63,3 +63,31 @@ def test_a_follower_off_the_ego_lane_is_refused(tmp_path):
     )
     with pytest.raises(UserInputError, match="'car3' must depart at 0 on the ego's route"):
         load_platoon(write_route(tmp_path, text))
+
+
+def test_hfm_energy_per_car(tmp_path):
+    """A car whose plant param is the HFM reports its fuel and energy; the COM cars do not.
+
+    Its energy equals the one-ego SUMO episode's for the same car on the HFM (N = 1 is the
+    single-ego loop to the bit, so the N-car summary carries the plant's own figures).
+    """
+    from sumo_acc.plants.prius.params import HFMConfig
+
+    short = '<param key="duration" value="5"/>'
+    text = route_text("platoon5").replace('<param key="duration" value="20"/>', short)
+    text = text.replace(
+        '<param key="controller" value="linear"/>',
+        '<param key="controller" value="linear"/>\n        <param key="plant" value="hfm"/>',
+    )
+    p = ACCParams()
+    res = sumo_platoon_episode(
+        load_platoon(write_route(tmp_path, text)), [LinearACC(p) for _ in range(5)]
+    )
+    energy = {v: s.get("fuel_energy_J") for v, s in res.summaries.items()}
+    assert energy["car4"] > 0 and res.summaries["car4"]["energy_balance_error"] < 1e-6
+    assert all(energy[v] is None for v in ("ego", "car2", "car3", "car5"))
+    one_ego = route_text("constant").replace('<param key="duration" value="20"/>', short)
+    route = write_route(tmp_path, one_ego, "one.rou.xml")
+    one = sumo_platoon_episode(route, [LinearACC(p)], HFMConfig())
+    ref = sumo_episode(LinearACC(p), route, HFMConfig())
+    assert one.summaries["ego"]["fuel_energy_J"] == ref.summary["fuel_energy_J"] > 0
