@@ -29,7 +29,7 @@ def _lanes(fcd, vehicles):
     """Every lane each of ``vehicles`` was on, from SUMO's fcd output."""
     lanes = {v: set() for v in vehicles}
     for veh in ET.parse(fcd).getroot().iter("vehicle"):
-        if veh.get("id") in lanes:
+        if veh.get("id") in lanes and not veh.get("lane", "").startswith(":"):  # not junctions
             lanes[veh.get("id")].add(veh.get("lane"))
     return lanes
 
@@ -59,21 +59,33 @@ def test_mixed_traffic_leader_changes_are_logged(tmp_path):
     assert all(lanes == {"road_1"} for lanes in _lanes(fcd, res.vehicles).values())
 
 
-def test_platoon_over_the_onramp_edges(tmp_path):
-    """A route over three edges: the platoon crosses the merge; ramp cars cut in."""
-    route = ROUTES / "platoon5_onramp.rou.xml"
+@pytest.mark.parametrize(
+    ("name", "edges", "lanes"),
+    [
+        (
+            "onramp",
+            ("main_in", "merge_zone", "main_out"),
+            {"main_in_0", "merge_zone_1", "main_out_0"},
+        ),
+        ("lanedrop", ("wide", "narrow"), {"wide_1", "narrow_0"}),
+    ],
+)
+def test_platoon_over_several_edges(tmp_path, name, edges, lanes):
+    """Routes over several edges: the platoon crosses the merge; merging cars cut in."""
+    route = ROUTES / f"platoon5_{name}.rou.xml"
     platoon = load_platoon(route)
-    assert platoon.scenario.ego.edges == ("main_in", "merge_zone", "main_out")
+    assert platoon.scenario.ego.edges == edges
     fcd = tmp_path / "fcd.xml"
     res = sumo_platoon_episode(
         platoon, _linear(platoon), seed=0, sumo_options={"fcd-output": str(fcd)}
     )
     assert res.summary["status"] == "ok" and res.summary["completed"]
-    lanes = _lanes(fcd, res.vehicles)
-    assert all(lanes[v] >= {"main_in_0", "merge_zone_1", "main_out_0"} for v in res.vehicles)
-    assert any(c.new.startswith("ramp") for c in res.leader_log)
+    seen = _lanes(fcd, res.vehicles)
+    assert all(seen[v] == lanes for v in res.vehicles)  # through every edge, never a change
+    merged = {c.new for c in res.leader_log} - {"", "lead", *res.vehicles}
+    assert merged, "no merging car became a controlled car's leader"
     # the road is the route: the platoon drove past the first edge's end
-    assert res.columns["s_ego"][0, -1] > platoon.scenario.network.edges["main_in"][0]
+    assert res.columns["s_ego"][0, -1] > platoon.scenario.network.edges[edges[0]][0]
 
 
 def test_one_edge_is_still_required_for_one_ego(tmp_path):
