@@ -3,7 +3,7 @@
      lane ends; its cars merge left into the middle lane by SUMO's own lane-change model (LC2013),
      cutting in between the cars there, among them the car named "ego", which keeps the middle
      lane (it continues as the narrow road's right lane). SUMO drives every vehicle here (the ego
-     by its ACC vType); sumo-acc's loop does not run on this network yet (networks/README.md).
+     by its ACC vType); the controlled loop runs here in platoon5_lanedrop.rou.xml (networks/README.md).
      See it with:   sumo-gui -c networks/lanedrop.sumocfg -->
 <routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">
     <vType id="egoCar" carFollowModel="ACC" tau="1.0" minGap="2.5" length="4.5" accel="2.0" decel="3.0"

@@ -3,7 +3,7 @@
      on the ramp; ramp cars merge from the acceleration lane into the main road's right lane by
      SUMO's own lane-change model (LC2013), cutting in between main-road cars, among them the car
      named "ego", which drives the right lane and keeps it. SUMO drives every vehicle here (the
-     ego by its ACC vType); sumo-acc's loop does not run on this network yet
+     ego by its ACC vType); the controlled loop runs here in platoon5_onramp.rou.xml
      (networks/README.md). See it with:   sumo-gui -c networks/onramp.sumocfg -->
 <routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">
     <!-- The ego as in cutin.rou.xml (minGap = d0, tau = t_g, accel/decel = u_max/-u_min); its

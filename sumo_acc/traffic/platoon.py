@@ -35,6 +35,7 @@ from sumo_acc.platoon.disturbance import LeadDisturbance, parse_disturbance
 from sumo_acc.platoon.scene import Leaders, Motion
 from sumo_acc.scene import NO_EVENTS, StepEvents
 from sumo_acc.sensor import PERFECT, SensorConfig
+from sumo_acc.traffic.options import check_options
 from sumo_acc.traffic.platoon_events import Collision, LeaderChange, PlatoonEvents
 from sumo_acc.traffic.runner import initial_speed, scenario_params
 from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario, load_scenario, sumo_args
@@ -435,8 +436,11 @@ def sumo_platoon_episode(
     ``controllers`` (one per controlled vehicle, in :attr:`PlatoonScenario.vehicles` order)
     default to the route file's ``controller`` params (``default_controller`` where a vehicle
     names none); every car gets its own ``plant`` (default: its ``plant`` params, else the
-    COM). The episode summary adds the scenario and
-    each vehicle's leader changes.
+    COM). ``seed`` is SUMO's seed too. ``sumo_options``: SUMO's own options and outputs
+    (``fcd-output`` ...), checked as for ``sumo-acc sumo --sumo-option`` (docs/traffic.md,
+    "SUMO options and outputs"). The result carries every leader change and collision
+    (:class:`SumoPlatoonResult`); the summaries their counts (docs/traffic.md, "Platoons in
+    traffic").
     """
     platoon = route if isinstance(route, PlatoonScenario) else load_platoon(route)
     sc = platoon.scenario
@@ -446,7 +450,8 @@ def sumo_platoon_episode(
         if controllers is not None
         else route_controllers(platoon, default_controller, p)
     )
-    scene = SumoPlatoonScene(platoon, seed=seed, sumo_options=sumo_options)
+    options = check_options(sumo_options, "sumo_platoon_episode sumo_options")
+    scene = SumoPlatoonScene(platoon, seed=seed, sumo_options=options)
     for i, ctrl in enumerate(ctrls):
         bind = getattr(ctrl, "bind_follow_speed", None)
         if bind is not None:

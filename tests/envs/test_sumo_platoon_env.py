@@ -78,3 +78,15 @@ def test_a_human_leader_sends_no_v2v(tmp_path):
                 assert obs[a][4] == V2V_NONE_AGE
     env.close()
     assert seen
+
+
+def test_shared_policy_wrapper_steps_the_sumo_platoon():
+    from sumo_acc.envs.platoon_env import SharedPolicyVecEnv
+
+    vec = SharedPolicyVecEnv(SumoPlatoonParallelEnv(ROUTE))
+    obs = vec.reset()
+    assert obs.shape == (5, 3)
+    for _ in range(3):
+        obs, rew, done, info = vec.step(np.zeros((5, 1), dtype=np.float32))
+    assert obs.shape == (5, 3) and rew.shape == (5,) and not done.any()
+    vec.close()
