@@ -1,5 +1,9 @@
 """Scenarios from SUMO route files: the ego, its lead, cut-ins and other traffic.
 
+Three modules: :mod:`~sumo_acc.traffic.network` reads the network, :mod:`~sumo_acc.traffic.
+routefile` the route file's elements, this one puts them together into a checked
+:class:`Scenario` and the SUMO command line that runs it.
+
 A scenario is an ordinary SUMO route file (``routes/*.rou.xml``): ``vType``, ``route``,
 ``vehicle`` and ``flow`` elements that ``sumo``/``sumo-gui`` read as they are. The study's extras
 are SUMO ``<param>`` entries, which SUMO itself ignores:
@@ -48,54 +52,38 @@ from pathlib import Path
 from sumo_acc.cycles import DriveCycle, find_cycle
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams, is_multiple, validate_state
-from sumo_acc.paths import project_root
 from sumo_acc.traffic.network import Network, load_network
-from sumo_acc.traffic.xmltree import Node, parse
+from sumo_acc.traffic.routefile import (
+    DEFAULT_DURATION,
+    DEFAULT_NETWORK,
+    DEFAULT_SENSOR_RANGE,
+    DEFAULT_X0,
+    EGO_ID,
+    LEAD_ID,
+    CutIn,
+    VehicleDef,
+    VehicleType,
+    check_edges,
+    cutins_of,
+    parse_float,
+    resolve_route,
+    vehicle_def,
+    vehicle_types,
+)
+from sumo_acc.traffic.xmltree import parse
 
-EGO_ID = "ego"
-LEAD_ID = "lead"
-DEFAULT_NETWORK = "../networks/highway.net.xml"
-DEFAULT_X0 = (5.0, 5.0, 0.0)  # [m, m/s, m/s^2]
-DEFAULT_SENSOR_RANGE = 250.0  # [m]
-DEFAULT_DURATION = 20.0  # [s]
-# SUMO's vType defaults for passenger cars.
-_VTYPE_DEFAULTS = {"length": 5.0, "minGap": 2.5, "tau": 1.0, "carFollowModel": "Krauss"}
-
-
-@dataclass(frozen=True)
-class VehicleType:
-    """A ``vType`` as far as the study uses it."""
-
-    id: str
-    length: float  # [m]
-    min_gap: float  # [m]
-    tau: float  # SUMO's time headway (ACC time gap) [s]
-    car_following: str
-    line: int
-
-
-@dataclass(frozen=True)
-class VehicleDef:
-    """A ``vehicle`` element."""
-
-    id: str
-    vtype: VehicleType
-    edges: tuple[str, ...]
-    depart: str
-    lane: int
-    pos: float | None  # departPos, front bumper [m]
-    speed: float | None  # departSpeed [m/s]
-    params: dict[str, tuple[str, int]]
-    line: int
-
-
-@dataclass(frozen=True)
-class CutIn:
-    """A vehicle that changes into the ego's lane when its gap error crosses ``gap_error``."""
-
-    vehicle: str
-    gap_error: float  # e of the cutter relative to the ego at which it changes lanes [m]
-    after: float  # earliest time [s]
+__all__ = [
+    "EGO_ID",
+    "LEAD_ID",
+    "CutIn",
+    "Scenario",
+    "VehicleDef",
+    "VehicleType",
+    "load_scenario",
+    "resolve_route",
+    "sumo_args",
+    "sumo_options",
+]
 
 
 @dataclass(frozen=True)
@@ -275,82 +263,6 @@ class Scenario:
             )
 
 
-def _float(text: str, where: str, what: str, lo: float | None = None) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise UserInputError(f"{where}: {what} must be a number, got {text!r}") from None
-    if not math.isfinite(value) or (lo is not None and value < lo):
-        bound = "a finite number" if lo is None else f"a finite number >= {lo}"
-        raise UserInputError(f"{where}: {what} must be {bound}, got {text!r}")
-    return value
-
-
-def _vtypes(root: Node, path: Path) -> dict[str, VehicleType]:
-    out = {"DEFAULT_VEHTYPE": VehicleType("DEFAULT_VEHTYPE", 5.0, 2.5, 1.0, "Krauss", root.line)}
-    for node in root.iter("vType"):
-        where = f"{path}:{node.line}"
-        a = {**_VTYPE_DEFAULTS, **node.attrib}
-        vid = node.attrib.get("id", "")
-        out[vid] = VehicleType(
-            vid,
-            _float(str(a["length"]), where, f"vType {vid!r} length", 0.0),
-            _float(str(a["minGap"]), where, f"vType {vid!r} minGap", 0.0),
-            _float(str(a["tau"]), where, f"vType {vid!r} tau", 0.0),
-            str(a["carFollowModel"]),
-            node.line,
-        )
-    return out
-
-
-def _vehicle(
-    node: Node, path: Path, routes: dict[str, tuple[str, ...]], vtypes: dict[str, VehicleType]
-) -> VehicleDef:
-    where = f"{path}:{node.line}"
-    vid = node.attrib.get("id", "")
-    tname = node.attrib.get("type", "DEFAULT_VEHTYPE")
-    if tname not in vtypes:
-        raise UserInputError(f"{where}: vehicle {vid!r} has unknown type {tname!r}")
-    if "route" in node.attrib:
-        rid = node.attrib["route"]
-        if rid not in routes:
-            raise UserInputError(f"{where}: vehicle {vid!r} uses unknown route {rid!r}")
-        edges = routes[rid]
-    else:
-        inner = node.iter("route")
-        if not inner:
-            raise UserInputError(f"{where}: vehicle {vid!r} has no route")
-        edges = tuple(inner[0].attrib.get("edges", "").split())
-    lane_text = node.attrib.get("departLane", "0")
-    try:
-        lane = int(lane_text)
-    except ValueError:
-        lane = -1
-    pos = node.attrib.get("departPos")
-    speed = node.attrib.get("departSpeed")
-    return VehicleDef(
-        vid,
-        vtypes[tname],
-        edges,
-        node.attrib.get("depart", ""),
-        lane,
-        _float(pos, where, f"vehicle {vid!r} departPos", 0.0) if pos is not None else None,
-        _float(speed, where, f"vehicle {vid!r} departSpeed", 0.0) if speed is not None else None,
-        node.params(),
-        node.line,
-    )
-
-
-def resolve_route(route_file: str | Path) -> Path:
-    """``route_file`` as given if it exists, else relative to the project folder."""
-    path = Path(route_file)
-    if not path.exists() and not path.is_absolute():
-        candidate = project_root() / path
-        if candidate.exists():
-            return candidate
-    return path
-
-
 def load_scenario(route_file: str | Path, multi_edge: bool = False) -> Scenario:
     """Parse and validate a route file and its network (see the module docstring).
 
@@ -363,7 +275,7 @@ def load_scenario(route_file: str | Path, multi_edge: bool = False) -> Scenario:
         raise UserInputError(
             f"{path}:{root.line}: expected a SUMO route file (<routes>), got <{root.tag}>"
         )
-    vtypes = _vtypes(root, path)
+    vtypes = vehicle_types(root, path)
     routes = {
         n.attrib.get("id", ""): tuple(n.attrib.get("edges", "").split()) for n in root.iter("route")
     }
@@ -374,13 +286,13 @@ def load_scenario(route_file: str | Path, multi_edge: bool = False) -> Scenario:
             raise UserInputError(
                 f"{path}: no vehicle with id {needed!r} ({role}); vehicles found: {found}"
             )
-    ego = _vehicle(vehicles[EGO_ID], path, routes, vtypes)
-    lead = _vehicle(vehicles[LEAD_ID], path, routes, vtypes)
+    ego = vehicle_def(vehicles[EGO_ID], path, routes, vtypes)
+    lead = vehicle_def(vehicles[LEAD_ID], path, routes, vtypes)
     net_rel = ego.params.get("network", (DEFAULT_NETWORK, ego.line))[0]
     network = load_network(
         (path.parent / net_rel).resolve() if not Path(net_rel).is_absolute() else Path(net_rel)
     )
-    _check_edges(root, network, path)
+    check_edges(root, network, path)
     for veh in (ego, lead):
         _check_start(veh, network, path, multi_edge)
     if (lead.edges, lead.lane) != (ego.edges, ego.lane):
@@ -398,7 +310,7 @@ def load_scenario(route_file: str | Path, multi_edge: bool = False) -> Scenario:
         ego=ego,
         lead=lead,
         lead_cycle=cycle,
-        cutins=_cutins(vehicles, path),
+        cutins=cutins_of(vehicles, path),
         x0=x0,
         v0=float(ego.speed if ego.speed is not None else 0.0),
         sensor_range=sensor,
@@ -407,27 +319,6 @@ def load_scenario(route_file: str | Path, multi_edge: bool = False) -> Scenario:
         vehicles=tuple(vehicles),
         lines={key: line for key, (_, line) in ego.params.items()},
     )
-
-
-def _check_edges(root: Node, network: Network, path: Path) -> None:
-    """Every edge a route, vehicle, flow or trip names must be in the network."""
-    for node in [
-        *root.iter("route"),
-        *root.iter("vehicle"),
-        *root.iter("flow"),
-        *root.iter("trip"),
-    ]:
-        edges = node.attrib.get("edges", "").split() + [
-            node.attrib[k] for k in ("from", "to") if k in node.attrib
-        ]
-        for inner in node.iter("route"):
-            edges += inner.attrib.get("edges", "").split()
-        for e in edges:
-            if e not in network.edges:
-                raise UserInputError(
-                    f"{path}:{node.line}: edge {e!r} is not in {network.path.name} "
-                    f"(edges: {', '.join(sorted(network.edges))})"
-                )
 
 
 def _check_start(veh: VehicleDef, network: Network, path: Path, multi_edge: bool) -> None:
@@ -476,11 +367,11 @@ def _ego_settings(
             f"{where('x0')}: x0 must be three numbers 'e e_v a', got {x0_text!r}"
         ) from None
     text = params.get("sensorRange", (str(DEFAULT_SENSOR_RANGE), 0))[0]
-    sensor = _float(text, where("sensorRange"), "sensorRange", 0.0)
+    sensor = parse_float(text, where("sensorRange"), "sensorRange", 0.0)
     if sensor <= 0:
         raise UserInputError(f"{where('sensorRange')}: sensorRange must be > 0 m")
     text = params.get("cruiseSpeed", (str(speed_limit), 0))[0]
-    cruise = _float(text, where("cruiseSpeed"), "cruiseSpeed", 0.0)
+    cruise = parse_float(text, where("cruiseSpeed"), "cruiseSpeed", 0.0)
     return x0, sensor, cruise  # type: ignore[return-value]
 
 
@@ -494,7 +385,7 @@ def _episode_length(
         return cycle, cycle.duration
     key = "duration"
     where = f"{path}:{ego.params[key][1] if key in ego.params else ego.line}"
-    duration = _float(ego.params.get(key, (str(DEFAULT_DURATION), 0))[0], where, key, 0.0)
+    duration = parse_float(ego.params.get(key, (str(DEFAULT_DURATION), 0))[0], where, key, 0.0)
     if duration <= 0:
         raise UserInputError(f"{where}: duration must be > 0 s")
     return None, duration
@@ -512,40 +403,6 @@ def _check_cycle_speed(
             f"t = {cycle.time[k]:g} s, above the speed limit {limit:g} m/s of lane "
             f"{edge}_{lane} in {network.path.name}; {network.faster(edge, float(cycle.speed[k]))}"
         )
-
-
-def _cutins(vehicles: dict[str, Node], path: Path) -> tuple[CutIn, ...]:
-    """The ``cutin.*`` params of every vehicle but ego and lead."""
-    cutins = []
-    for vid, node in vehicles.items():
-        p = node.params()
-        keys = [k for k in p if k.startswith("cutin.")]
-        if not keys:
-            continue
-        unknown = sorted(set(keys) - {"cutin.gapError", "cutin.after"})
-        if unknown:
-            raise UserInputError(
-                f"{path}:{p[unknown[0]][1]}: unknown parameter {unknown[0]!r}; allowed: "
-                "cutin.gapError, cutin.after"
-            )
-        if vid in (EGO_ID, LEAD_ID):
-            raise UserInputError(
-                f"{path}:{node.line}: vehicle {vid!r} cannot cut in (use another id)"
-            )
-        if "cutin.gapError" not in p:
-            raise UserInputError(
-                f"{path}:{node.line}: vehicle {vid!r} needs a cutin.gapError parameter [m]"
-            )
-        ge, gl = p["cutin.gapError"]
-        after, al = p.get("cutin.after", ("0", node.line))
-        cutins.append(
-            CutIn(
-                vid,
-                _float(ge, f"{path}:{gl}", "cutin.gapError"),
-                _float(after, f"{path}:{al}", "cutin.after", 0.0),
-            )
-        )
-    return tuple(cutins)
 
 
 def sumo_options(p: ACCParams, seed: int = 0) -> dict[str, str]:
