@@ -2,9 +2,9 @@
 <!-- Mixed traffic with real lane changes (docs/traffic.md "Mixed traffic"): five controlled cars (linear ACC)
      in the left lane (road_1) of the 20 km highway behind a lead at 25 m/s that yields (SUMO brakes it for a
      car cutting in), for 10 minutes. The right lane (road_0) carries human drivers (Krauss, LC2013, desired
-     speed 28 m/s +- 10 %) and trucks (21 m/s, every third vehicle) placed every 30 m over its first 4 km
+     speed 28 m/s +- 10 %) and trucks (23 m/s, every third vehicle) placed every 30 m over its first 4 km
      at t = 0, plus a flow of 3000 veh/h from its start. Humans caught behind a truck change into the
-     platoon's lane by SUMO's own speed-gain decisions (lcAssertive 3: they accept a third of the safe gap,
+     platoon's lane by SUMO's own speed-gain decisions (lcAssertive 5: they accept a fifth of the safe gap,
      lcOvertakeRight 1: they also pass on the right) and keep right again after the truck: every such
      move changes a controlled car's leader. The controlled cars keep their lane. SUMO's seed is the
      episode's (its draws of the humans' desired speeds and dawdling). Density and leader changes:
@@ -16,9 +16,9 @@
            maxSpeed="40.0" sigma="0" speedDev="0" color="0,0,1"/>
     <vType id="human" carFollowModel="Krauss" sigma="0.2" length="5.0" minGap="2.5"
            accel="2.6" decel="3.0" emergencyDecel="9.0" maxSpeed="40.0" speedFactor="0.7" speedDev="0.1"
-           laneChangeModel="LC2013" lcAssertive="3" lcSpeedGain="10" lcOvertakeRight="1" color="1,1,0"/>
+           laneChangeModel="LC2013" lcAssertive="5" lcSpeedGain="10" lcOvertakeRight="1" color="1,1,0"/>
     <vType id="truck" vClass="truck" carFollowModel="Krauss" sigma="0.5" length="12.0" minGap="2.5"
-           accel="1.0" decel="4.0" emergencyDecel="9.0" maxSpeed="21" speedDev="0.05"
+           accel="1.0" decel="4.0" emergencyDecel="9.0" maxSpeed="23" speedDev="0.05"
            laneChangeModel="LC2013" lcKeepRight="10" color="0.5,0.5,0.5"/>
     <route id="highway" edges="road"/>
     <vehicle id="ego" type="egoCar" route="highway" depart="0" departLane="1" departPos="1500" departSpeed="25.0" insertionChecks="none">
