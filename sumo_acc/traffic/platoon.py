@@ -12,6 +12,12 @@ Every controlled vehicle is driven like the one ego of :class:`~sumo_acc.traffic
 acceleration written back) and sees whatever SUMO reports as its leader within the sensor
 range (a virtual leader at the range when none). SUMO is reached only through the session's
 handle (:meth:`SumoSession.load`), so the session's backend applies.
+
+The platoon may drive a route over several edges (it starts on the first; docs/traffic.md,
+"Networks"). Every leader change and every collision between any two cars is logged
+(:mod:`sumo_acc.traffic.platoon_events`); a collision of a controlled car ends the episode.
+A lead with ``<param key="yield" value="true"/>`` keeps SUMO's safe-speed checks, so it brakes
+for a car changing in front of it (docs/traffic.md, "Mixed traffic").
 """
 
 from __future__ import annotations
