@@ -13,7 +13,10 @@ _ENVS = {
     "sumo_acc/HighwayCarFollowing-v0": "sumo_acc.highway.env:HighwayCarFollowingEnv",
 }
 # PettingZoo environments have no registry: the platoon's entry point, for discovery
-PETTINGZOO_ENVS = {"sumo_acc/Platoon-v0": "sumo_acc.envs.platoon_env:PlatoonParallelEnv"}
+PETTINGZOO_ENVS = {
+    "sumo_acc/Platoon-v0": "sumo_acc.envs.platoon_env:PlatoonParallelEnv",
+    "sumo_acc/SumoPlatoon-v0": "sumo_acc.envs.sumo_platoon_env:SumoPlatoonParallelEnv",
+}
 
 
 def register_envs() -> None:
