@@ -78,6 +78,9 @@ class ControlLoop:
         self.ego = EgoState(0.0, 0.0, 0.0)
         self.lead: LeadView | None = None
         self.state = np.zeros(3)
+        # the driver's set speed [m/s]; NaN: none, the virtual-leader convention (docs/observation.md 4)
+        self.v_set = float(getattr(scene, "set_speed", math.nan))
+        self.modes = math.isfinite(self.v_set)
 
     def reset(
         self, x0: Any, v0: float = DEFAULT_V0, seed: int = 0, n_commands: int = 0
@@ -119,7 +122,8 @@ class ControlLoop:
         v_lead = lead.v if z is x else lead.v + (z[1] - x[1])
         t = self.k * self.params.dt
         commands = sensor.commands[0].copy() if sensor.m else EMPTY  # a snapshot, not the buffer
-        return Observation(z, x, t, self.ego.v, v_lead, lead.a, commands)
+        leader = bool(lead.vehicle)
+        return Observation(z, x, t, self.ego.v, v_lead, lead.a, commands, None, leader, self.v_set)
 
     def step(self, u: float) -> StepOutcome:
         """Apply command ``u`` [m/s^2] for one step; log the stage cost c(x_k, u_k)."""
@@ -145,6 +149,8 @@ class ControlLoop:
             "a_lead": lead.a,
             "gap": lead.gap,
         }
+        if self.modes:  # a set speed: log the leader's presence (docs/observation.md 4)
+            row["leader"] = float(bool(lead.vehicle))
         self.ego = self.plant.step(u)
         if self.sensor.m:  # the commands the observation carries (none: skip, the env's path)
             self.sensor.sent(u)
@@ -277,6 +283,7 @@ def run_episode(
     status, detail = "ok", ""
     collision: StepEvents | None = None
     u = float(state[2])  # held on a dropped sample: the steady state's command before t = 0
+    modes = loop.modes  # log the ACC mode (docs/observation.md section 4)
     for k in range(n):
         obs = loop.observe()
         if obs is not None:
@@ -291,6 +298,8 @@ def run_episode(
             )
             break
         out = loop.step(u)
+        if modes:
+            out.row["acc_mode"] = float(getattr(controller, "acc_mode", math.nan))
         rows.append(out.row)
         state = out.state
         if out.events.collision:
@@ -309,7 +318,20 @@ def run_episode(
     diag = controller.diagnostics()
     summary["solver_failures"] = int(diag.get("solver_failures", 0))
     summary.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
+    if modes:
+        summary.update(mode_summary(rows, loop.params.dt))
     return EpisodeResult(rows, summary, diag)
+
+
+def mode_summary(rows: list[dict[str, float]], dt: float) -> dict[str, Any]:
+    """Mode switches, time in cruise and time without a leader of an episode with modes [s]."""
+    mode = np.array([r["acc_mode"] for r in rows])
+    leader = np.array([r["leader"] for r in rows])
+    return {
+        "mode_switches": int(np.count_nonzero(np.diff(mode) != 0)),
+        "cruise_s": float(np.count_nonzero(mode == 0.0) * dt),
+        "no_leader_s": float(np.count_nonzero(leader == 0.0) * dt),
+    }
 
 
 def _collision_fields(events: StepEvents | None, t: float, state: np.ndarray) -> dict[str, Any]:

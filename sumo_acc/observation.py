@@ -4,8 +4,9 @@ One :class:`Observation` per controlled vehicle and step, built by the loop's on
 (:mod:`sumo_acc.sensor`) and passed to every controller's ``act``. It carries the measured ACC
 state the controller acts on, the true state the cost uses, and optional context: the ego's and
 the leader's speed, the leader's acceleration (preview), the last commands sent (the ones a
-delayed plant has not applied yet) and a V2V message from the predecessor. A controller reads
-what it needs; today's controllers read only ``state``.
+delayed plant has not applied yet), a V2V message from the predecessor, whether a leader is in
+sensor range and the driver's set speed (the ACC modes, docs/observation.md section 4). A
+controller reads what it needs.
 
 :class:`ObservationBatch` is the same for N vehicles as arrays (one row per vehicle), for a
 controller that acts for all of them in one call (``act_batch``). Both are NamedTuples: they are
@@ -43,6 +44,9 @@ class Observation(NamedTuple):
     configured so); ``true_state`` the exact ACC state, which the cost always uses. ``v_lead`` is
     measured (v_ego + the measured e_v), ``v_ego`` and ``a_lead`` are exact. ``commands`` are
     the last commands sent, oldest first (the initial acceleration before the first step).
+    ``leader`` says whether a real vehicle is in sensor range and ``v_set`` is the driver's set
+    speed: with a finite ``v_set`` a controller runs the ACC modes (cruise without a leader,
+    docs/observation.md section 4); NaN keeps the virtual-leader convention.
     """
 
     state: np.ndarray  # measured ACC state [e, e_v, a]
@@ -53,6 +57,8 @@ class Observation(NamedTuple):
     a_lead: float = math.nan  # leader acceleration [m/s^2]
     commands: np.ndarray = EMPTY  # last commands sent, oldest first [m/s^2]
     v2v: V2VMessage | None = None  # the predecessor's last message received
+    leader: bool = True  # a real vehicle is in sensor range (False: ``state`` is the virtual one's)
+    v_set: float = math.nan  # the driver's set speed [m/s]; NaN: none (the virtual-leader rule)
 
     @classmethod
     def exact(cls, state: np.ndarray | list[float], t: float = 0.0) -> Observation:

@@ -8,6 +8,7 @@ implements the same protocol over libsumo.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol, runtime_checkable
@@ -119,11 +120,33 @@ class PointLeadScene:
     (held over the step; zero after its end). The lead integrates exactly (constant acceleration
     over a step). The COM has no collision model, so by default a negative gap is only recorded;
     ``detect_collisions=True`` ends the episode there instead.
+
+    ACC modes (docs/observation.md section 4): ``sensor_range`` [m] (default infinite) hides a
+    lead farther away, ``leaves_at`` [s] takes the lead out of the lane at that time (it is
+    not seen again), ``set_speed`` [m/s] is the driver's set speed the observation carries
+    (NaN: none). Without a leader the sensor reports the virtual leader at the range driving at
+    the set speed (vehicle id ``""``), as the SUMO scene does.
     """
 
-    def __init__(self, lead_accel: LeadAccel = None, detect_collisions: bool = False) -> None:
+    def __init__(
+        self,
+        lead_accel: LeadAccel = None,
+        detect_collisions: bool = False,
+        sensor_range: float = math.inf,
+        leaves_at: float | None = None,
+        set_speed: float = math.nan,
+    ) -> None:
         self.lead = PointLead(lead_accel)
         self.detect_collisions = detect_collisions
+        self.sensor_range = float(sensor_range)
+        self.leaves_at = leaves_at
+        self.set_speed = float(set_speed)
+        finite = math.isfinite(self.sensor_range)
+        if not self.sensor_range > 0 or (leaves_at is not None and not finite):
+            raise UserInputError(
+                f"PointLeadScene: sensor_range must be > 0 m (and finite when the lead leaves), "
+                f"got {sensor_range!r}"
+            )
         self._ego = EgoState(0.0, 0.0, 0.0)
 
     def reset(self, x0: np.ndarray, v0: float, params: ACCParams) -> EgoState:
@@ -134,17 +157,25 @@ class PointLeadScene:
         self.lead.reset(e0 + params.d0 + params.t_g * v0, v0 + ev0, params.dt)
         return self._ego
 
-    def observe(self) -> LeadView:
-        """The lead's gap, speed and (this step's) acceleration."""
+    def _gone(self) -> bool:
+        """Whether the lead has left the lane (from step round(leaves_at / dt) on)."""
         lead = self.lead
-        return LeadView(gap=lead.s - self._ego.s, v=lead.v, a=lead.accel(lead.k))
+        return self.leaves_at is not None and lead.k >= round(self.leaves_at / lead.dt)
+
+    def observe(self) -> LeadView:
+        """The lead's gap, speed and (this step's) acceleration; the virtual leader if unseen."""
+        lead = self.lead
+        gap = lead.s - self._ego.s
+        if gap > self.sensor_range or self._gone():
+            return LeadView(self.sensor_range, self.set_speed, 0.0, "")
+        return LeadView(gap=gap, v=lead.v, a=lead.accel(lead.k))
 
     def advance(self, ego: EgoState) -> StepEvents:
         """Move the lead one step with its acceleration held; record the ego."""
         self.lead.step()
         self._ego = ego
         gap = self.lead.s - ego.s
-        if self.detect_collisions and gap <= 0.0:
+        if self.detect_collisions and gap <= 0.0 and not self._gone():
             return StepEvents(True, ("ego", "lead"), f"gap {gap:.3f} m")
         return NO_EVENTS
 

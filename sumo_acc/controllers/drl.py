@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from sumo_acc.controllers.modes import ModeSwitch, modes_on
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import atomic_write
 from sumo_acc.observation import Observation, ObservationBatch
@@ -279,13 +281,33 @@ class DRLController:
         meta = metadata_path(self.agent)
         self.metadata: dict[str, Any] = json.loads(meta.read_text()) if meta.is_file() else {}
         self._nonfinite = 0
+        self.modes = ModeSwitch(self.params)
 
     def reset(self) -> None:
         """Stateless policy: only the counters are reset."""
         self._nonfinite = 0
+        self.modes.reset()
+
+    @property
+    def acc_mode(self) -> int:
+        """The law applied at the last step (docs/observation.md section 4)."""
+        return self.modes.mode
 
     def act(self, obs: Observation) -> float:
-        """Return u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1]."""
+        """Return u = u_min + (a + 1) (u_max - u_min) / 2 for the actor's a in [-1, 1].
+
+        With a set speed (the ACC modes, docs/observation.md section 4) the agent is the follow
+        law only: it was trained behind a leader, so without one the cruise law of
+        :class:`~sumo_acc.controllers.modes.CruiseLaw` drives, and with one the lower command.
+        """
+        if modes_on(obs):
+            u_follow = self._agent(obs) if obs.leader else None
+            if u_follow is not None and not math.isfinite(u_follow):
+                return u_follow
+            return self.modes.select(obs, u_follow, self.modes.cruise(obs))
+        return self._agent(obs)
+
+    def _agent(self, obs: Observation) -> float:
         a = self.actor.single(obs.state)
         if not np.isfinite(a):
             self._nonfinite += 1

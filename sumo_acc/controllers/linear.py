@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from sumo_acc.controllers.modes import ModeSwitch, modes_on
 from sumo_acc.errors import UserInputError
 from sumo_acc.model import affine_map, com_step
 from sumo_acc.observation import Observation
@@ -77,7 +78,11 @@ class LinearACCConfig:
 
 
 class LinearACC:
-    """The linear law of :class:`LinearACCConfig`, clipped to [u_min, u_max] of ``params``."""
+    """The linear law of :class:`LinearACCConfig`, clipped to [u_min, u_max] of ``params``.
+
+    With a set speed in the observation it runs the ACC modes (docs/observation.md section 4):
+    the cruise law without a leader, the lower of the follow and cruise commands with one.
+    """
 
     name = "linear"
 
@@ -85,12 +90,19 @@ class LinearACC:
         self.params = params or ACCParams()
         self.config = config or LinearACCConfig()
         self._k = tuple(float(k) for k in self.config.gains)
+        self.modes = ModeSwitch(self.params)
         self.reset()
 
     def reset(self) -> None:
         """Clear the counters."""
         self.steps = 0
         self.saturated = 0
+        self.modes.reset()
+
+    @property
+    def acc_mode(self) -> int:
+        """The law applied at the last step (docs/observation.md section 4)."""
+        return self.modes.mode
 
     def act(self, obs: Observation) -> float:
         """Return u [m/s^2] for the measured state [e [m], e_v [m/s], a [m/s^2]]."""
@@ -100,6 +112,8 @@ class LinearACC:
         self.steps += 1
         u, clipped = saturate(u, self.params)
         self.saturated += clipped
+        if modes_on(obs):
+            return self.modes.select(obs, u if obs.leader else None, self.modes.cruise(obs))
         return u
 
     def diagnostics(self) -> dict[str, Any]:
@@ -110,6 +124,7 @@ class LinearACC:
             "saturated": self.saturated,
             "solver_failures": 0,
             "gains": {"k_e": c.k_e, "k_v": c.k_v, "k_a": c.k_a},
+            **self.modes.diagnostics(),
         }
 
 

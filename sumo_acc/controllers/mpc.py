@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from typing import Any
 
 import numpy as np
 
 from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
 from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
+from sumo_acc.controllers.modes import MODE_FOLLOW, ModeSwitch, modes_on
 from sumo_acc.controllers.mpc_config import check_delay, check_preview, check_tau
 from sumo_acc.errors import UserInputError
 from sumo_acc.observation import EMPTY, Observation
@@ -45,6 +47,10 @@ class MPC:
     message reports (none received: 0), held over the horizon, or decaying as
     exp(-t / ``preview_decay``) when that [s] is set. It needs the dense Newton method; the
     IPOPT retry of a failed Newton solve predicts without it.
+
+    With a set speed in the observation the MPC runs the ACC modes (docs/observation.md
+    section 4, :meth:`_act_modes`): a second solve of the same problem gives the cruise command,
+    and the lower of the two commands is applied.
     """
 
     name = "mpc"
@@ -118,6 +124,8 @@ class MPC:
         self._a0 = 0.0  # the episode's initial acceleration [m/s^2]
         self._x0 = np.zeros(3 + self._buffer)  # the (buffered) state of the last solve
         self._lead: np.ndarray | None = None  # the lead accelerations of the last solve
+        self._warm_cruise: Solution | None = None  # the cruise solve's warm start (ACC modes)
+        self.modes = ModeSwitch(self.params)
 
     def _model_state(self, state: np.ndarray) -> np.ndarray:
         """The state the prediction starts from: ``state``, plus the commands in flight."""
@@ -165,8 +173,39 @@ class MPC:
     def _condensed(self) -> CondensedProblem:
         return CondensedProblem(self.n, self.model, self.delay)
 
+    @property
+    def acc_mode(self) -> int:
+        """The law applied at the last step (docs/observation.md section 4)."""
+        return self.modes.mode
+
+    def _act_modes(self, obs: Observation) -> float:
+        """The ACC modes' command: follow and cruise solves, min-selected (docs/observation.md 4).
+
+        The cruise objective is the follow objective against a reference that drives at the set
+        speed and starts at zero gap error: state [0, v_set - v_ego, a], lead acceleration 0,
+        its own warm start. Both solves go through :meth:`act` (each records the command it
+        would send; only the selected one stays in the delay buffer).
+        """
+        n_sent = len(self._sent)
+        plain = obs._replace(v_set=math.nan)
+        u_follow = self.act(plain) if obs.leader else None
+        follow = (self._warm, self.last)
+        self._warm = self._warm_cruise
+        state = np.array([0.0, obs.v_set - obs.v_ego, float(obs.state[2])])
+        u_cruise = self.act(plain._replace(state=state, a_lead=0.0, v2v=None))
+        self._warm_cruise = self._warm
+        u = self.modes.select(obs, u_follow, u_cruise)
+        if obs.leader:  # without a leader the applied cruise plan warm-starts the next follow
+            self._warm = follow[0]
+            if self.modes.mode == MODE_FOLLOW:
+                self.last = follow[1]
+        del self._sent[n_sent:]
+        return self._sending(u)
+
     def act(self, obs: Observation) -> float:
         """Solve the horizon problem from the measured state and return its first input [m/s^2]."""
+        if modes_on(obs):
+            return self._act_modes(obs)
         x0 = self._model_state(obs.state)
         offset = self._lead_offset(obs)
         if offset is None:

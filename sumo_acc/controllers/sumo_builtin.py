@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from sumo_acc.controllers.modes import MODE_CRUISE, MODE_FOLLOW
 from sumo_acc.errors import UserInputError
 from sumo_acc.observation import Observation
 from sumo_acc.params import ACCParams
@@ -57,11 +58,13 @@ class SumoBuiltinACC:
         """Clear the counters."""
         self.steps = 0
         self.clipped = 0
+        self.acc_mode = MODE_FOLLOW  # leader presence: SUMO's model switches its modes itself
 
     def act(self, obs: Observation) -> float:
         """The command that makes the ego reach SUMO's ACC speed after one step [m/s^2].
 
-        SUMO's model reads the traffic itself (the scene's callable), not ``obs``.
+        SUMO's model reads the traffic itself (the scene's callable), not ``obs``; with a set
+        speed (the ACC modes, docs/observation.md section 4) that is its desired speed.
         """
         if self._follow is None:
             raise UserInputError(
@@ -69,6 +72,7 @@ class SumoBuiltinACC:
                 "use 'sumo-acc sumo --route routes/<file>.rou.xml --controller sumo-acc'"
             )
         p = self.params
+        self.acc_mode = MODE_FOLLOW if obs.leader else MODE_CRUISE
         v, v_next = self._follow()
         u = (v_next - v) / p.dt
         self.steps += 1

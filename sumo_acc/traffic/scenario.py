@@ -13,9 +13,14 @@ On the ``ego`` vehicle:
 - ``cruiseSpeed`` [m/s]: speed of the virtual leader when none is in range; default the lane's
   speed limit.
 - ``duration`` [s]: episode length; default 20 (a lead cycle sets its own).
+- ``setSpeed`` [m/s]: the driver's set speed; when given the controllers run the ACC modes
+  (cruise without a leader in range, ``docs/observation.md`` section 4) instead of following
+  the virtual leader, and the lead may start beyond the sensor range (an approach from cruise).
 
 On the ``lead`` vehicle: ``cycle`` (name): the drive cycle it replays (``routes/cycles/<name>.csv``
 or ``cycles/<name>.csv`` beside the route file); without it the lead keeps its initial speed.
+``leaveAt`` [s]: the lead changes to the next lane to the left at this time (the leader leaving
+the ego's lane, ``docs/observation.md`` section 4).
 
 On any other vehicle: ``cutin.gapError`` [m]: cut into the ego's lane once this vehicle's gap
 error to the ego (as if it led the ego) has reached this value; ``cutin.after`` [s]: not before
@@ -117,6 +122,8 @@ class Scenario:
     duration: float  # episode length [s]
     vehicles: tuple[str, ...]  # ids of all vehicle elements
     lines: dict[str, int] = field(default_factory=dict)  # ego param -> its line, for messages
+    set_speed: float | None = None  # the driver's set speed [m/s]; None: virtual leader
+    lead_leaves_at: float | None = None  # the lead leaves the ego's lane at [s]
 
     @property
     def name(self) -> str:
@@ -225,7 +232,7 @@ class Scenario:
                 f"{gap:.2f} m < 0 (the lead would overlap the ego); need e0 >= "
                 f"{-(p.d0 + p.t_g * v0):.2f} m at this speed"
             )
-        if gap > self.sensor_range:
+        if gap > self.sensor_range and self.set_speed is None:
             raise UserInputError(
                 f"{self.param_where('sensorRange')}: x0 = {list(x0)} with v0 = {v0} m/s puts "
                 f"the lead {gap:.1f} m ahead, beyond sensorRange {self.sensor_range:g} m (the "
@@ -397,7 +404,17 @@ def load_scenario(route_file: str | Path) -> Scenario:
         duration=duration,
         vehicles=tuple(vehicles),
         lines={key: line for key, (_, line) in ego.params.items()},
+        set_speed=_optional(ego, "setSpeed", path),
+        lead_leaves_at=_optional(lead, "leaveAt", path),
     )
+
+
+def _optional(veh: VehicleDef, key: str, path: Path) -> float | None:
+    """The vehicle's ``<param key>`` as a number >= 0 [m/s or s], or None when absent."""
+    if key not in veh.params:
+        return None
+    text, line = veh.params[key]
+    return _float(text, f"{path}:{line}", key, 0.0)
 
 
 def _check_edges(root: Node, network: Network, path: Path) -> None:

@@ -28,6 +28,11 @@ Each control step (``ControlLoop.step``):
 (gap = ``sensorRange``) driving at the scenario's ``cruiseSpeed`` with zero acceleration and
 vehicle id ``""``: the ACC state stays finite and a controller closes in at most at its input
 limit until a real vehicle appears, the usual "virtual target" convention of ACC cruise mode.
+With the ego's ``setSpeed`` param the observation also says that no leader is present and
+carries the set speed, and the controllers run the ACC modes (docs/observation.md section 4);
+the lead's ``leaveAt`` param makes it change to the next lane at that time. Without
+``setSpeed`` (the default) the virtual-leader convention holds, so the route files written
+before the modes give the results they gave.
 
 Limits: ego and lead drive on one straight edge (a lane position is the road coordinate). Plants
 never reverse (the standstill rule, ``docs/plants.md``): at rest under a braking command SUMO's ego
@@ -37,6 +42,7 @@ stops the episode.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -53,6 +59,8 @@ from sumo_acc.traffic.scenario import EGO_ID, LEAD_ID, Scenario, sumo_args
 from sumo_acc.traffic.session import SessionBusyError, SumoSession
 
 _NO_EVENTS = StepEvents()
+# the gap SUMO's ACC model is given for "no leader" [m]: beyond its gap-control thresholds
+_NO_LEADER_GAP = 1e5
 # sumo-gui colours (RGBA) of the vehicles the loop drives; the same in replays (docs/traffic.md)
 CONTROLLED_COLOURS = {EGO_ID: (255, 0, 0, 255), LEAD_ID: (0, 0, 255, 255)}
 
@@ -105,6 +113,9 @@ class SumoScene:
         self._contacts: set[tuple[str, str]] = set()  # background pairs in contact last step
         # wall time of SUMO's part of each step (advance, which also reads the leader) [s]
         self.step_s: list[float] = []
+        # the driver's set speed [m/s] the loop puts in the observation; NaN: virtual leader
+        self.set_speed = math.nan if scenario.set_speed is None else scenario.set_speed
+        self._leave_step = -1  # control step at which the lead changes lane (-1: never)
 
     # -- Scene protocol ------------------------------------------------------------------------
 
@@ -163,7 +174,19 @@ class SumoScene:
         self._ego = EgoState(float(sc.ego.pos), float(v0), a0)
         self._view = self._read_leader()
         self.leaders = [self._view.vehicle]
+        self._leave_step = self._leave_step_of(sc, p)
+        self._ego_max_speed = ls.vehicle.getMaxSpeed(EGO_ID)
         return self._ego
+
+    def _leave_step_of(self, sc: Scenario, p: ACCParams) -> int:
+        """The step of the lead's ``leaveAt`` (-1: none); the lane to its left must exist."""
+        if sc.lead_leaves_at is None:
+            return -1
+        if sc.lane + 1 >= len(sc.network.edges[sc.edge]):
+            raise UserInputError(
+                f"{sc.where(sc.lead.line)}: leaveAt needs a lane left of {sc.lane_id} to leave to"
+            )
+        return round(sc.lead_leaves_at / p.dt)
 
     @property
     def handle(self) -> Any:
@@ -193,6 +216,8 @@ class SumoScene:
                 "m/s); plants follow the standstill rule of docs/plants.md"
             )
         set_speed = self._set_speed
+        if k == self._leave_step:  # the leader leaves the ego's lane (docs/observation.md 4)
+            self._ls.vehicle.changeLane(LEAD_ID, self.scenario.lane + 1, 3.0)
         set_speed(EGO_ID, step / dt)
         speeds = self._lead_speeds
         if speeds is None:
@@ -292,11 +317,29 @@ class SumoScene:
         v = self._ego.v
         vehicle = ls.vehicle
         decel = vehicle.getDecel(view.vehicle) if view.vehicle else vehicle.getDecel(EGO_ID)
+        if math.isfinite(self.set_speed):
+            return v, self._mode_follow_speed(v, decel)
         v_next = vehicle.getFollowSpeed(
             EGO_ID, max(v, 0.0), view.gap - self._ego_min_gap, view.v, decel, view.vehicle
         )
         cap = min(vehicle.getMaxSpeed(EGO_ID), vehicle.getAllowedSpeed(EGO_ID))
         return v, float(min(v_next, cap))
+
+    def _mode_follow_speed(self, v: float, decel: float) -> float:
+        """SUMO's ACC model with the set speed as its desired speed (docs/observation.md 4).
+
+        The model switches modes itself: with no leader (a gap beyond any threshold) it runs its
+        speed control toward the ego's maximum speed, which is the set speed for this call.
+        """
+        view, vehicle = self._view, self._ls.vehicle
+        gap = view.gap - self._ego_min_gap if view.vehicle else _NO_LEADER_GAP
+        vehicle.setMaxSpeed(EGO_ID, self.set_speed)
+        try:
+            v_next = vehicle.getFollowSpeed(EGO_ID, max(v, 0.0), gap, view.v, decel, view.vehicle)
+        finally:
+            vehicle.setMaxSpeed(EGO_ID, self._ego_max_speed)
+        cap = min(self.set_speed, vehicle.getAllowedSpeed(EGO_ID))
+        return float(min(v_next, cap))
 
     def sumo_ego(self) -> tuple[float, float, float]:
         """SUMO's own view of the ego: lane position [m], speed [m/s], acceleration [m/s^2]."""
