@@ -125,7 +125,8 @@ class PointLeadScene:
     lead farther away, ``leaves_at`` [s] takes the lead out of the lane at that time (it is
     not seen again), ``set_speed`` [m/s] is the driver's set speed the observation carries
     (NaN: none). Without a leader the sensor reports the virtual leader at the range driving at
-    the set speed (vehicle id ``""``), as the SUMO scene does.
+    the set speed (vehicle id ``""``), as the SUMO scene does; ``virtual_leader=True`` keeps
+    that convention for the controllers (the observation carries no set speed).
     """
 
     def __init__(
@@ -135,12 +136,14 @@ class PointLeadScene:
         sensor_range: float = math.inf,
         leaves_at: float | None = None,
         set_speed: float = math.nan,
+        virtual_leader: bool = False,
     ) -> None:
         self.lead = PointLead(lead_accel)
         self.detect_collisions = detect_collisions
         self.sensor_range = float(sensor_range)
         self.leaves_at = leaves_at
-        self.set_speed = float(set_speed)
+        self._virtual_v = float(set_speed)  # the virtual leader's speed [m/s]
+        self.set_speed = math.nan if virtual_leader else float(set_speed)
         finite = math.isfinite(self.sensor_range)
         if not self.sensor_range > 0 or (leaves_at is not None and not finite):
             raise UserInputError(
@@ -167,7 +170,7 @@ class PointLeadScene:
         lead = self.lead
         gap = lead.s - self._ego.s
         if gap > self.sensor_range or self._gone():
-            return LeadView(self.sensor_range, self.set_speed, 0.0, "")
+            return LeadView(self.sensor_range, self._virtual_v, 0.0, "")
         return LeadView(gap=gap, v=lead.v, a=lead.accel(lead.k))
 
     def advance(self, ego: EgoState) -> StepEvents:

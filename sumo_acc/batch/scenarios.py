@@ -14,7 +14,11 @@ a check that what it needs is installed, and the episode function. Kinds:
     records the impact speed (by default the COM only records the gap).
     ``lead_ou = {std = 0.5, tau = 2.0}``: a seeded Ornstein-Uhlenbeck lead acceleration
     (stationary std [m/s^2], correlation time [s]; drawn from the episode seed, docs/mpc.md
-    section "Robust MPC").
+    section "Robust MPC"). ``acc_modes = {set_speed = 30, sensor_range = 150,
+    leader_leaves_at = 10, virtual_leader = false}``: the ACC modes (docs/observation.md
+    section 4): the driver's set speed [m/s], the sensor range [m] (default 150; a lead beyond
+    it is not seen: an approach from cruise), the time the lead leaves the lane [s] (optional)
+    and whether the controllers keep the virtual-leader convention instead (default false).
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
     batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults: the
@@ -35,6 +39,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,6 +77,8 @@ class ScenarioCase:
     collisions: bool = False  # COM: end the episode at a negative gap
     lead_brake: tuple[float, float] | None = None  # COM: [t_start s, decel m/s^2] to standstill
     lead_ou: tuple[float, float] | None = None  # OU lead acceleration (std [m/s^2], tau [s])
+    # COM ACC modes: set speed [m/s], sensor range [m], lead leaves at [s] (NaN: never), virtual
+    acc_modes: tuple[float, float, float, bool] | None = None
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns); absent = None."""
@@ -92,6 +99,7 @@ class ScenarioCase:
             "duration_s": self.duration_s,
             "stop_at_collision": self.collisions or None,
             "scenario_brake": brake_key(self.lead_brake),
+            "acc_modes": modes_key(self.acc_modes),
         }
 
     @staticmethod
@@ -106,6 +114,41 @@ def brake_key(lead_brake: Any) -> str | None:
         return None
     t_start, decel = lead_brake
     return f"{float(t_start):g}/{float(decel):g}"
+
+
+def modes_key(modes: tuple[float, float, float, bool] | None) -> str | None:
+    """The ACC modes of a case as one cell ("set=30/range=150/leave=10"); None for none."""
+    if modes is None:
+        return None
+    v_set, rng, leave, virtual = modes
+    text = f"set={v_set:g}/range={rng:g}" + ("" if math.isnan(leave) else f"/leave={leave:g}")
+    return text + ("/virtual" if virtual else "")
+
+
+def _acc_modes(
+    table: Mapping[str, Any], where: str, params: ACCParams
+) -> tuple[float, float, float, bool] | None:
+    """``acc_modes = {set_speed, sensor_range, leader_leaves_at, virtual_leader}`` checked."""
+    if "acc_modes" not in table:
+        return None
+    value = table["acc_modes"]
+    keys = {"set_speed", "sensor_range", "leader_leaves_at", "virtual_leader"}
+    if not isinstance(value, Mapping) or set(value) - keys or "set_speed" not in value:
+        raise UserInputError(
+            f"{where}: acc_modes must be a table with set_speed and optionally "
+            f"sensor_range, leader_leaves_at, virtual_leader; got {value!r}"
+        )
+    v_set = number(value["set_speed"], where, "acc_modes.set_speed", 0.0, MAX_SPEED)
+    rng = number(value.get("sensor_range", 150.0), where, "acc_modes.sensor_range", 1.0, 1e4)
+    leave = value.get("leader_leaves_at")
+    if leave is not None:
+        leave = number(leave, where, "acc_modes.leader_leaves_at", 0.0, params.episode_s)
+    virtual = value.get("virtual_leader", False)
+    if not isinstance(virtual, bool):
+        raise UserInputError(
+            f"{where}: acc_modes.virtual_leader must be true or false, got {virtual!r}"
+        )
+    return (v_set, rng, math.nan if leave is None else leave, virtual)
 
 
 def _lead_label(la: float | tuple[float, ...] | None, ou: tuple[float, float] | None) -> Any:
@@ -210,6 +253,7 @@ def _expand_com(
         return _expand_braking(table, where, states, speeds, grid, collisions, params)
     lead = _com_lead_accel(table, where)
     ou = _lead_ou(table, where)
+    modes = _acc_modes(table, where, params)
     if lead is None:
         dv_lead = 0.0
     elif isinstance(lead, tuple):
@@ -233,7 +277,16 @@ def _expand_com(
                 )
     return [
         ScenarioCase(
-            name, "com", x0, v0, i, grid=grid, lead_accel=lead, collisions=collisions, lead_ou=ou
+            name,
+            "com",
+            x0,
+            v0,
+            i,
+            grid=grid,
+            lead_accel=lead,
+            collisions=collisions,
+            lead_ou=ou,
+            acc_modes=modes,
         )
         for v0 in speeds
         for i, x0 in enumerate(states)
@@ -254,6 +307,8 @@ def _expand_braking(
 
     if "lead_accel" in table or "lead_ou" in table:
         raise UserInputError(f"{where}: give at most one of lead_accel, lead_ou or lead_brake")
+    if "acc_modes" in table:
+        raise UserInputError(f"{where}: acc_modes does not combine with lead_brake")
     lb = table["lead_brake"]
     if not (isinstance(lb, list) and len(lb) == 2):
         raise UserInputError(f"{where}: lead_brake must be [t_start s, decel m/s^2], got {lb!r}")
@@ -317,6 +372,7 @@ def point_lead_episode(
     params: ACCParams,
     lead_accel: LeadAccel = None,
     detect_collisions: bool = False,
+    acc_modes: tuple[float, float, float, bool] | None = None,
 ) -> EpisodeResult:
     """One episode of ``controller`` on ``plant`` behind a point lead starting at ``v0 + x0[1]``.
 
@@ -324,6 +380,10 @@ def point_lead_episode(
     :func:`sumo_acc.experiment.com_episode` both run through it (docs/runner.md).
     """
     scene = PointLeadScene(lead_accel, detect_collisions=detect_collisions)
+    if acc_modes is not None:  # the ACC modes (docs/observation.md section 4)
+        v_set, rng, leave, virtual = acc_modes
+        left = None if math.isnan(leave) else leave
+        scene = PointLeadScene(lead_accel, detect_collisions, rng, left, v_set, virtual)
     with ControlLoop(scene, make_plant(plant, params), params) as loop:
         return run_episode(controller, loop, x0, v0)
 
@@ -339,7 +399,7 @@ def com_episode_fn(
         ou = OUConfig(*case.lead_ou)
         lead = ou_lead_profile(ou, params.n_steps, params.dt, seed, case.v0 + case.x0[1])
     return point_lead_episode(
-        controller, np.array(case.x0), plant, case.v0, params, lead, case.collisions
+        controller, np.array(case.x0), plant, case.v0, params, lead, case.collisions, case.acc_modes
     )
 
 
@@ -479,6 +539,7 @@ SCENARIO_KINDS: dict[str, ScenarioKind] = {
     "com": ScenarioKind(
         keys=frozenset(
             {"grid", "x0", "v0", "lead_accel", "lead_brake", "stop_at_collision", "lead_ou"}
+            | {"acc_modes"}
         ),
         expand=_expand_com,
         episode=com_episode_fn,

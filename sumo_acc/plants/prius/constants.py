@@ -3,7 +3,7 @@
 :class:`HFMConstants` holds floats only and :class:`Tables` the engine's lookup tables, so
 numba's nopython mode can take them (``docs/prius.md`` section 10). The compiled
 step receives both as one float array (:func:`constants_array`) and rebuilds the NamedTuples
-inside (:func:`~sumo_acc.plants.prius.kernel.unpack_constants`): passing a NamedTuple of 59
+inside (:func:`~sumo_acc.plants.prius.kernel.unpack_constants`): passing a NamedTuple of 61
 fields from Python to compiled code costs more than the whole step.
 The tables stay out of :class:`HFMConstants` because compiled code counts references to every
 array it passes to a function: with arrays in it, each call taking the constants would pay that.
@@ -84,6 +84,10 @@ class HFMConstants(NamedTuple):
     r_b: float  # battery resistance [Ohm]
     voc_empty: float  # [V]
     voc_full: float  # [V]
+    # road load beyond the flat road in still air (docs/prius.md section 3.1); the low-level
+    # controller's feedforward does not know them
+    f_grade: float  # the grade's force beyond flat rolling resistance, m g (sin + crr (cos - 1)) [N]
+    v_wind: float  # headwind [m/s]
 
 
 class Tables(NamedTuple):
@@ -101,7 +105,9 @@ OOL_POINTS = 64  # tabulated points of the operating line
 
 def hfm_constants(p: PriusParams, n_sub: int = 10, d_sub: int = 20) -> HFMConstants:
     """Constants for control steps of ``n_sub`` model steps and a delay of ``d_sub`` steps."""
-    return HFMConstants(**_step_fields(p, n_sub, d_sub), **_powertrain_fields(p))
+    return HFMConstants(
+        **_step_fields(p, n_sub, d_sub), **_powertrain_fields(p), f_grade=0.0, v_wind=0.0
+    )
 
 
 def _step_fields(p: PriusParams, n_sub: int, d_sub: int) -> dict[str, float]:

@@ -150,11 +150,12 @@ def model_step(st: State, ua: float, c: HFMConstants, tab: Tables) -> State:
     act = Actuators(r.on, r.t_mode + c.h, r.w_e, r.t_e, r.t2, r.fb)
     starts = st.starts + 1.0 if res.act.on and not st.act.on else st.starts
     z = llc_integrate(st.z, ua - st.a, f_dem, res.f_cmd, st.v, c.h)
-    m = motion_step(st.v, res.f_trac, act.fb, c.c_aero, c.f_roll, c.m_eff, c.h)
+    f_road = c.f_roll + c.f_grade  # the speed-independent road load on this road [N]
+    m = motion_step(st.v, res.f_trac, act.fb, c.c_aero, f_road, c.m_eff, c.h, c.v_wind)
     f = power_flows(m.ds / c.h, act.w_e, act.t_e, act.t2, res.firing, st.soc, c)
     soc = st.soc - f.cur * c.h * c.inv_q
     cs = st.cs or soc <= c.soc_cs
-    a = acceleration(m.v, res.f_trac - act.fb, c.c_aero, c.f_roll, c.m_eff)
+    a = acceleration(m.v, res.f_trac - act.fb, c.c_aero, f_road, c.m_eff, c.v_wind)
     energy = book_energy(st.energy, f, m, res.f_trac, c)
     return State(
         st.s + m.ds, m.v, a, z, soc, cs, act, res.firing, res.f_trac,
@@ -187,7 +188,7 @@ def unpack_constants(k: Sequence[float]) -> HFMConstants:
         k[32], k[33], k[34], k[35], k[36], k[37], k[38], k[39],
         k[40], k[41], k[42], k[43], k[44], k[45], k[46], k[47],
         k[48], k[49], k[50], k[51], k[52], k[53], k[54], k[55],
-        k[56], k[57], k[58],
+        k[56], k[57], k[58], k[59], k[60],
     )  # fmt: skip
 
 

@@ -247,6 +247,69 @@ def _prius_field(name: str, help_text: str, unit: str) -> Any:
 
 
 @dataclass(frozen=True)
+class RoadLoad:
+    """Road grade and headwind the HFM drives in (docs/prius.md section 3.1).
+
+    The grade [%] at road position s [m] is ``grade_pct + grade_amp_pct sin(2 pi s /
+    grade_wavelength)`` (a constant slope plus rolling hills); ``headwind`` [m/s] blows against
+    the car (negative: a tailwind). The defaults are the flat road in still air.
+    """
+
+    grade_pct: float = 0.0  # mean grade [%] (> 0 uphill)
+    grade_amp_pct: float = 0.0  # amplitude of the hills [%]
+    grade_wavelength: float = 1000.0  # length of one hill [m]
+    headwind: float = 0.0  # [m/s]
+
+    def __post_init__(self) -> None:
+        for name in ("grade_pct", "grade_amp_pct", "headwind"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise UserInputError(f"HFMConfig.{name} must be a finite number, got {value!r}")
+        if abs(self.grade_pct) + abs(self.grade_amp_pct) > MAX_GRADE_PCT:
+            raise UserInputError(
+                f"HFMConfig: |grade_pct| + |grade_amp_pct| must be at most {MAX_GRADE_PCT:g} % "
+                f"(the steepest public roads), got {self.grade_pct:g} and {self.grade_amp_pct:g}"
+            )
+        if abs(self.headwind) > MAX_WIND:
+            raise UserInputError(
+                f"HFMConfig.headwind must be within +-{MAX_WIND:g} m/s (a storm), "
+                f"got {self.headwind!r}"
+            )
+        w = self.grade_wavelength
+        if not (isinstance(w, (int, float)) and math.isfinite(w) and w > 0):
+            raise UserInputError(f"HFMConfig.grade_wavelength must be > 0 m, got {w!r}")
+
+    @property
+    def flat(self) -> bool:
+        """No grade anywhere."""
+        return self.grade_pct == 0.0 and self.grade_amp_pct == 0.0
+
+    def grade(self, s: float) -> float:
+        """The grade at road position ``s`` [m] as an angle [rad]."""
+        pct = self.grade_pct + self.grade_amp_pct * math.sin(2.0 * math.pi * s / self.grade_wavelength)
+        return math.atan(pct / 100.0)
+
+    def grade_force(self, s: float, p: PriusParams) -> float:
+        """The grade's road force beyond flat rolling resistance at ``s`` [N].
+
+        m g sin(theta) climbing, plus the rolling resistance's change crr m g (cos(theta) - 1).
+        """
+        theta = self.grade(s)
+        mg = p.mass * p.gravity
+        return mg * math.sin(theta) + p.crr * mg * (math.cos(theta) - 1.0)
+
+
+MAX_GRADE_PCT = 30.0  # [%]
+MAX_WIND = 40.0  # [m/s]
+_ROAD_FIELDS = tuple(f.name for f in fields(RoadLoad))
+
+
+def _road_field(name: str, help_text: str, unit: str) -> Any:
+    """A field of :class:`HFMConfig` defaulting to :class:`RoadLoad`'s flat road."""
+    return field(default=getattr(RoadLoad, name), metadata={"help": help_text, "unit": unit})
+
+
+@dataclass(frozen=True)
 class HFMConfig:
     """The HFM plant as a user sets it: the delay and the Prius figures worth varying.
 
@@ -268,15 +331,25 @@ class HFMConfig:
     )
     llc_kp: float = _prius_field("llc_kp", "low-level controller proportional gain", "-")
     llc_ki: float = _prius_field("llc_ki", "low-level controller integral gain", "1/s")
+    grade_pct: float = _road_field("grade_pct", "road grade (> 0 uphill)", "%")
+    grade_amp_pct: float = _road_field("grade_amp_pct", "amplitude of the grade's hills", "%")
+    grade_wavelength: float = _road_field("grade_wavelength", "length of one hill", "m")
+    headwind: float = _road_field("headwind", "headwind (< 0: tailwind)", "m/s")
 
     def __post_init__(self) -> None:
         check_delay(self.delay)
         self.prius()  # the figures checked together (SOC window, positivity, ...)
+        self.road()
 
     def prius(self) -> PriusParams:
         """The full :class:`PriusParams` with this config's figures."""
-        values = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "delay"}
+        skip = ("delay", *_ROAD_FIELDS)
+        values = {f.name: getattr(self, f.name) for f in fields(self) if f.name not in skip}
         return dataclasses.replace(PriusParams(), **values)
+
+    def road(self) -> RoadLoad:
+        """The road grade and headwind of this config."""
+        return RoadLoad(**{name: getattr(self, name) for name in _ROAD_FIELDS})
 
     def check(self, params: ACCParams) -> None:
         """The delay is within the episode and the control step a multiple of 10 ms."""
@@ -292,7 +365,7 @@ def build(params: ACCParams, config: HFMConfig) -> PriusPlant:
     """The HFM plant of ``config``."""
     from sumo_acc.plants.prius.plant import PriusPlant
 
-    return PriusPlant(params, prius=config.prius(), delay=config.delay)
+    return PriusPlant(params, prius=config.prius(), delay=config.delay, road=config.road())
 
 
 __all__ = [
@@ -301,6 +374,7 @@ __all__ = [
     "RPM",
     "HFMConfig",
     "PriusParams",
+    "RoadLoad",
     "build",
     "check_delay",
 ]

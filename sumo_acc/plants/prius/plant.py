@@ -30,6 +30,7 @@ from sumo_acc.params import ACCParams, is_multiple
 from sumo_acc.plants.base import EgoState
 from sumo_acc.plants.prius import kernel
 from sumo_acc.plants.prius.constants import (
+    HFMConstants,
     constants_array,
     hfm_constants,
     hfm_tables,
@@ -49,9 +50,17 @@ from sumo_acc.plants.prius.kernel import (
     store_state,
 )
 from sumo_acc.plants.prius.llc import llc_force
-from sumo_acc.plants.prius.params import DEFAULT_DELAY, MODEL_DT, PriusParams, check_delay
+from sumo_acc.plants.prius.params import (
+    DEFAULT_DELAY,
+    MODEL_DT,
+    PriusParams,
+    RoadLoad,
+    check_delay,
+)
 from sumo_acc.plants.prius.powertrain import sun_speed
-from sumo_acc.plants.prius.vehicle import acceleration, road_load
+from sumo_acc.plants.prius.vehicle import acceleration, drag, road_load
+
+_I_GRADE = HFMConstants._fields.index("f_grade")  # where the step reads the grade's force
 
 _ENERGY_KEYS = (
     "fuel",
@@ -77,6 +86,9 @@ class PriusPlant:
         delay: transport delay of the command [s], a multiple of 10 ms; None = 0.2 s.
         compiled: run the step compiled by numba (True), as plain Python (False), or as the
             environment variable ``SUMO_ACC_HFM_JIT`` says (None; default compiled).
+        road: road grade and headwind (default: flat, still air; docs/prius.md section 3.1).
+            The grade is read at the car's position at the start of each control step and
+            held over it; neither is known to the low-level controller's feedforward.
 
     Before t = 0 the vehicle is taken to have been in steady state: the commands it received
     equal its initial acceleration, the integrator and actuators hold that acceleration.
@@ -88,9 +100,11 @@ class PriusPlant:
         prius: PriusParams | None = None,
         delay: float | None = None,
         compiled: bool | None = None,
+        road: RoadLoad | None = None,
     ) -> None:
         self.params = params or ACCParams()
         self.prius = prius or PriusParams()
+        self.road = road or RoadLoad()
         self.delay = check_delay(DEFAULT_DELAY if delay is None else delay)
         self.dt = self.params.dt
         if not is_multiple(self.dt, MODEL_DT):
@@ -100,7 +114,7 @@ class PriusPlant:
         n_sub = round(self.dt / MODEL_DT)
         d_sub = round(self.delay / MODEL_DT)
         self._n_sub = n_sub
-        self._c = hfm_constants(self.prius, n_sub, d_sub)
+        self._c = hfm_constants(self.prius, n_sub, d_sub)._replace(v_wind=float(self.road.headwind))
         self._tab = hfm_tables(self.prius)
         self.compiled = jit_enabled(compiled)
         self._k: Any
@@ -110,6 +124,8 @@ class PriusPlant:
         else:
             self._kernel = kernel.packed_step
             self._k = pack_constants(self._c, self._tab)
+            if not self.road.flat:  # the grade's force changes with position
+                self._k = list(self._k)
         self.reset(EgoState(0.0, 0.0, 0.0))
 
     # --- protocol --------------------------------------------------------------------------
@@ -117,6 +133,7 @@ class PriusPlant:
         """Start from ``ego`` (speed >= 0) in steady state; returns the state actually used."""
         if not (math.isfinite(ego.v) and ego.v >= 0.0):
             raise UserInputError(f"HFM initial speed must be finite and >= 0 m/s, got {ego.v!r}")
+        self._set_grade(float(ego.s))
         st = self._steady_state(float(ego.s), float(ego.v), float(ego.a))
         self._soc0 = st.soc
         self._ke0 = 0.5 * self._c.m_eff * st.v * st.v
@@ -130,8 +147,11 @@ class PriusPlant:
     def _steady_state(self, s: float, v: float, a0: float) -> State:
         """The state holding acceleration ``a0`` at speed ``v``: EMS settled, actuators held."""
         c, p = self._c, self.prius
-        z = a0 / p.llc_ki
-        f_dem = llc_force(a0, a0, z, road_load(v, c.c_aero, c.f_roll), c.m_eff, c.kp, c.ki)
+        f_ff = road_load(v, c.c_aero, c.f_roll)
+        f_road = drag(v, c.c_aero, c.v_wind) + c.f_roll + c.f_grade
+        # the integrator holds what the feedforward misses on this road (0 on a flat one)
+        z = a0 / p.llc_ki + (f_road - f_ff) / (c.m_eff * p.llc_ki) if not self._flat else a0 / p.llc_ki
+        f_dem = llc_force(a0, a0, z, f_ff, c.m_eff, c.kp, c.ki)
         settle = instantaneous(c)
         soc = p.soc0
         cs = soc <= p.soc_cs
@@ -140,7 +160,7 @@ class PriusPlant:
             res = ems_step(f_dem, v, soc, cs, act, settle, self._tab)
             act = res.act
         act = act._replace(t_mode=1e9)
-        a = acceleration(v, res.f_trac - act.fb, c.c_aero, c.f_roll, c.m_eff)
+        a = acceleration(v, res.f_trac - act.fb, c.c_aero, c.f_roll + c.f_grade, c.m_eff, c.v_wind)
         energy = Energy(*([0.0] * len(Energy._fields)))
         return State(
             s, v, a, z, soc, cs, act, res.firing, res.f_trac, 0.0, 0.0, 0.0, 0.0, 0.0, energy
@@ -150,8 +170,23 @@ class PriusPlant:
         """Hold command ``u`` [m/s^2] for one control step (ten 10 ms model steps)."""
         if not math.isfinite(u):
             raise SimulationError(f"HFM command must be finite, got {u!r}")
+        if not self.road.flat:
+            self._set_grade(self._x[0])
         s, v, a = self._kernel(self._x, self._k, float(u))
         return EgoState(s, v, a)
+
+    @property
+    def _flat(self) -> bool:
+        """Flat road in still air: the steady state and the step are the flat model's."""
+        return self.road.flat and self.road.headwind == 0.0
+
+    def _set_grade(self, s: float) -> None:
+        """Put the grade's force at position ``s`` [m] into the step's constants."""
+        if self.road.flat:
+            return
+        f = self.road.grade_force(s, self.prius)
+        self._c = self._c._replace(f_grade=f)
+        self._k[_I_GRADE] = f
 
     def _packed(self) -> list[float]:
         x = self._x

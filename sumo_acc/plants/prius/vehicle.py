@@ -1,6 +1,6 @@
-"""Longitudinal vehicle dynamics on a flat road: aerodynamic drag and rolling resistance.
+"""Longitudinal vehicle dynamics: aerodynamic drag, rolling resistance, grade and headwind.
 
-Equations in ``docs/prius.md`` section 3. The vehicle is a point mass with the rotating
+Equations in ``docs/prius.md`` section 3 (road grade and headwind: section 3.1). The vehicle is a point mass with the rotating
 inertia of the wheels and MG2 lumped into an effective mass (:attr:`PriusParams.mass_eff`).
 Forces are held over one model step (10 ms) and the speed is integrated with RK4, together with
 the road-load work so that the energy balance is an independent check of the integration.
@@ -31,42 +31,59 @@ def road_load(v: float, c_aero: float, f_roll: float) -> float:
 
 
 @kernel_function
-def acceleration(v: float, f_net: float, c_aero: float, f_roll: float, m_eff: float) -> float:
+def drag(v: float, c_aero: float, w: float) -> float:
+    """Aerodynamic drag [N] at speed ``v`` into a headwind ``w`` [m/s]: c_aero (v + w)|v + w|.
+
+    In still air (w = 0) it is c_aero v^2 for every v, the flat-road model's expression (an RK4
+    stage may be slightly below zero while the car stops; results stay bit-identical).
+    """
+    vw = v + w
+    d = c_aero * vw * vw
+    return d if vw >= 0.0 or w == 0.0 else -d
+
+
+@kernel_function
+def acceleration(
+    v: float, f_net: float, c_aero: float, f_roll: float, m_eff: float, w: float = 0.0
+) -> float:
     """Acceleration [m/s^2] under net wheel force ``f_net`` [N] (propulsion minus brakes).
 
-    At rest, a force the rolling resistance holds (static friction) leaves the car at rest.
+    ``f_roll`` [N] is the speed-independent road load (rolling resistance, plus the grade's
+    force on a slope), ``w`` the headwind [m/s]: drag acts on the air speed v + w. At rest, a
+    force the road load holds (static friction) leaves the car at rest.
     """
     if v <= 0.0 and f_net <= f_roll:
         return 0.0
     # the RK4 right-hand side, term by term (the same rounding as the integration)
-    return (f_net - c_aero * v * v - f_roll) / m_eff
+    return (f_net - drag(v, c_aero, w) - f_roll) / m_eff
 
 
 @kernel_function
 def rk4_motion(
-    v: float, f_net: float, c_aero: float, f_roll: float, m_eff: float, h: float
+    v: float, f_net: float, c_aero: float, f_roll: float, m_eff: float, h: float, w: float = 0.0
 ) -> tuple[float, float, float]:
     """Advance speed over ``h`` [s] with a constant propulsive force minus braking ``f_net`` [N].
 
-    dv/dt = (f_net - c_aero v^2 - f_roll) / m_eff, ds/dt = v, dW/dt = (c_aero v^2 + f_roll) v.
+    dv/dt = (f_net - D(v) - f_roll) / m_eff, ds/dt = v, dW/dt = (D(v) + f_roll) v, with the drag
+    D(v) = c_aero (v + w)|v + w| into headwind ``w`` [m/s] (c_aero v^2 in still air).
 
     Returns:
         (speed at the end [m/s], distance travelled [m], road-load work [J]), all by RK4.
     """
     k = 1.0 / m_eff
     v1 = v
-    a1 = (f_net - c_aero * v1 * v1 - f_roll) * k
+    a1 = (f_net - drag(v1, c_aero, w) - f_roll) * k
     v2 = v + 0.5 * h * a1
-    a2 = (f_net - c_aero * v2 * v2 - f_roll) * k
+    a2 = (f_net - drag(v2, c_aero, w) - f_roll) * k
     v3 = v + 0.5 * h * a2
-    a3 = (f_net - c_aero * v3 * v3 - f_roll) * k
+    a3 = (f_net - drag(v3, c_aero, w) - f_roll) * k
     v4 = v + h * a3
-    a4 = (f_net - c_aero * v4 * v4 - f_roll) * k
+    a4 = (f_net - drag(v4, c_aero, w) - f_roll) * k
     h6 = h / 6.0
-    w1 = (c_aero * v1 * v1 + f_roll) * v1
-    w2 = (c_aero * v2 * v2 + f_roll) * v2
-    w3 = (c_aero * v3 * v3 + f_roll) * v3
-    w4 = (c_aero * v4 * v4 + f_roll) * v4
+    w1 = (drag(v1, c_aero, w) + f_roll) * v1
+    w2 = (drag(v2, c_aero, w) + f_roll) * v2
+    w3 = (drag(v3, c_aero, w) + f_roll) * v3
+    w4 = (drag(v4, c_aero, w) + f_roll) * v4
     return (
         v + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
         h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4),
@@ -85,20 +102,28 @@ class Motion(NamedTuple):
 
 @kernel_function
 def motion_step(
-    v: float, f_trac: float, fb: float, c_aero: float, f_roll: float, m_eff: float, h: float
+    v: float,
+    f_trac: float,
+    fb: float,
+    c_aero: float,
+    f_roll: float,
+    m_eff: float,
+    h: float,
+    w: float = 0.0,
 ) -> Motion:
     """Move for ``h`` [s] under powertrain force ``f_trac`` and brake force ``fb`` [N].
 
-    The car does not reverse: held at rest when the net force does not overcome rolling
-    resistance, and stopped (static friction takes over) if RK4 would end the step below zero;
-    the brakes' work then closes the energy balance of that step.
+    ``f_roll`` is the speed-independent road load [N] (with the grade's force on a slope) and
+    ``w`` the headwind [m/s]. The car does not reverse: held at rest when the net force does not
+    overcome that road load, and stopped (static friction takes over) if RK4 would end the step
+    below zero; the brakes' work then closes the energy balance of that step.
     """
     f_net = f_trac - fb
     if v <= 0.0 and f_net <= f_roll:
         return Motion(0.0, 0.0, 0.0, 0.0)
-    v1, ds, w_road = rk4_motion(v, f_net, c_aero, f_roll, m_eff, h)
+    v1, ds, w_road = rk4_motion(v, f_net, c_aero, f_roll, m_eff, h, w)
     if v1 < 0.0:
         ds = 0.5 * v * h
-        w_road = (c_aero * v * v / 3.0 + f_roll) * ds
+        w_road = (drag(v, c_aero, w) / 3.0 + f_roll) * ds
         return Motion(0.0, ds, w_road, f_trac * ds + 0.5 * m_eff * v * v - w_road)
     return Motion(v1, ds, w_road, fb * ds)
