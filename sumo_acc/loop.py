@@ -150,7 +150,7 @@ class ControlLoop:
             "gap": lead.gap,
         }
         if self.modes:  # a set speed: log the leader's presence (docs/observation.md 4)
-            row["leader"] = float(bool(lead.vehicle))
+            row["leader_present"] = float(bool(lead.vehicle))
         self.ego = self.plant.step(u)
         if self.sensor.m:  # the commands the observation carries (none: skip, the env's path)
             self.sensor.sent(u)
@@ -326,7 +326,7 @@ def run_episode(
 def mode_summary(rows: list[dict[str, float]], dt: float) -> dict[str, Any]:
     """Mode switches, time in cruise and time without a leader of an episode with modes [s]."""
     mode = np.array([r["acc_mode"] for r in rows])
-    leader = np.array([r["leader"] for r in rows])
+    leader = np.array([r["leader_present"] for r in rows])
     return {
         "mode_switches": int(np.count_nonzero(np.diff(mode) != 0)),
         "cruise_s": float(np.count_nonzero(mode == 0.0) * dt),

@@ -49,7 +49,7 @@ def _window(res, k, half_s=2.0):
 def test_approach_switches_from_cruise_to_follow_once_in_range(name):
     res = _approach(BUILDERS[name]())
     t = res.trajectory
-    leader = t.leader.values.astype(bool)
+    leader = t.leader_present.values.astype(bool)
     mode = t.acc_mode.values
     first_seen = int(np.argmax(leader))
     # no leader until the gap closes to the range (the lead starts 50 m beyond it, 10 m/s slower)
@@ -73,7 +73,7 @@ def test_leader_leaving_switches_to_cruise_at_that_step_and_ramps(name):
     res = _run(BUILDERS[name](), [0.0, 0.0, 0.0], 20.0, (V_SET, RANGE, leave, 0))
     t = res.trajectory
     k = round(leave / P.dt)
-    assert (t.leader.values[:k] == 1).all() and (t.leader.values[k:] == 0).all()
+    assert (t.leader_present.values[:k] == 1).all() and (t.leader_present.values[k:] == 0).all()
     assert (t.acc_mode.values[k:] == MODE_CRUISE).all()
     u = t.u.values
     # the command rises no faster than the ramp after the switch, and the ego speeds up to v_set
