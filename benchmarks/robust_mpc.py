@@ -7,14 +7,20 @@ at 20 m/s, over the same ``--seeds`` episodes (default 20), under two disturbanc
 - ``assumed``: the OU lead the scenario MPC samples its scenarios from (std 1.0 m/s^2, 2 s);
 - ``unassumed``: a lead twice as agitated (std 2.0 m/s^2, 2 s) and measurement noise on gap
   and relative speed (0.5 m, 0.3 m/s; the sensor stage, docs/observation.md section 2) that
-  none of the controllers models.
+  none of the controllers models;
+- ``hfm-flat`` and ``hfm-road``: the assumed OU lead with the Prius HFM as the plant, on a flat
+  road in still air and on rolling hills (+-4 % grade, 400 m long) into a 10 m/s headwind
+  (docs/prius.md section 3.1): road load that no controller models (nor the LLC's feedforward).
 
 Controllers: the paper's MPC (h = 5 s), the preview MPC (the measured lead acceleration
 decaying over the OU's correlation time, docs/mpc.md "Lead-acceleration preview") and the
 scenario MPC (K scenarios, docs/mpc.md "Robust MPC"). Printed per controller and condition:
 mean and 95 % confidence interval (Student t over the seeds) of the episode cost and of the
 safety-constraint violations (docs/safety.md), the minimum gap over all seeds, and the median
-time per control step. The cost always uses the true state.
+time per control step. The cost always uses the true state. Then the paired differences
+(scenario MPC - paper MPC, and preview MPC - paper MPC, seed by seed on the same lead) with
+their 95 % Student-t confidence interval and the two-sided paired t-test's p value: a gain is
+significant at 5 % when the interval excludes 0.
 
 Usage: ``nice python benchmarks/robust_mpc.py [--seeds 20] [--scenarios 4] [--json]``.
 Times are measured on whatever else the machine runs: compare the columns of one run.
@@ -25,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+from typing import Any
 
 import numpy as np
 from scipy import stats
@@ -38,16 +45,27 @@ from sumo_acc.loop import ControlLoop, run_episode
 from sumo_acc.params import ACCParams
 from sumo_acc.plants import make_plant
 from sumo_acc.plants.com import COMConfig
+from sumo_acc.plants.prius.params import HFMConfig
 from sumo_acc.scene import PointLeadScene
 from sumo_acc.sensor import PERFECT, SensorConfig
 from sumo_acc.threads import single_threaded_blas
 
 V0 = 20.0  # ego (and lead) initial speed [m/s]
 ASSUMED = OUConfig(1.0, 2.0)
-CONDITIONS = {
-    "assumed": (ASSUMED, PERFECT),
-    "unassumed": (OUConfig(2.0, 2.0), SensorConfig(noise_gap=0.5, noise_rel_speed=0.3)),
+HFM_ROAD = HFMConfig(grade_amp_pct=4.0, grade_wavelength=400.0, headwind=10.0)
+# condition -> (lead OU, sensor, plant config)
+CONDITIONS: dict[str, tuple[OUConfig, SensorConfig, Any]] = {
+    "assumed": (ASSUMED, PERFECT, COMConfig()),
+    "unassumed": (
+        OUConfig(2.0, 2.0),
+        SensorConfig(noise_gap=0.5, noise_rel_speed=0.3),
+        COMConfig(),
+    ),
+    "hfm-flat": (ASSUMED, PERFECT, HFMConfig()),
+    "hfm-road": (ASSUMED, PERFECT, HFM_ROAD),
 }
+DIFF_HEAD = ("condition", "difference", "d cost", "d cost 95% CI", "p", "d viol.", "d viol. CI")
+DIFF_HEAD += ("significant",)
 HEAD = ("condition", "controller", "cost", "cost 95% CI", "violations", "viol. 95% CI")
 HEAD += ("gap_min m", "ms/step")
 
@@ -62,11 +80,38 @@ def controllers(params: ACCParams, k: int) -> dict[str, Controller]:
     }
 
 
-def episode(ctrl: Controller, ou: OUConfig, sensor: SensorConfig, seed: int, p: ACCParams) -> dict:
+def episode(
+    ctrl: Controller, ou: OUConfig, sensor: SensorConfig, plant: Any, seed: int, p: ACCParams
+) -> dict:
     """One seeded episode; its summary."""
     lead = ou_lead_profile(ou, p.n_steps, p.dt, seed, V0)
-    with ControlLoop(PointLeadScene(lead), make_plant(COMConfig(), p), p, sensor=sensor) as loop:
+    with ControlLoop(PointLeadScene(lead), make_plant(plant, p), p, sensor=sensor) as loop:
         return run_episode(ctrl, loop, np.zeros(3), V0, seed=seed).summary
+
+
+def paired(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
+    """Mean of x - y, the half-width of its 95 % Student-t interval, the paired t-test's p."""
+    d = x - y
+    mean, half = interval(d)
+    if d.size < 2 or not np.any(d != d[0]):
+        return mean, half, 0.0 if mean != 0.0 else 1.0
+    return mean, half, float(stats.ttest_rel(x, y).pvalue)
+
+
+def differences(cond: str, runs: dict[str, list[dict]], k: int) -> list[dict[str, str]]:
+    """The paired-difference rows of one condition (each method against the paper MPC)."""
+    base = runs["paper MPC"]
+    rows = []
+    for label in (f"scenario MPC K={k}", "preview MPC"):
+        cost = paired(*(np.array([r["cost"] for r in rs]) for rs in (runs[label], base)))
+        viol = paired(
+            *(np.array([float(r["safety_violations"]) for r in rs]) for rs in (runs[label], base))
+        )
+        sig = "yes" if abs(cost[0]) > cost[1] else "no"
+        cells = [cond, f"{label} - paper", f"{cost[0]:+.3f}", f"+-{cost[1]:.3f}", f"{cost[2]:.3g}"]
+        cells += [f"{viol[0]:+.2f}", f"+-{viol[1]:.2f}", sig]
+        rows.append(dict(zip(DIFF_HEAD, cells, strict=True)))
+    return rows
 
 
 def interval(x: np.ndarray) -> tuple[float, float]:
@@ -82,12 +127,14 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     params = ACCParams()
-    rows, out = [], {}
+    rows, diffs, out = [], [], {}
     with single_threaded_blas():
         ctrls = controllers(params, args.scenarios)
-        for cond, (ou, sensor) in CONDITIONS.items():
+        for cond, (ou, sensor, plant) in CONDITIONS.items():
+            by_ctrl = {}
             for label, ctrl in ctrls.items():
-                runs = [episode(ctrl, ou, sensor, s, params) for s in range(args.seeds)]
+                runs = [episode(ctrl, ou, sensor, plant, s, params) for s in range(args.seeds)]
+                by_ctrl[label] = runs
                 cost, ci = interval(np.array([r["cost"] for r in runs]))
                 viol, vci = interval(np.array([float(r["safety_violations"]) for r in runs]))
                 gap = min(r["gap_min"] for r in runs)
@@ -96,10 +143,14 @@ def main() -> None:
                 out[f"{cond}/{label}"].update({"violations_ci": vci, "gap_min": gap, "ms": ms})
                 cells = [cond, label, f"{cost:.3f}", f"+-{ci:.3f}", f"{viol:.2f}", f"+-{vci:.2f}"]
                 rows.append(dict(zip(HEAD, [*cells, f"{gap:.2f}", f"{ms:.2f}"], strict=True)))
+            diffs += differences(cond, by_ctrl, args.scenarios)
     print(format_table(rows, HEAD))
+    print()
+    print("paired differences on the same seeds (negative d cost: cheaper than the paper MPC)")
+    print(format_table(diffs, DIFF_HEAD))
     print(f"seeds 0..{args.seeds - 1}; load average {os.getloadavg()[0]:.2f}")
     if args.json:
-        print(json.dumps(out, indent=1))
+        print(json.dumps({"summary": out, "paired": diffs}, indent=1))
 
 
 if __name__ == "__main__":
