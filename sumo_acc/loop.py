@@ -78,7 +78,7 @@ class ControlLoop:
         self.ego = EgoState(0.0, 0.0, 0.0)
         self.lead: LeadView | None = None
         self.state = np.zeros(3)
-        # the driver's set speed [m/s]; NaN: none, the virtual-leader convention (docs/observation.md 4)
+        # the driver's set speed [m/s]; NaN: none, the virtual-leader rule (docs/observation.md 4)
         self.v_set = float(getattr(scene, "set_speed", math.nan))
         self.modes = math.isfinite(self.v_set)
 
@@ -312,15 +312,22 @@ def run_episode(
     detail = collision.detail if collision is not None else detail
     if detail:
         summary["detail"] = detail
-    if not loop.sensor_config.perfect:  # the default's columns stay today's (batch schema)
-        summary["dropped_samples"] = int(loop.sensor.dropped[0])
-    summary.update(loop.plant.summary())
     diag = controller.diagnostics()
-    summary["solver_failures"] = int(diag.get("solver_failures", 0))
-    summary.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
-    if modes:
-        summary.update(mode_summary(rows, loop.params.dt))
+    summary.update(_extras(loop, diag, rows))
     return EpisodeResult(rows, summary, diag)
+
+
+def _extras(loop: ControlLoop, diag: dict[str, Any], rows: list[dict[str, float]]) -> dict:
+    """The summary's sensor, plant, solver, constraint and ACC-mode entries."""
+    out: dict[str, Any] = {}
+    if not loop.sensor_config.perfect:  # the default's columns stay today's (batch schema)
+        out["dropped_samples"] = int(loop.sensor.dropped[0])
+    out.update(loop.plant.summary())
+    out["solver_failures"] = int(diag.get("solver_failures", 0))
+    out.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
+    if loop.modes:
+        out.update(mode_summary(rows, loop.params.dt))
+    return out
 
 
 def mode_summary(rows: list[dict[str, float]], dt: float) -> dict[str, Any]:

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from sumo_acc.errors import UserInputError
+from sumo_acc.params import ACCParams
 from sumo_acc.plants.base import EgoState
 from sumo_acc.plants.prius import PriusParams, PriusPlant
 from sumo_acc.plants.prius.params import HFMConfig, RoadLoad, build
-from sumo_acc.params import ACCParams
 from sumo_acc.plants.prius.vehicle import drag
 
 ROADS = {
@@ -69,7 +69,9 @@ def test_grade_force_and_drag_formulas():
     road = RoadLoad(grade_pct=5.0)
     theta = math.atan(0.05)
     mg = p.mass * p.gravity
-    assert road.grade_force(123.0, p) == pytest.approx(mg * (math.sin(theta) + p.crr * (math.cos(theta) - 1)))
+    assert road.grade_force(123.0, p) == pytest.approx(
+        mg * (math.sin(theta) + p.crr * (math.cos(theta) - 1))
+    )
     assert drag(20.0, 0.4, 0.0) == 0.4 * 20.0 * 20.0
     assert drag(5.0, 0.4, -10.0) == pytest.approx(-0.4 * 25.0)  # a tailwind pushes
 

@@ -60,7 +60,9 @@ def test_leader_leaving_the_lane_hands_over_to_the_car_ahead():
     t = res.trajectory
     k = round(10.0 / P.dt)
     # SUMO's leader column names the vehicle: the lead until it changes lane
-    assert set(t["leader"].values[:k]) == {"lead"} and "lead" not in set(t["leader"].values[k + 1 :])
+    assert set(t["leader"].values[:k]) == {"lead"} and "lead" not in set(
+        t["leader"].values[k + 1 :]
+    )
     assert (t.leader_present.values[:k] == 1.0).all()
     # the lead is gone after its lane change: the gap jumps, cruise takes over, then the car
     # ahead (25 m/s, below the set speed) is followed

@@ -86,7 +86,9 @@ class HFMConstants(NamedTuple):
     voc_full: float  # [V]
     # road load beyond the flat road in still air (docs/prius.md section 3.1); the low-level
     # controller's feedforward does not know them
-    f_grade: float  # the grade's force beyond flat rolling resistance, m g (sin + crr (cos - 1)) [N]
+    f_grade: (
+        float  # the grade's force beyond flat rolling resistance, m g (sin + crr (cos - 1)) [N]
+    )
     v_wind: float  # headwind [m/s]
 
 

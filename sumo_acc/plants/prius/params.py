@@ -286,7 +286,9 @@ class RoadLoad:
 
     def grade(self, s: float) -> float:
         """The grade at road position ``s`` [m] as an angle [rad]."""
-        pct = self.grade_pct + self.grade_amp_pct * math.sin(2.0 * math.pi * s / self.grade_wavelength)
+        pct = self.grade_pct + self.grade_amp_pct * math.sin(
+            2.0 * math.pi * s / self.grade_wavelength
+        )
         return math.atan(pct / 100.0)
 
     def grade_force(self, s: float, p: PriusParams) -> float:

@@ -150,7 +150,11 @@ class PriusPlant:
         f_ff = road_load(v, c.c_aero, c.f_roll)
         f_road = drag(v, c.c_aero, c.v_wind) + c.f_roll + c.f_grade
         # the integrator holds what the feedforward misses on this road (0 on a flat one)
-        z = a0 / p.llc_ki + (f_road - f_ff) / (c.m_eff * p.llc_ki) if not self._flat else a0 / p.llc_ki
+        z = (
+            a0 / p.llc_ki + (f_road - f_ff) / (c.m_eff * p.llc_ki)
+            if not self._flat
+            else a0 / p.llc_ki
+        )
         f_dem = llc_force(a0, a0, z, f_ff, c.m_eff, c.kp, c.ki)
         settle = instantaneous(c)
         soc = p.soc0

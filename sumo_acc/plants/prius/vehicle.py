@@ -1,7 +1,8 @@
 """Longitudinal vehicle dynamics: aerodynamic drag, rolling resistance, grade and headwind.
 
-Equations in ``docs/prius.md`` section 3 (road grade and headwind: section 3.1). The vehicle is a point mass with the rotating
-inertia of the wheels and MG2 lumped into an effective mass (:attr:`PriusParams.mass_eff`).
+Equations in ``docs/prius.md`` section 3 (road grade and headwind: section 3.1). The vehicle
+is a point mass with the rotating inertia of the wheels and MG2 lumped into an effective mass
+(:attr:`PriusParams.mass_eff`).
 Forces are held over one model step (10 ms) and the speed is integrated with RK4, together with
 the road-load work so that the energy balance is an independent check of the integration.
 """
