@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- ACC modes, the leader leaves the lane (docs/observation.md section 4): steady following at 20 m/s below the set speed 30 m/s, x0 = [0, 0, 0]; at t = 10 s the lead changes to the left lane, the gap jumps to a car 125 m further ahead driving at 25 m/s, which the ACC approaches from cruise.
+<!-- ACC modes, the leader leaves the lane (docs/observation.md section 4): steady following at 20 m/s below the set speed 30 m/s, x0 = [0, 0, 0]; at t = 10 s the lead changes to the left lane, the gap jumps to a car about 120 m ahead of the lead driving at 25 m/s, which the ACC approaches from cruise.
      Run it the way the study does:   sumo-acc sumo, with this file (routes/acc_leave.rou.xml) as its route
      The <param> entries are the study's extras; SUMO ignores them (see sumo_acc/traffic/scenario.py). -->
 <routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">
