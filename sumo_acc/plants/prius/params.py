@@ -333,8 +333,8 @@ class HFMConfig:
     )
     llc_kp: float = _prius_field("llc_kp", "low-level controller proportional gain", "-")
     llc_ki: float = _prius_field("llc_ki", "low-level controller integral gain", "1/s")
-    grade_pct: float = _road_field("grade_pct", "road grade (> 0 uphill)", "%")
-    grade_amp_pct: float = _road_field("grade_amp_pct", "amplitude of the grade's hills", "%")
+    grade_pct: float = _road_field("grade_pct", "road grade (> 0 uphill)", "percent")
+    grade_amp_pct: float = _road_field("grade_amp_pct", "amplitude of the grade's hills", "percent")
     grade_wavelength: float = _road_field("grade_wavelength", "length of one hill", "m")
     headwind: float = _road_field("headwind", "headwind (< 0: tailwind)", "m/s")
 
