@@ -334,8 +334,9 @@ def mode_summary(rows: list[dict[str, float]], dt: float) -> dict[str, Any]:
     """Mode switches, time in cruise and time without a leader of an episode with modes [s]."""
     mode = np.array([r["acc_mode"] for r in rows])
     leader = np.array([r["leader_present"] for r in rows])
+    known = mode[np.isfinite(mode)]  # NaN: a controller without the modes (the virtual leader)
     return {
-        "mode_switches": int(np.count_nonzero(np.diff(mode) != 0)),
+        "mode_switches": int(np.count_nonzero(np.diff(known) != 0)),
         "cruise_s": float(np.count_nonzero(mode == 0.0) * dt),
         "no_leader_s": float(np.count_nonzero(leader == 0.0) * dt),
     }

@@ -100,8 +100,8 @@ class LinearACC:
         self.modes.reset()
 
     @property
-    def acc_mode(self) -> int:
-        """The law applied at the last step (docs/observation.md section 4)."""
+    def acc_mode(self) -> float:
+        """The law applied at the last step (docs/observation.md section 4; NaN: none yet)."""
         return self.modes.mode
 
     def act(self, obs: Observation) -> float:

@@ -72,7 +72,8 @@ class ModeSwitch:
     """Min-selection between a controller's follow and cruise commands, with the ramp.
 
     One per controller; :meth:`reset` per episode. ``mode`` is the law applied at the last step
-    (:data:`MODE_CRUISE` or :data:`MODE_FOLLOW`), ``switches`` how often it changed.
+    (:data:`MODE_CRUISE` or :data:`MODE_FOLLOW`; NaN before the first), ``switches`` how often
+    it changed.
     """
 
     def __init__(self, params: ACCParams, law: CruiseLaw | None = None) -> None:
@@ -82,7 +83,8 @@ class ModeSwitch:
 
     def reset(self) -> None:
         """No command yet; counters cleared."""
-        self.mode = MODE_FOLLOW
+        # NaN until the first selection: a controller that never selects logs no mode
+        self.mode: float = math.nan
         self.switches = 0
         self.cruise_steps = 0
         self._last: float | None = None

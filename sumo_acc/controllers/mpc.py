@@ -174,8 +174,8 @@ class MPC:
         return CondensedProblem(self.n, self.model, self.delay)
 
     @property
-    def acc_mode(self) -> int:
-        """The law applied at the last step (docs/observation.md section 4)."""
+    def acc_mode(self) -> float:
+        """The law applied at the last step (docs/observation.md section 4; NaN: none yet)."""
         return self.modes.mode
 
     def _act_modes(self, obs: Observation) -> float:
