@@ -11,9 +11,11 @@ from sumo_acc.params import ACCParams
 from sumo_acc.plants import make_plant
 from sumo_acc.plants.base import EgoState
 from sumo_acc.plants.prius import PriusParams, PriusPlant
-from sumo_acc.plants.prius.params import HFMConfig
+from sumo_acc.plants.prius.params import HFMConfig, RoadLoad
 
-FIGURES = [f.name for f in dataclasses.fields(HFMConfig) if f.name != "delay"]
+# the Prius figures (the road's fields are tests/plants/test_prius_road.py's)
+ROAD = {f.name for f in dataclasses.fields(RoadLoad)}
+FIGURES = [f.name for f in dataclasses.fields(HFMConfig) if f.name not in {"delay", *ROAD}]
 
 
 def test_defaults_are_the_prius_params() -> None:
