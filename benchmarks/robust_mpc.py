@@ -22,7 +22,8 @@ time per control step. The cost always uses the true state. Then the paired diff
 their 95 % Student-t confidence interval and the two-sided paired t-test's p value: a gain is
 significant at 5 % when the interval excludes 0.
 
-Usage: ``nice python benchmarks/robust_mpc.py [--seeds 20] [--scenarios 4] [--json]``.
+Usage: ``nice python benchmarks/robust_mpc.py [--seeds 20] [--scenarios 4] [--conditions
+assumed,unassumed] [--json]``; each condition's tables are printed as soon as it is done.
 Times are measured on whatever else the machine runs: compare the columns of one run.
 """
 
@@ -120,35 +121,52 @@ def interval(x: np.ndarray) -> tuple[float, float]:
     return float(x.mean()), float(half)
 
 
+def run_condition(
+    cond: str, ctrls: dict[str, Controller], seeds: int, params: ACCParams
+) -> tuple[list[dict], dict[str, list[dict]], dict[str, dict]]:
+    """One condition for every controller: its table rows, the runs, the JSON entries."""
+    ou, sensor, plant = CONDITIONS[cond]
+    rows, by_ctrl, out = [], {}, {}
+    for label, ctrl in ctrls.items():
+        runs = [episode(ctrl, ou, sensor, plant, s, params) for s in range(seeds)]
+        by_ctrl[label] = runs
+        cost, ci = interval(np.array([r["cost"] for r in runs]))
+        viol, vci = interval(np.array([float(r["safety_violations"]) for r in runs]))
+        gap = min(r["gap_min"] for r in runs)
+        ms = 1e3 * float(np.median([r["solve_s_median"] for r in runs]))
+        out[f"{cond}/{label}"] = {"cost": cost, "cost_ci": ci, "violations": viol}
+        out[f"{cond}/{label}"].update({"violations_ci": vci, "gap_min": gap, "ms": ms})
+        cells = [cond, label, f"{cost:.3f}", f"+-{ci:.3f}", f"{viol:.2f}", f"+-{vci:.2f}"]
+        rows.append(dict(zip(HEAD, [*cells, f"{gap:.2f}", f"{ms:.2f}"], strict=True)))
+    return rows, by_ctrl, out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--scenarios", type=int, default=4)
+    ap.add_argument("--conditions", default=",".join(CONDITIONS))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
+    conds = args.conditions.split(",")
+    unknown = sorted(set(conds) - set(CONDITIONS))
+    if unknown:
+        ap.error(f"--conditions: unknown {', '.join(unknown)}; choose from {', '.join(CONDITIONS)}")
     params = ACCParams()
-    rows, diffs, out = [], [], {}
+    diffs, out = [], {}
     with single_threaded_blas():
         ctrls = controllers(params, args.scenarios)
-        for cond, (ou, sensor, plant) in CONDITIONS.items():
-            by_ctrl = {}
-            for label, ctrl in ctrls.items():
-                runs = [episode(ctrl, ou, sensor, plant, s, params) for s in range(args.seeds)]
-                by_ctrl[label] = runs
-                cost, ci = interval(np.array([r["cost"] for r in runs]))
-                viol, vci = interval(np.array([float(r["safety_violations"]) for r in runs]))
-                gap = min(r["gap_min"] for r in runs)
-                ms = 1e3 * float(np.median([r["solve_s_median"] for r in runs]))
-                out[f"{cond}/{label}"] = {"cost": cost, "cost_ci": ci, "violations": viol}
-                out[f"{cond}/{label}"].update({"violations_ci": vci, "gap_min": gap, "ms": ms})
-                cells = [cond, label, f"{cost:.3f}", f"+-{ci:.3f}", f"{viol:.2f}", f"+-{vci:.2f}"]
-                rows.append(dict(zip(HEAD, [*cells, f"{gap:.2f}", f"{ms:.2f}"], strict=True)))
-            diffs += differences(cond, by_ctrl, args.scenarios)
-    print(format_table(rows, HEAD))
-    print()
-    print("paired differences on the same seeds (negative d cost: cheaper than the paper MPC)")
-    print(format_table(diffs, DIFF_HEAD))
-    print(f"seeds 0..{args.seeds - 1}; load average {os.getloadavg()[0]:.2f}")
+        for cond in conds:
+            rows, by_ctrl, entries = run_condition(cond, ctrls, args.seeds, params)
+            out.update(entries)
+            mine = differences(cond, by_ctrl, args.scenarios)
+            diffs += mine
+            print(format_table(rows, HEAD))
+            print(
+                "paired differences on the same seeds (negative d cost: cheaper than the paper MPC)"
+            )
+            print(format_table(mine, DIFF_HEAD))
+            print(f"seeds 0..{args.seeds - 1}; load average {os.getloadavg()[0]:.2f}", flush=True)
     if args.json:
         print(json.dumps({"summary": out, "paired": diffs}, indent=1))
 
