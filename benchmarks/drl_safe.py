@@ -1,4 +1,4 @@
-"""The DRL safety filter against both parents in the safety study's scenarios (docs/safety.md 6).
+"""The DRL safety filter against both parents in the safety study's scenarios (docs/safety.md 7).
 
 The scenarios of ``experiments/beyond_safety.toml`` (COM: a close cut-in, a lead braking at
 3 and at 6 m/s^2 from steady following; episodes end at a collision), run through the batch

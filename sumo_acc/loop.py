@@ -146,6 +146,10 @@ class VehicleLoop:
         self.motion: Any = EgoState(0.0, 0.0, 0.0)
         self.leaders: Any = None
         self.state: np.ndarray = np.zeros(3) if one else np.zeros((self.n, 3))
+        # the driver's set speed [m/s] of a one-ego scene; NaN: none, the virtual-leader rule
+        # (docs/observation.md section 4)
+        self.v_set = float(getattr(scene, "set_speed", math.nan)) if one else math.nan
+        self.modes = math.isfinite(self.v_set)
 
     @property
     def n(self) -> int:
@@ -215,7 +219,10 @@ class VehicleLoop:
             return None
         v_lead = lead.v if z is x else lead.v + (z[1] - x[1])
         commands = sensor.commands[0].copy() if sensor.m else EMPTY  # a snapshot, not the buffer
-        return Observation(z, x, self.k * self.params.dt, self.motion.v, v_lead, lead.a, commands)
+        t, leader = self.k * self.params.dt, bool(lead.vehicle)
+        return Observation(
+            z, x, t, self.motion.v, v_lead, lead.a, commands, None, leader, self.v_set
+        )
 
     def observe_batch(self) -> tuple[ObservationBatch, np.ndarray]:
         """Every vehicle's observation (a platoon scene) and a mask of the samples that arrived."""
@@ -360,6 +367,7 @@ class RunLog:
         self.n = n
         self._steps: list[tuple[Any, ...]] = []
         self._signals: list[list[dict[str, float]]] = []
+        self._modes: list[tuple[float, float]] = []  # (leader present, ACC mode) per step
 
     @property
     def k(self) -> int:
@@ -370,6 +378,11 @@ class RunLog:
         """The step before it is taken: true states, commands, leaders, controller times."""
         m, lead = loop.motion, loop.leaders
         self._steps.append((loop.state, u, m.s, m.v, lead.v, lead.a, lead.gap, solve))
+
+    def mode(self, loop: VehicleLoop) -> None:
+        """The one ego's leader presence and ACC mode at the step (a scene with a set speed)."""
+        mode = float(getattr(loop.controllers[0], "acc_mode", math.nan))
+        self._modes.append((float(bool(loop.leaders.vehicle)), mode))
 
     def signals(self, plants: Sequence[Plant]) -> None:
         """The plants' per-step signals of the step just taken."""
@@ -403,6 +416,9 @@ class RunLog:
                 terms[:, i, j] = cost_terms(ej, uj, aj, params)
         out["c_e"], out["c_u"], out["c_j"] = terms
         out["cost"] = terms[0] + terms[1] + terms[2]
+        if self._modes:  # docs/observation.md section 4
+            leader, mode = zip(*self._modes, strict=True)
+            out["leader_present"], out["acc_mode"] = self._stacked(leader), self._stacked(mode)
         out.update(self._signal_columns())
         return out, self._stacked(solve)
 
@@ -458,6 +474,8 @@ def run_vehicles(
             status = "nonfinite_action"
             break
         log.record(loop, u, solve)
+        if loop.modes:
+            log.mode(loop)
         out = loop.advance(us)
         log.signals(loop.plants)
         if out.collision:
@@ -496,11 +514,27 @@ def vehicle_summary(loop: VehicleLoop, run: Finished, i: int) -> dict[str, Any]:
         out["dropped_samples"] = int(loop.sensor.dropped[i])
     if loop.channel.lost.any():
         out["v2v_lost"] = int(loop.channel.lost[i])
+    if loop.modes:
+        out.update(mode_summary(cols["acc_mode"][i], cols["leader_present"][i], loop.params.dt))
     out.update(loop.plants[i].summary())
     diag = loop.controllers[i].diagnostics()
     out["solver_failures"] = int(diag.get("solver_failures", 0))
     out.update({k: diag[k] for k in CONSTRAINT_COLUMNS if k in diag})
     return out
+
+
+def mode_summary(mode: np.ndarray, leader: np.ndarray, dt: float) -> dict[str, Any]:
+    """Mode switches, time in cruise and time without a leader of an episode with modes [s].
+
+    ``mode`` is the ACC mode per step (NaN: a controller without the modes, which keeps the
+    virtual leader), ``leader`` 1.0 where a real leader was in range (docs/observation.md 4).
+    """
+    known = mode[np.isfinite(mode)]
+    return {
+        "mode_switches": int(np.count_nonzero(np.diff(known) != 0)),
+        "cruise_s": float(np.count_nonzero(mode == 0.0) * dt),
+        "no_leader_s": float(np.count_nonzero(leader == 0.0) * dt),
+    }
 
 
 @dataclass

@@ -14,7 +14,11 @@ a check that what it needs is installed, and the episode function. Kinds:
     records the impact speed (by default the COM only records the gap).
     ``lead_ou = {std = 0.5, tau = 2.0}``: a seeded Ornstein-Uhlenbeck lead acceleration
     (stationary std [m/s^2], correlation time [s]; drawn from the episode seed, docs/mpc.md
-    section "Robust MPC").
+    section "Robust MPC"). ``acc_modes = {set_speed = 30, sensor_range = 150,
+    leader_leaves_at = 10, virtual_leader = false}``: the ACC modes (docs/observation.md
+    section 4): the driver's set speed [m/s], the sensor range [m] (default 150; a lead beyond
+    it is not seen: an approach from cruise), the time the lead leaves the lane [s] (optional)
+    and whether the controllers keep the virtual-leader convention instead (default false).
 ``sumo``
     A SUMO route file (``route``: one path or a list; relative paths are looked up beside the
     batch file, then in the project folder), with ``x0`` and ``v0`` as above (defaults: the
@@ -42,8 +46,9 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, TypeVar
 
@@ -84,6 +89,8 @@ class ScenarioCase:
     collisions: bool = False  # COM: end the episode at a negative gap
     lead_brake: tuple[float, float] | None = None  # COM: [t_start s, decel m/s^2] to standstill
     lead_ou: tuple[float, float] | None = None  # OU lead acceleration (std [m/s^2], tau [s])
+    # COM ACC modes: set speed [m/s], sensor range [m], lead leaves at [s] (NaN: never), virtual
+    acc_modes: tuple[float, float, float, bool] | None = None
 
     def config(self) -> dict[str, Any]:
         """The case as plain values (for episode ids and result columns); absent = None."""
@@ -104,6 +111,7 @@ class ScenarioCase:
             "duration_s": self.duration_s,
             "stop_at_collision": self.collisions or None,
             "scenario_brake": brake_key(self.lead_brake),
+            "acc_modes": modes_key(self.acc_modes),
         }
 
     @staticmethod
@@ -118,6 +126,52 @@ def brake_key(lead_brake: Any) -> str | None:
         return None
     t_start, decel = lead_brake
     return f"{float(t_start):g}/{float(decel):g}"
+
+
+def modes_key(modes: tuple[float, float, float, bool] | None) -> str | None:
+    """The ACC modes of a case as one cell ("set=30/range=150/leave=10"); None for none."""
+    if modes is None:
+        return None
+    v_set, rng, leave, virtual = modes
+    text = f"set={v_set:g}/range={rng:g}" + ("" if math.isnan(leave) else f"/leave={leave:g}")
+    return text + ("/virtual" if virtual else "")
+
+
+@dataclass(frozen=True)
+class ACCModesConfig:
+    """``acc_modes = {...}`` of a COM table: the ACC modes (docs/observation.md section 4)."""
+
+    set_speed: float = field(
+        default=math.nan, metadata={"help": "the driver's set speed (required)", "unit": "m/s"}
+    )
+    sensor_range: float = field(default=150.0, metadata={"help": "sensor range", "unit": "m"})
+    leader_leaves_at: float | None = field(
+        default=None, metadata={"help": "the lead leaves the lane at (none: never)", "unit": "s"}
+    )
+    virtual_leader: bool = False  # keep the virtual-leader convention for the controllers
+
+    def __post_init__(self) -> None:
+        if isinstance(self.set_speed, float) and math.isnan(self.set_speed):
+            raise UserInputError("acc_modes needs set_speed, the driver's set speed [m/s]")
+        for name, lo, hi in (("set_speed", 0.0, MAX_SPEED), ("sensor_range", 1.0, 1e4)):
+            number(getattr(self, name), "acc_modes", name, lo, hi)
+        if self.leader_leaves_at is not None:
+            number(self.leader_leaves_at, "acc_modes", "leader_leaves_at", 0.0, math.inf)
+
+
+def _acc_modes(
+    cfg: ComScenario, where: str, params: ACCParams
+) -> tuple[float, float, float, bool] | None:
+    """The case's ACC modes (set speed, range, leaves at or NaN, virtual), None without."""
+    m = cfg.acc_modes
+    if m is None:
+        return None
+    leave = math.nan
+    if m.leader_leaves_at is not None:
+        leave = number(
+            m.leader_leaves_at, where, "acc_modes.leader_leaves_at", 0.0, params.episode_s
+        )
+    return (float(m.set_speed), float(m.sensor_range), leave, m.virtual_leader)
 
 
 def _lead_label(la: float | tuple[float, ...] | None, ou: tuple[float, float] | None) -> Any:
@@ -197,6 +251,7 @@ class ComScenario:
     lead_brake: tuple[float, float] | None = None  # [t_start s, decel m/s^2] to standstill
     stop_at_collision: bool = False
     lead_ou: OUConfig | None = None  # a seeded Ornstein-Uhlenbeck lead acceleration
+    acc_modes: ACCModesConfig | None = None  # the ACC modes (docs/observation.md section 4)
 
 
 def _lead_accel_value(value: Any, where: str) -> float | tuple[float, ...]:
@@ -258,6 +313,7 @@ def _expand_com(
         return _expand_braking(table, where, cfg, states, grid, params)
     lead = cfg.lead_accel
     ou = (cfg.lead_ou.std, cfg.lead_ou.tau) if cfg.lead_ou is not None else None
+    modes = _acc_modes(cfg, where, params)
     if lead is None:
         dv_lead = 0.0
     elif isinstance(lead, tuple):
@@ -281,7 +337,16 @@ def _expand_com(
                 )
     return [
         ScenarioCase(
-            name, "com", x0, v0, i, grid=grid, lead_accel=lead, collisions=collisions, lead_ou=ou
+            name,
+            "com",
+            x0,
+            v0,
+            i,
+            grid=grid,
+            lead_accel=lead,
+            collisions=collisions,
+            lead_ou=ou,
+            acc_modes=modes,
         )
         for v0 in speeds
         for i, x0 in enumerate(states)
@@ -300,6 +365,8 @@ def _expand_braking(
     from sumo_acc.safety import braking_profile
 
     assert cfg.lead_brake is not None
+    if cfg.acc_modes is not None:
+        raise UserInputError(f"{where}: acc_modes does not combine with lead_brake")
     t_start = number(cfg.lead_brake[0], where, "lead_brake[0]", 0.0, params.episode_s)
     decel = number(cfg.lead_brake[1], where, "lead_brake[1]", 1e-9, STATE_BOUND[2])
     out = []
@@ -342,6 +409,7 @@ def point_lead_episode(
     params: ACCParams,
     lead_accel: LeadAccel = None,
     detect_collisions: bool = False,
+    acc_modes: tuple[float, float, float, bool] | None = None,
 ) -> EpisodeResult:
     """One episode of ``controller`` on ``plant`` behind a point lead starting at ``v0 + x0[1]``.
 
@@ -349,6 +417,10 @@ def point_lead_episode(
     :func:`sumo_acc.experiment.com_episode` both run through it (docs/runner.md).
     """
     scene = PointLeadScene(lead_accel, detect_collisions=detect_collisions)
+    if acc_modes is not None:  # the ACC modes (docs/observation.md section 4)
+        v_set, rng, leave, virtual = acc_modes
+        left = None if math.isnan(leave) else leave
+        scene = PointLeadScene(lead_accel, detect_collisions, rng, left, v_set, virtual)
     with ControlLoop(scene, make_plant(plant, params), params) as loop:
         return run_episode(controller, loop, x0, v0)
 
@@ -364,7 +436,7 @@ def com_episode_fn(
         ou = OUConfig(*case.lead_ou)
         lead = ou_lead_profile(ou, params.n_steps, params.dt, seed, case.v0 + case.x0[1])
     return point_lead_episode(
-        controller, np.array(case.x0), plant, case.v0, params, lead, case.collisions
+        controller, np.array(case.x0), plant, case.v0, params, lead, case.collisions, case.acc_modes
     )
 
 
