@@ -105,7 +105,7 @@ def com_single(
     for r in df.itertuples():
         e = _episode(r.record)
         ours = {"method": methods[r.m].label, "cost": e.pop("cost"), "wall_s": e.pop("wall_s")}
-        ref_row = paper.COM_SINGLE.get(r.method, {})
+        ref_row = paper.COM_SINGLE.get(r.method.paper_key, {})
         rows.append(
             ours
             | {"build_s": builds[r.m], **e, "vs_ipo_pct": pct(ours["cost"], ref)}
@@ -212,7 +212,7 @@ def com_grid(
     for i, m in enumerate(methods):
         rows = df[df["m"] == i]
         key = rows["method"].iloc[0]
-        paper_pct = paper.COM_GRID.get(scenario, {}).get(key) if delay is None else None
+        paper_pct = paper.COM_GRID.get(scenario, {}).get(key.paper_key) if delay is None else None
         summary.append(_grid_row(m.label, rows, ref, paper_pct))
         per_state += [
             {"method": m.label, "e0": x0[0], "e_v0": x0[1], "a0": x0[2], **_episode(rec)}
