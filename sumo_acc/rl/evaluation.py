@@ -74,17 +74,26 @@ def com_episode_costs(
     """
     p = params or ACCParams()
     x = np.atleast_2d(np.asarray(states, dtype=float)).T.copy()  # (3, n)
-    u0, u1 = p.action_to_u(0.0), p.action_to_u(1.0)
     costs = np.zeros(x.shape[1])
     for _ in range(p.n_steps):
-        actions = np.asarray(policy(x.T.astype(np.float32)), dtype=np.float64)
-        if not np.all(np.isfinite(actions)):
-            raise FloatingPointError("policy returned a non-finite action during evaluation")
-        u = u0 + np.clip(actions.reshape(-1), -1.0, 1.0) * (u1 - u0)
+        u = policy_commands(policy, x, p)
         c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
         costs += c_e + c_u + c_j
         x = com_step(x, u, p)
     return costs
+
+
+def policy_commands(policy: BatchPolicy, x: np.ndarray, p: ACCParams) -> np.ndarray:
+    """The commands [m/s^2] of ``policy`` for the states ``x`` (shape (3, n)), as the env maps them.
+
+    Float32 observations, actions clipped to [-1, 1] and mapped onto [u_min, u_max]; a
+    non-finite action is an error (the training would otherwise score NaN).
+    """
+    actions = np.asarray(policy(x.T.astype(np.float32)), dtype=np.float64)
+    if not np.all(np.isfinite(actions)):
+        raise FloatingPointError("policy returned a non-finite action during evaluation")
+    u0, u1 = p.action_to_u(0.0), p.action_to_u(1.0)
+    return u0 + np.clip(actions.reshape(-1), -1.0, 1.0) * (u1 - u0)
 
 
 def sb3_batch_policy(model: object) -> BatchPolicy:

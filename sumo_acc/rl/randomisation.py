@@ -191,17 +191,15 @@ def delayed_costs(
     to [-1, 1], cost of docs/formulation.md section 2 summed over ``n_steps``), on the delayed
     COM of :func:`delayed_step`; with ``delay = 0`` the same episodes.
     """
+    from sumo_acc.rl.evaluation import policy_commands
+
     p = params
     x = np.atleast_2d(np.asarray(states, dtype=float)).T.copy()  # (3, n)
     m, r = delay_split(delay, p.dt)
     hist = np.repeat(x[2][None], m + 2, axis=0)
-    u0, u1 = p.action_to_u(0.0), p.action_to_u(1.0)
     costs = np.zeros(x.shape[1])
     for _ in range(p.n_steps):
-        actions = np.asarray(policy(x.T.astype(np.float32)), dtype=np.float64)
-        if not np.all(np.isfinite(actions)):
-            raise FloatingPointError("policy returned a non-finite action during evaluation")
-        u = u0 + np.clip(actions.reshape(-1), -1.0, 1.0) * (u1 - u0)
+        u = policy_commands(policy, x, p)
         c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
         costs += c_e + c_u + c_j
         x, hist = delayed_step(x, u, hist, m, r, p, 0.0, p.dt, np)
