@@ -36,6 +36,7 @@ class Experiment:
     title: str
     file: str  # in experiments/
     more: tuple[str, ...] = ()  # further batch files of the same section, run with it
+    needs: tuple[str, ...] = ()  # sections whose results this one reads, run with it
 
     @property
     def files(self) -> tuple[str, ...]:
@@ -67,6 +68,13 @@ EXPERIMENTS = (
             "beyond_cycles.toml",
             "beyond_cycles_robust.toml",
         ),
+    ),
+    Experiment(
+        "agents",
+        "Beyond the paper: the agents compared",
+        "beyond_agents_grids.toml",
+        ("beyond_agents_delay.toml", "beyond_agents_hfm.toml", "beyond_agents_cycles.toml"),
+        needs=("4.2", "4.3", "4.4", "4.5"),  # the default agent, MPC and the references
     ),
 )
 # Not a batch: sumo_acc.studies.horizon, run by full (not --quick) runs, resumed like a batch.
@@ -145,7 +153,7 @@ def run_experiments(
 
     _check_sections(only)
     folder = data_dir("experiments")
-    chosen = [e for e in EXPERIMENTS if not only or e.section in only]
+    chosen = _chosen(only)
     n = default_workers() if workers is None else workers
     with contextlib.ExitStack() as stack:
         pool = None
@@ -157,6 +165,13 @@ def run_experiments(
     if not quick and (not only or HORIZON_STUDY in only):
         rows.append(_run_horizon_study(out, max(n, 1)))
     return rows
+
+
+def _chosen(only: list[str] | None) -> list[Experiment]:
+    """The sections to run, in :data:`EXPERIMENTS`' order: ``only`` and the sections they need."""
+    wanted = set(only or ())
+    wanted |= {n for e in EXPERIMENTS if e.section in wanted for n in e.needs}
+    return [e for e in EXPERIMENTS if not only or e.section in wanted]
 
 
 def _file_kinds(folder: Path, chosen: list[Experiment]) -> set[str]:

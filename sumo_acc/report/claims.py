@@ -11,7 +11,7 @@ import math
 from typing import NamedTuple
 
 from sumo_acc.report.context import Facts
-from sumo_acc.report.results import DRL, MPC5
+from sumo_acc.report.results import DRL, MPC5, Method
 
 STATEMENTS = {
     "c1": "DRL ~ MPC with a long enough horizon when there is no modelling error",
@@ -49,15 +49,22 @@ def _c2(f: Facts) -> tuple[str, str]:
     ), f"DRL vs IPO: normal {n:+.1f} %, cut-in {c:+.1f} %"
 
 
-def _c3(f: Facts) -> tuple[str, str]:
+def c3(f: Facts, drl: Method = DRL) -> tuple[str, str]:
+    """Claim c3's verdict and evidence for one DRL agent ``drl`` (the default: the claim's).
+
+    Its delay facts are read by that agent's method; ``hfm_mpc_vs_drl`` and
+    ``cycle_mpc_vs_drl`` must hold MPC against that agent (the report's agents section builds
+    them per agent); the safety section's delays are the default agent's, read only for it.
+    """
     tests: list[tuple[str, bool]] = []
-    d, m = f.delay_vs_none.get((DRL, 0.4)), f.delay_vs_none.get((MPC5, 0.4))
+    d, m = f.delay_vs_none.get((drl, 0.4)), f.delay_vs_none.get((MPC5, 0.4))
     if d is not None and m is not None:
         tests.append((f"delay 0.4 s vs none: DRL {d:+.1f} %, MPC {m:+.1f} %", d < m))
-    d, m = f.delay_vs_delayed_ipo.get((DRL, 0.4)), f.delay_vs_delayed_ipo.get((MPC5, 0.4))
+    d, m = f.delay_vs_delayed_ipo.get((drl, 0.4)), f.delay_vs_delayed_ipo.get((MPC5, 0.4))
     if d is not None and m is not None:  # what the controller loses, not what the delay costs
         tests.append((f"delay 0.4 s vs delayed IPO: DRL {d:+.1f} %, MPC {m:+.1f} %", d < m))
-    tests += _c3_safety_delays(f)
+    if drl == DRL:
+        tests += _c3_safety_delays(f)
     v = f.hfm_mpc_vs_drl.get(25.0)
     if v is not None and math.isfinite(v):
         tests.append((f"HFM 25 m/s: MPC {v:+.1f} % vs DRL", v > 0))
@@ -107,7 +114,7 @@ def _c5(f: Facts) -> tuple[str, str]:
     return state, f"median compute per step: DRL {d * 1e3:.3f} ms, MPC h=5 {m * 1e3:.3f} ms"
 
 
-TESTS = {"c1": _c1, "c2": _c2, "c3": _c3, "c4": _c4, "c5": _c5}
+TESTS = {"c1": _c1, "c2": _c2, "c3": c3, "c4": _c4, "c5": _c5}
 
 
 def claims(facts: Facts, quick: bool = False) -> list[Verdict]:
@@ -115,7 +122,12 @@ def claims(facts: Facts, quick: bool = False) -> list[Verdict]:
     out = []
     for cid, test in TESTS.items():
         state, evidence = test(facts)
-        if quick and state != "not tested":
-            state = "not tested (quick smoke test: reduced runs)"
-        out.append(Verdict(cid, STATEMENTS[cid], state, evidence))
+        out.append(Verdict(cid, STATEMENTS[cid], shown(state, quick), evidence))
     return out
+
+
+def shown(state: str, quick: bool) -> str:
+    """A verdict as the report shows it: none for quick results (the numbers only)."""
+    if quick and state != "not tested":
+        return "not tested (quick smoke test: reduced runs)"
+    return state

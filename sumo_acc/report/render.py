@@ -18,6 +18,7 @@ from sumo_acc.report import (
     sec43,
     sec44,
     sec45,
+    sec_agents,
     sec_highway,
     sec_platoon,
     sec_safety,
@@ -35,6 +36,7 @@ SECTIONS: tuple[tuple[str, str, Callable[[Context], str]], ...] = (
     (sec_highway.KEY, sec_highway.TITLE, sec_highway.section),
     (sec_safety.KEY, sec_safety.TITLE, sec_safety.section),
     (sec_platoon.KEY, sec_platoon.TITLE, sec_platoon.section),
+    (sec_agents.KEY, sec_agents.TITLE, sec_agents.section),
 )
 RUN_COLUMNS = [
     "section",

@@ -25,6 +25,15 @@ BATCHES = {
     "4.4": "sec4_4_hfm_speeds",
     "4.5": "sec4_5_hfm_cycles",
 }
+# Beyond the paper (report section "agents", docs/experiments.md "The agents compared"): the
+# shipped agents other than the default on the paper's sections, by the section each extends.
+AGENT_BATCHES = {
+    "4.2": "beyond_agents_grids",
+    "4.3": "beyond_agents_delay",
+    "4.4": "beyond_agents_hfm",
+    "4.5": "beyond_agents_cycles",
+}
+AGENTS_KEY = "agents"  # reproduce --only key and report section
 HORIZON_VARIANTS = "horizon_variants.json"  # written by sumo_acc.studies.horizon
 _NAMES = {"drl": "DRL", "ipo": "IPO", "mpc": "MPC", "sumo-acc": "SUMO ACC"}
 
@@ -87,14 +96,23 @@ def pick(df: pd.DataFrame, method: Method) -> pd.DataFrame:
     return df[df["method"] == method] if len(df) else df
 
 
+def agents_section(sec: str) -> str:
+    """The key of :class:`Results`' table of the agents batch extending paper section ``sec``."""
+    return f"{AGENTS_KEY} {sec}"
+
+
+# every batch the report reads as a table, by its key in Results.tables
+_TABLES = BATCHES | {agents_section(sec): name for sec, name in AGENT_BATCHES.items()}
+
+
 class Results:
-    """The stored batches of the paper's sections under one results folder."""
+    """The stored batches of the paper's sections (and the agents compared) under one folder."""
 
     def __init__(self, root: Path) -> None:
         self.root = root
         self.tables: dict[str, pd.DataFrame] = {}
         self.manifests: dict[str, dict[str, Any]] = {}
-        for sec, name in BATCHES.items():
+        for sec, name in _TABLES.items():
             if (root / name / EPISODES).is_file():
                 df = load_episodes(root / name)
                 if len(df):
@@ -121,7 +139,7 @@ class Results:
 
     def trajectory(self, sec: str, episode_id: str) -> pd.DataFrame | None:
         """One episode's per-step log, if stored."""
-        path = self.root / BATCHES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
+        path = self.root / _TABLES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
         return pd.read_parquet(path) if path.is_file() else None
 
     def trajectories(self, sec: str, episodes: pd.DataFrame) -> dict[Method, pd.DataFrame]:

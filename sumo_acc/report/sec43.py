@@ -24,14 +24,22 @@ PAPER_SAYS = (
 TAIL_S = 5.0  # the steady-state window at the end of each episode [s]
 
 
-def episodes(ctx: Context) -> pd.DataFrame:
-    """The delayed episodes, with section 4.2's normal grid as delay 0 for the same methods."""
-    df = ctx.res.ok("4.3")
-    parts = [df.assign(delay=df["delay"].fillna(0.0), section="4.3")]
-    base = ctx.res.ok("4.2")
-    if len(base):
-        base = base[(base["scenario"] == "normal") & base["method"].isin(set(df["method"]))]
-        parts.append(base.assign(delay=0.0, section="4.2"))
+def episodes(
+    ctx: Context, delayed: tuple[str, ...] = ("4.3",), undelayed: tuple[str, ...] = ("4.2",)
+) -> pd.DataFrame:
+    """The delayed episodes, with the normal grid of ``undelayed`` as delay 0 for the same methods.
+
+    ``delayed``, ``undelayed``: keys of :class:`~sumo_acc.report.results.Results` tables (the
+    agents section passes its own batches beside 4.3's and 4.2's).
+    """
+    parts = [ctx.res.ok(sec).assign(section=sec) for sec in delayed]
+    parts = [df.assign(delay=df["delay"].fillna(0.0)) for df in parts if len(df)]
+    methods = {m for df in parts for m in df["method"]}
+    for sec in undelayed:
+        base = ctx.res.ok(sec)
+        if len(base):
+            base = base[(base["scenario"] == "normal") & base["method"].isin(methods)]
+            parts.append(base.assign(delay=0.0, section=sec))
     return pd.concat(parts, ignore_index=True)
 
 

@@ -9,7 +9,7 @@ import pandas as pd
 from sumo_acc.report import figures
 from sumo_acc.report.context import Context
 from sumo_acc.report.markdown import links, md_table
-from sumo_acc.report.results import DRL, MPC5, pct
+from sumo_acc.report.results import DRL, MPC5, Method, pct
 
 PAPER_SAYS = (
     "for v0 <= 15 m/s DRL and MPC are similar; at 25 m/s the power limit binds, MPC's "
@@ -29,6 +29,11 @@ def largest_step(ctx: Context, df: pd.DataFrame) -> dict[tuple[float, Any], str]
     return out
 
 
+def mpc_vs_drl(cost: dict[Method, float], drl: Method = DRL) -> float | None:
+    """MPC h = 5 s's cost against the agent ``drl``'s at one speed [%] (None without both)."""
+    return pct(cost[MPC5], cost[drl]) if MPC5 in cost and drl in cost else None
+
+
 def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
     """Cost per speed and method, MPC against DRL, and each command's largest step."""
     jumps = largest_step(ctx, df)
@@ -38,9 +43,10 @@ def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
         cost = {m: float(gm["cost"].mean()) for m, gm in g.groupby("method", sort=False)}
         row: dict[str, Any] = {"v0 [m/s]": v0}
         row.update({f"{m.label} cost": cost.get(m) for m in methods})
-        if MPC5 in cost and DRL in cost:
-            row["MPC vs DRL [%]"] = pct(cost[MPC5], cost[DRL])
-            ctx.facts.hfm_mpc_vs_drl[float(v0)] = row["MPC vs DRL [%]"]
+        vs = mpc_vs_drl(cost)
+        if vs is not None:
+            row["MPC vs DRL [%]"] = vs
+            ctx.facts.hfm_mpc_vs_drl[float(v0)] = vs
         row.update({f"{m.label} largest u step [m/s^2]": jumps.get((v0, m), "-") for m in methods})
         rows.append(row)
     return rows

@@ -21,19 +21,20 @@ def cycle_name(route: str) -> str:
     return stem.replace("-", "").replace("_", "")
 
 
-def _triple(values: Any) -> str:
+def triple(values: Any) -> str:
+    """Three values (min, mean, max) as one cell, to one decimal."""
     return " / ".join(f"{v:.1f}" for v in values)
 
 
 def _row(ctx: Context, cycle: str, r: Any, ref: float) -> dict[str, Any]:
     p = paper.DRIVE_CYCLES.get(cycle, {}).get(r.method.paper_key, {})
     row: dict[str, Any] = {"cycle": cycle, "method": r.method.label, "cost": r.cost}
-    row["e min/mean/max [m]"] = _triple((r.e_min, r.e_mean, r.e_max))
+    row["e min/mean/max [m]"] = triple((r.e_min, r.e_mean, r.e_max))
     if not ctx.quick:
-        row["paper e"] = _triple(p["e"]) if p else "-"
-    row["jerk min/mean/max [m/s^3]"] = _triple((r.jerk_min, r.jerk_mean, r.jerk_max))
+        row["paper e"] = triple(p["e"]) if p else "-"
+    row["jerk min/mean/max [m/s^3]"] = triple((r.jerk_min, r.jerk_mean, r.jerk_max))
     if not ctx.quick:
-        row["paper jerk"] = _triple(p["jerk"]) if p else "-"
+        row["paper jerk"] = triple(p["jerk"]) if p else "-"
     row["vs DRL [%]"] = pct(r.cost, ref) if r.method != DRL else None
     if not ctx.quick:
         row["paper MPC vs DRL [%]"] = p.get("vs_drl_pct") if p else None
@@ -47,23 +48,34 @@ def _not_run(cycle: str, method: Method, p: dict[str, Any]) -> dict[str, Any]:
         "cycle": cycle,
         "method": method.label,
         "e min/mean/max [m]": "not run",
-        "paper e": _triple(p["e"]),
+        "paper e": triple(p["e"]),
         "jerk min/mean/max [m/s^3]": "not run",
-        "paper jerk": _triple(p["jerk"]),
+        "paper jerk": triple(p["jerk"]),
         "paper MPC vs DRL [%]": p.get("vs_drl_pct"),
     }
+
+
+def drl_cost(g: pd.DataFrame, drl: Method = DRL) -> float:
+    """The agent ``drl``'s cost on one cycle (NaN where it did not run)."""
+    rows = pick(g, drl)
+    return float(rows["cost"].iloc[0]) if len(rows) else math.nan
+
+
+def mpc_vs_drl(g: pd.DataFrame, drl: Method = DRL) -> float | None:
+    """MPC h = 5 s's cost on one cycle against the agent ``drl``'s [%] (None without both)."""
+    ref, mpc = drl_cost(g, drl), pick(g, MPC5)
+    return pct(float(mpc["cost"].iloc[0]), ref) if len(mpc) and math.isfinite(ref) else None
 
 
 def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
     """Gap-error and jerk statistics per cycle and method, MPC's cost against DRL's."""
     rows = []
     for cycle, g in df.groupby("cycle", sort=False):
-        drl = pick(g, DRL)
-        ref = float(drl["cost"].iloc[0]) if len(drl) else math.nan
+        ref = drl_cost(g)
         rows += [_row(ctx, str(cycle), r, ref) for r in g.itertuples()]
-        mpc = pick(g, MPC5)
-        if len(mpc) and math.isfinite(ref):
-            ctx.facts.cycle_mpc_vs_drl[str(cycle)] = pct(float(mpc["cost"].iloc[0]), ref)
+        vs = mpc_vs_drl(g)
+        if vs is not None:
+            ctx.facts.cycle_mpc_vs_drl[str(cycle)] = vs
     if not ctx.quick:
         have = {(r["cycle"], r["method"]) for r in rows}
         for cycle, methods in paper.DRIVE_CYCLES.items():

@@ -9,7 +9,7 @@ import pytest
 from sumo_acc.batch import load_batch
 from sumo_acc.controllers.drl import DEFAULT_AGENT, default_agent_path
 from sumo_acc.paths import data_dir
-from sumo_acc.report.results import BATCHES
+from sumo_acc.report.results import AGENT_BATCHES, BATCHES
 from sumo_acc.rl import agents
 
 
@@ -37,13 +37,30 @@ def test_name_of_config_values():
     assert agents.name_of(agents.agent_file("ddpg_x")) == "ddpg_x"
 
 
-@pytest.mark.parametrize("section", ["4.2", "4.3", "4.5"])
-def test_the_papers_drl_experiments_run_every_registered_agent(section):
-    """Grid, delay and drive-cycle batches sweep the agents of the registry, in its order.
+def _agents_of(batch: str) -> list[str]:
+    spec = load_batch(data_dir("experiments") / f"{batch}.toml")
+    return [agents.name_of(c.config.agent) for c in spec.controllers if c.kind == "drl"]
 
-    (Section 4.4's batch also feeds ``sumo-acc hfm-speeds``, whose files are named by controller
-    kind: it runs the default agent only.)
+
+@pytest.mark.parametrize("section", list(BATCHES))
+def test_the_papers_sections_run_the_papers_one_agent(section):
+    """The paper's tables compare one DRL agent: its sections run the default one only."""
+    assert _agents_of(BATCHES[section]) == [agents.DEFAULT_AGENT]
+
+
+@pytest.mark.parametrize(("section", "batch"), list(AGENT_BATCHES.items()))
+def test_the_agents_batches_run_every_other_registered_agent(section, batch):
+    """With the paper section they extend, they run the registry's agents in its order.
+
+    On that section's own scenarios, plants and parameters: the agents are compared on the
+    paper's experiment.
     """
-    spec = load_batch(data_dir("experiments") / f"{BATCHES[section]}.toml")
-    swept = [agents.name_of(c.config.agent) for c in spec.controllers if c.kind == "drl"]
-    assert swept == list(agents.available())
+    assert [agents.DEFAULT_AGENT, *_agents_of(batch)] == list(agents.available())
+    ours = load_batch(data_dir("experiments") / f"{batch}.toml")
+    paper = load_batch(data_dir("experiments") / f"{BATCHES[section]}.toml")
+    assert (ours.scenarios, ours.plants, ours.params) == (
+        paper.scenarios,
+        paper.plants,
+        paper.params,
+    )
+    assert ours.reduced().scenarios == paper.reduced().scenarios
