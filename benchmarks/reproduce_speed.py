@@ -14,9 +14,13 @@ compilation ("cold") and the later rounds load the cache ("warm", the usual case
 first run). The results of the two revisions are compared at the end (the same numbers: every
 result column and every trajectory, timings aside).
 
-Usage: ``nice python benchmarks/reproduce_speed.py [--baseline 047f0dc] [--rounds 2] [--tree DIR]``
-(``--tree``: measure another copy of the project, e.g. a ``git archive`` of a branch, instead
-of this working tree).
+A baseline that runs more episodes than the tree (e.g. more DRL agents in a section) is compared
+on the tree's episodes, matched by episode id, and so are the report's tables of 4.1-4.5 (the
+baseline's rows and columns of the tree's methods; wall-time columns aside).
+
+Usage: ``nice python benchmarks/reproduce_speed.py [--baseline 047f0dc] [--rounds 2] [--tree DIR]
+[--only 4.1 4.2 ...]`` (``--tree``: measure another copy of the project, e.g. a ``git archive``
+of a branch, instead of this working tree; ``--only``: the sections, default 4.1-4.5).
 """
 
 from __future__ import annotations
@@ -113,15 +117,17 @@ def precompile(root: Path, cache: Path) -> float:
     return time.perf_counter() - t0
 
 
-def run(root: Path, out: Path, cache: Path) -> dict[str, float]:
-    """One ``sumo-acc reproduce`` of sections 4.1-4.5 from ``root``: its timings [s]."""
+def run(
+    root: Path, out: Path, cache: Path, sections: tuple[str, ...] = SECTIONS
+) -> dict[str, float]:
+    """One ``sumo-acc reproduce --only SECTIONS`` from ``root``: its timings [s]."""
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
     cmd = [sys.executable, "-m", "sumo_acc", "reproduce", "--out", str(out), "--no-progress"]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     load = os.getloadavg()[0]
     t0 = time.perf_counter()
     proc = subprocess.Popen(
-        [*cmd, "--only", *SECTIONS],
+        [*cmd, "--only", *sections],
         env=env,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -163,16 +169,44 @@ def _results(folder: Path) -> dict[str, pd.DataFrame]:
 
 
 def same_numbers(a: Path, b: Path) -> str:
-    """Whether two results folders hold the same results (1e-12 relative), as one line."""
+    """Whether ``b``'s results equal ``a``'s (1e-12 relative) for every episode ``b`` ran.
+
+    ``a`` may hold more episodes (matched by episode id); the line counts them.
+    """
     ra, rb = _results(a), _results(b)
-    if ra.keys() != rb.keys():
-        return f"DIFFERENT files: {sorted(set(ra) ^ set(rb))[:5]}"
-    for name, df in ra.items():
+    if not set(rb) <= set(ra):
+        return f"DIFFERENT files: {sorted(set(rb) - set(ra))[:5]}"
+    more = len([n for n in ra if n not in rb])
+    for name, df in rb.items():
+        other = ra[name]
+        if name.endswith("episodes.parquet"):
+            more += len(other) - len(df)
+            other = other.set_index("episode_id").loc[df["episode_id"]].reset_index()
+        if set(other.columns) != set(df.columns):
+            return f"DIFFERENT columns in {name}: {sorted(set(other.columns) ^ set(df.columns))}"
         try:
-            pd.testing.assert_frame_equal(df, rb[name], check_exact=False, rtol=1e-12)
+            pd.testing.assert_frame_equal(df, other[df.columns], check_exact=False, rtol=1e-12)
         except AssertionError as exc:
             return f"DIFFERENT in {name}: {str(exc).splitlines()[0]}"
-    return f"same numbers: {len(ra)} tables and trajectories equal (timings aside)"
+    return (
+        f"same numbers: {len(rb)} tables and trajectories equal (timings aside); the baseline "
+        f"has {more} episodes and trajectories more"
+    )
+
+
+def same_tables(a: Path, b: Path) -> str:
+    """Whether ``b``'s report tables of 4.1-4.5 equal ``a``'s rows and columns of its methods."""
+    names = sorted(p.name for p in (b / "report" / "tables").glob("sec4_[1-5].csv"))
+    for name in names:
+        ta, tb = (pd.read_csv(d / "report" / "tables" / name) for d in (a, b))
+        if "method" in tb:
+            ta = ta[ta["method"].isin(set(tb["method"]))].reset_index(drop=True)
+        cols = [c for c in tb.columns if "time [s]" not in c]  # 4.1's episode wall times
+        try:
+            pd.testing.assert_frame_equal(tb[cols], ta[cols], check_exact=True)
+        except (AssertionError, KeyError) as exc:
+            return f"DIFFERENT report table {name}: {str(exc).splitlines()[0]}"
+    return f"same report tables: {', '.join(names)} (the tree's methods)"
 
 
 def _print(rows: dict[str, dict[str, float]]) -> None:
@@ -199,7 +233,9 @@ def main() -> None:
         default=ROOT,
         help="project folder to measure against the baseline (default: this working tree)",
     )
+    ap.add_argument("--only", nargs="+", default=list(SECTIONS), help="the sections to run")
     args = ap.parse_args()
+    sections = tuple(args.only)
     with tempfile.TemporaryDirectory(prefix="reproduce-speed-") as tmp:
         base = export(args.baseline, Path(tmp) / "baseline")
         roots = {f"baseline {args.baseline}": base, "working tree": args.tree.resolve()}
@@ -214,13 +250,14 @@ def main() -> None:
                 label = f"{name.split()[0]} {kind}{i if i > 1 or args.precompile else ''}"
                 out = Path(tmp) / f"out-{i}-{name.split()[0]}"
                 cache = Path(tmp) / f"numba-{name.split()[0]}"
-                rows[label] = run(root, out, cache)
+                rows[label] = run(root, out, cache, sections)
                 outs[name] = out
                 print(f"{label}: {rows[label]['process wall']:.1f} s", file=sys.stderr)
-        print(f"sumo-acc reproduce --only {' '.join(SECTIONS)} (with the report), seconds;")
+        print(f"sumo-acc reproduce --only {' '.join(sections)} (with the report), seconds;")
         print(f"target {TARGET_S:g} s wall; cold = numba compiles, warm = loads its cache")
         _print(rows)
         print(same_numbers(*outs.values()))
+        print(same_tables(*outs.values()))
 
 
 if __name__ == "__main__":

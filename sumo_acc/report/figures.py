@@ -24,6 +24,15 @@ def save(fig: Any, out: Path, name: str) -> str:
     return f"figures/{name}.png"
 
 
+def _finish(fig: Any, axes: Any, title: str, out: Path, name: str) -> str:
+    """Grid and legend on every panel, the title on the first; saved as :func:`save` does."""
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    axes[0].set_title(title)
+    return save(fig, out, name)
+
+
 def timeseries(
     trajs: dict[Method, pd.DataFrame], title: str, out: Path, name: str, speeds: bool = False
 ) -> str:
@@ -45,11 +54,7 @@ def timeseries(
     axes[1].set_ylabel("speed [m/s]" if speeds else "relative speed e_v [m/s]")
     axes[2].set_ylabel("u (solid), a (dashed) [m/s$^2$]")
     axes[2].set_xlabel("time t [s]")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
-    axes[0].set_title(title)
-    return save(fig, out, name)
+    return _finish(fig, axes, title, out, name)
 
 
 def line_plot(
@@ -158,8 +163,4 @@ def gap_ttc(
     axes[0].set_ylabel("gap g [m]")
     axes[1].set_ylabel("TTC [s] (clipped at 20)")
     axes[1].set_xlabel("time t [s]")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
-    axes[0].set_title(title)
-    return save(fig, out, name)
+    return _finish(fig, axes, title, out, name)

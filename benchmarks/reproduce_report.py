@@ -1,0 +1,93 @@
+"""The report build (``report.md``, tables, figures) of a baseline revision beside this tree.
+
+Issue 16, item 5: the report is part of ``sumo-acc reproduce``'s time. Both revisions build the
+report on the same stored results (``--results``, the folder of a ``reproduce`` run), in
+alternating rounds so a change of machine load hits both alike; the baseline is exported with
+``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time, the CPU
+time of the build and its forked section processes, and the load average before it; at the end
+whether both wrote the same bytes: ``report.md``, every table and every figure.
+
+Usage: ``nice python benchmarks/reproduce_report.py --results DIR [--baseline REV] [--rounds 3]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from reproduce_speed import ROOT, SessionCPU, export
+
+_BUILD = "import sys; from pathlib import Path; from sumo_acc.report import build_report; " + (
+    "build_report(Path(sys.argv[1]), Path(sys.argv[2]))"
+)
+
+
+def build(root: Path, results: Path, out: Path) -> dict[str, float]:
+    """One report build of ``root``'s code on ``results`` into ``out``: wall, CPU [s], load."""
+    env = dict(os.environ, SUMO_ACC_ROOT=str(root))
+    load = os.getloadavg()[0]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _BUILD, str(results), str(out)],
+        env=env,
+        cwd=root,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    sampler = SessionCPU(proc.pid)
+    _, stderr = proc.communicate()
+    wall = time.perf_counter() - t0
+    cpu = sampler.stop()
+    if proc.returncode != 0:
+        raise SystemExit(f"{root}: report failed:\n{stderr[-3000:]}")
+    return {"wall": wall, "CPU": cpu, "load": load}
+
+
+def same_bytes(a: Path, b: Path) -> str:
+    """Whether two report folders hold the same files with the same bytes, as one line."""
+    fa = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
+    fb = {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
+    if fa != fb:
+        return f"DIFFERENT files: {sorted(map(str, fa ^ fb))[:5]}"
+    differ = [str(p) for p in sorted(fa) if (a / p).read_bytes() != (b / p).read_bytes()]
+    if differ:
+        return f"DIFFERENT bytes in {len(differ)} of {len(fa)} files: {differ[:5]}"
+    return f"same bytes: {len(fa)} files (report.md, tables, figures)"
+
+
+def main() -> None:
+    """Export the baseline, build both reports in rounds, print the medians and the check."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--results", type=Path, required=True, help="a reproduce run's results")
+    ap.add_argument("--baseline", default="main", help="git revision to compare with")
+    ap.add_argument("--rounds", type=int, default=3, help="builds per revision")
+    ap.add_argument("--tree", type=Path, default=ROOT, help="project folder to measure")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="reproduce-report-") as tmp:
+        roots = {"baseline": export(args.baseline, Path(tmp) / "baseline"), "tree": args.tree}
+        runs: dict[str, list[dict[str, float]]] = {name: [] for name in roots}
+        for i in range(args.rounds):
+            for name, root in roots.items():
+                runs[name].append(build(root, args.results, Path(tmp) / f"{name}-{i}"))
+                print(f"{name} round {i}: {runs[name][-1]['wall']:.2f} s", file=sys.stderr)
+        print(f"report build on {args.results} (baseline {args.baseline}), {args.rounds} rounds")
+        print("".ljust(10) + "".join(k.rjust(12) for k in ("wall [s]", "CPU [s]", "load")))
+        for name, rs in runs.items():
+            med = [statistics.median(r[k] for r in rs) for k in ("wall", "CPU", "load")]
+            print(name.ljust(10) + "".join(f"{v:12.2f}" for v in med))
+        ratio = statistics.median(r["wall"] for r in runs["baseline"]) / statistics.median(
+            r["wall"] for r in runs["tree"]
+        )
+        print(f"baseline / tree wall: {ratio:.2f}x")
+        print(same_bytes(Path(tmp) / "baseline-0", Path(tmp) / "tree-0"))
+
+
+if __name__ == "__main__":
+    main()
