@@ -142,6 +142,19 @@ class Results:
         path = self.root / _TABLES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
         return pd.read_parquet(path) if path.is_file() else None
 
+    def log_columns(self, sec: str, episode_id: str, names: tuple[str, ...]) -> list[Any] | None:
+        """Some columns of one episode's per-step log as numpy arrays, if stored.
+
+        Reads only those columns, without a DataFrame: the report's tables that read every
+        episode's log (section 4.3's steady state) spend most of their time here.
+        """
+        import pyarrow.parquet as pq
+
+        path = self.root / _TABLES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
+        if not path.is_file():
+            return None
+        return [c.to_numpy() for c in pq.read_table(path, columns=list(names)).columns]
+
     def trajectories(self, sec: str, episodes: pd.DataFrame) -> dict[Method, pd.DataFrame]:
         """The stored per-step logs of ``episodes``, keyed by method (first episode of each)."""
         out: dict[Method, pd.DataFrame] = {}

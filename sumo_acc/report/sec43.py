@@ -47,12 +47,13 @@ def steady_state(ctx: Context, g: pd.DataFrame) -> tuple[float, float]:
     """Mean |e| [m] and mean std(u) [m/s^2] over the last 5 s of the stored logs of ``g``."""
     es, us = [], []
     for r in g.itertuples():
-        t = ctx.res.trajectory(r.section, r.episode_id)
-        if t is None or t.empty:
+        log = ctx.res.log_columns(r.section, r.episode_id, ("t", "e", "u"))
+        if log is None or not len(log[0]):
             continue
-        tail = t[t["t"] >= t["t"].max() - TAIL_S + 1e-9]
-        es.append(float(tail["e"].abs().mean()))
-        us.append(float(tail["u"].std()))
+        t, e, u = log
+        tail = t >= t.max() - TAIL_S + 1e-9
+        es.append(float(np.abs(e[tail]).mean()))
+        us.append(float(u[tail].std(ddof=1)) if tail.sum() > 1 else math.nan)  # as pandas' std
     return (float(np.mean(es)) if es else math.nan, float(np.mean(us)) if us else math.nan)
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sumo_acc.report import claims, sec43
@@ -39,3 +40,21 @@ def test_c3_is_retested_against_the_delayed_optimum(drl, mpc, votes):
     verdict = {v.claim: v for v in claims.claims(f)}["c3"]
     assert "vs delayed IPO" in verdict.evidence
     assert verdict.verdict == ("supported" if votes else "not supported")
+
+
+def test_steady_state_equals_the_stored_logs_read_by_pandas(tmp_path: Path, capsys) -> None:
+    """The column reader gives the numbers of the whole log read as a DataFrame, bit for bit."""
+    from sumo_acc.commands.reproduce import run_experiments
+
+    run_experiments(tmp_path, quick=True, workers=0, only=["4.3"], progress=False)
+    capsys.readouterr()
+    ctx = Context(Results(tmp_path), tmp_path / "report")
+    eps = sec43.episodes(ctx)
+    for _, g in eps.groupby(["method", "delay"]):
+        es, us = [], []
+        for r in g.itertuples():
+            t = ctx.res.trajectory(r.section, r.episode_id)
+            tail = t[t["t"] >= t["t"].max() - sec43.TAIL_S + 1e-9]
+            es.append(float(tail["e"].abs().mean()))
+            us.append(float(tail["u"].std()))
+        assert sec43.steady_state(ctx, g) == (float(np.mean(es)), float(np.mean(us)))
