@@ -234,6 +234,7 @@ def main() -> None:
         help="project folder to measure against the baseline (default: this working tree)",
     )
     ap.add_argument("--only", nargs="+", default=list(SECTIONS), help="the sections to run")
+    ap.add_argument("--keep", type=Path, default=None, help="keep the results in this folder")
     args = ap.parse_args()
     sections = tuple(args.only)
     with tempfile.TemporaryDirectory(prefix="reproduce-speed-") as tmp:
@@ -248,7 +249,7 @@ def main() -> None:
             kind = "cold" if i == 0 and not args.precompile else "warm"
             for name, root in roots.items():
                 label = f"{name.split()[0]} {kind}{i if i > 1 or args.precompile else ''}"
-                out = Path(tmp) / f"out-{i}-{name.split()[0]}"
+                out = (args.keep or Path(tmp)) / f"out-{i}-{name.split()[0]}"
                 cache = Path(tmp) / f"numba-{name.split()[0]}"
                 rows[label] = run(root, out, cache, sections)
                 outs[name] = out
