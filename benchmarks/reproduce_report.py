@@ -5,15 +5,21 @@ report on the same stored results (``--results``, the folder of a ``reproduce`` 
 alternating rounds so a change of machine load hits both alike; the baseline is exported with
 ``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time, the CPU
 time of the build and its forked section processes, and the load average before it; at the end
-whether both wrote the same bytes: ``report.md``, every table and every figure.
+whether both wrote the same bytes: ``report.md``, every table and every figure. With
+``--profile`` it first renders this tree's sections one after the other in this process and
+prints each one's CPU time and where it goes (the parts of
+``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow under rows+log, ...).
 
-Usage: ``nice python benchmarks/reproduce_report.py --results DIR [--baseline REV] [--rounds 3]``
+Usage: ``nice python benchmarks/reproduce_report.py --results DIR [--baseline REV] [--rounds 3]
+[--profile]``
 """
 
 from __future__ import annotations
 
 import argparse
+import cProfile
 import os
+import pstats
 import statistics
 import subprocess
 import sys
@@ -21,6 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from reproduce_profile import split
 from reproduce_speed import ROOT, SessionCPU, export
 
 _BUILD = "import sys; from pathlib import Path; from sumo_acc.report import build_report; " + (
@@ -62,6 +69,27 @@ def same_bytes(a: Path, b: Path) -> str:
     return f"same bytes: {len(fa)} files (report.md, tables, figures)"
 
 
+def profile_sections(results: Path, out: Path) -> None:
+    """Each section of this tree's report rendered in turn: CPU [s] and its parts."""
+    from sumo_acc.report import render
+    from sumo_acc.report.context import Context
+    from sumo_acc.report.results import Results
+
+    t0 = time.process_time()
+    ctx = Context(Results(results), out)
+    print(f"{'results loaded':32s}{time.process_time() - t0:8.2f} s CPU")
+    for i, (sec, title, _) in enumerate(render.SECTIONS):
+        prof = cProfile.Profile()
+        t0 = time.process_time()
+        prof.runcall(render._section, ctx, i)
+        cpu = time.process_time() - t0
+        parts = split(pstats.Stats(prof))
+        total = sum(parts.values()) or 1.0
+        top = sorted(parts.items(), key=lambda kv: -kv[1])
+        shares = ", ".join(f"{k} {100 * v / total:.0f}%" for k, v in top if v >= 0.02 * total)
+        print(f"{sec + ' ' + title[:24]:32s}{cpu:8.2f} s CPU (profiled); {shares}")
+
+
 def main() -> None:
     """Export the baseline, build both reports in rounds, print the medians and the check."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -69,7 +97,11 @@ def main() -> None:
     ap.add_argument("--baseline", default="main", help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=3, help="builds per revision")
     ap.add_argument("--tree", type=Path, default=ROOT, help="project folder to measure")
+    ap.add_argument("--profile", action="store_true", help="first profile this tree's sections")
     args = ap.parse_args()
+    if args.profile:
+        with tempfile.TemporaryDirectory(prefix="reproduce-report-profile-") as tmp:
+            profile_sections(args.results, Path(tmp))
     with tempfile.TemporaryDirectory(prefix="reproduce-report-") as tmp:
         roots = {"baseline": export(args.baseline, Path(tmp) / "baseline"), "tree": args.tree}
         runs: dict[str, list[dict[str, float]]] = {name: [] for name in roots}
