@@ -5,7 +5,7 @@ report on the same stored results (``--results``, the folder of a ``reproduce`` 
 alternating rounds so a change of machine load hits both alike; the baseline is exported with
 ``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time, the CPU
 time of the build and its forked section processes, and the load average before it; at the end
-whether both wrote the same bytes: ``report.md``, every table and every figure. With
+whether both wrote the same bytes: ``report.md`` and every table, and which figures differ. With
 ``--profile`` it first renders this tree's sections one after the other in this process and
 prints each one's CPU time and where it goes (the parts of
 ``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow under rows+log, ...).
@@ -58,15 +58,25 @@ def build(root: Path, results: Path, out: Path) -> dict[str, float]:
 
 
 def same_bytes(a: Path, b: Path) -> str:
-    """Whether two report folders hold the same files with the same bytes, as one line."""
+    """Whether two report folders hold the same files with the same bytes, as one line.
+
+    ``report.md`` and the tables are judged apart from the figures, which a change of drawing
+    (not of numbers) may alter: the line names the figures that differ.
+    """
     fa = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
     fb = {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
     if fa != fb:
         return f"DIFFERENT files: {sorted(map(str, fa ^ fb))[:5]}"
-    differ = [str(p) for p in sorted(fa) if (a / p).read_bytes() != (b / p).read_bytes()]
-    if differ:
-        return f"DIFFERENT bytes in {len(differ)} of {len(fa)} files: {differ[:5]}"
-    return f"same bytes: {len(fa)} files (report.md, tables, figures)"
+    differ = [p for p in sorted(fa) if (a / p).read_bytes() != (b / p).read_bytes()]
+    text = [str(p) for p in differ if p.parts[0] != "figures"]
+    figs = [p.name for p in differ if p.parts[0] == "figures"]
+    n_figs = sum(1 for p in fa if p.parts[0] == "figures")
+    head = (
+        f"DIFFERENT report.md or tables: {text[:5]}"
+        if text
+        else f"report.md and tables: same bytes ({len(fa) - n_figs} files)"
+    )
+    return f"{head}; figures: {n_figs - len(figs)} of {n_figs} same bytes, differ: {figs}"
 
 
 def profile_sections(results: Path, out: Path) -> None:

@@ -24,11 +24,22 @@ def save(fig: Any, out: Path, name: str) -> str:
     return f"figures/{name}.png"
 
 
+# Above this many points per line a legend goes to a fixed corner: matplotlib's "best" search
+# counts every point under every candidate box, most of a drive cycle's figure time.
+BEST_LEGEND_POINTS = 2000
+
+
+def _legend_loc(axes: Any) -> str:
+    longest = max((len(line.get_xdata()) for ax in axes for line in ax.get_lines()), default=0)
+    return "best" if longest <= BEST_LEGEND_POINTS else "upper right"
+
+
 def _finish(fig: Any, axes: Any, title: str, out: Path, name: str) -> str:
     """Grid and legend on every panel, the title on the first; saved as :func:`save` does."""
+    loc = _legend_loc(axes)
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
+        ax.legend(fontsize=7, ncol=2, loc=loc)
     axes[0].set_title(title)
     return save(fig, out, name)
 
