@@ -171,7 +171,8 @@ def _results(folder: Path) -> dict[str, pd.DataFrame]:
 def same_numbers(a: Path, b: Path) -> str:
     """Whether ``b``'s results equal ``a``'s (1e-12 relative) for every episode ``b`` ran.
 
-    ``a`` may hold more episodes (matched by episode id); the line counts them.
+    ``a`` may hold more episodes (matched by episode id, their position in the batch aside); the
+    line counts them.
     """
     ra, rb = _results(a), _results(b)
     if not set(rb) <= set(ra):
@@ -179,9 +180,13 @@ def same_numbers(a: Path, b: Path) -> str:
     more = len([n for n in ra if n not in rb])
     for name, df in rb.items():
         other = ra[name]
-        if name.endswith("episodes.parquet"):
+        if name.endswith("episodes.parquet") and len(other) > len(df):
             more += len(other) - len(df)
             other = other.set_index("episode_id").loc[df["episode_id"]].reset_index()
+            # an episode's position in its batch moves when the batch runs fewer episodes
+            df, other = df.drop(columns="index"), other.drop(columns="index")
+            # a column only some episodes fill is stored only when one of them ran
+            other = other[[c for c in other if c in df or other[c].notna().any()]]
         if set(other.columns) != set(df.columns):
             return f"DIFFERENT columns in {name}: {sorted(set(other.columns) ^ set(df.columns))}"
         try:
@@ -190,7 +195,7 @@ def same_numbers(a: Path, b: Path) -> str:
             return f"DIFFERENT in {name}: {str(exc).splitlines()[0]}"
     return (
         f"same numbers: {len(rb)} tables and trajectories equal (timings aside); the baseline "
-        f"has {more} episodes and trajectories more"
+        f"has {more} episode rows and trajectories more"
     )
 
 
