@@ -122,12 +122,29 @@ def _scalars():
 
 
 @register_jitable
-def _matvec(gemv, sc, mat, x, trans_rows: bool):
-    """Return mat @ x (trans_rows) or mat.T @ x for C-ordered mat, as numpy's matmul calls dgemv."""
+def _dot(ddot, sc, x, y) -> float:
+    """Return x @ y, as numpy computes it (ddot)."""
+    ints = sc[1]
+    ints[0], ints[2] = x.size, 1
+    args = (
+        ints[0:].ctypes.data,
+        x.ctypes.data,
+        ints[2:].ctypes.data,
+        y.ctypes.data,
+        ints[2:].ctypes.data,
+    )
+    return _ccall_double(ddot, args)
+
+
+@register_jitable
+def _matvec(gemv, sc, mat, x, y, trans_rows: bool) -> None:
+    """Write mat @ x (trans_rows) or mat.T @ x for C-ordered mat into ``y``, as numpy calls dgemv.
+
+    ``y``: preallocated and contiguous.
+    """
     chars, ints, ones = sc
     rows, cols = mat.shape
     ints[0], ints[1], ints[2] = cols, rows, 1
-    y = np.empty(rows if trans_rows else cols)
     c = chars[1:] if trans_rows else chars[:1]
     _ccall(
         gemv,
@@ -145,30 +162,74 @@ def _matvec(gemv, sc, mat, x, trans_rows: bool):
             ints[2:].ctypes.data,
         ),
     )
-    return y
 
 
 @register_jitable
-def _dot(ddot, sc, x, y) -> float:
-    """Return x @ y, as numpy computes it (ddot)."""
-    ints = sc[1]
-    ints[0], ints[2] = x.size, 1
-    args = (
-        ints[0:].ctypes.data,
-        x.ctypes.data,
-        ints[2:].ctypes.data,
-        y.ctypes.data,
-        ints[2:].ctypes.data,
-    )
-    return _ccall_double(ddot, args)
+def _clip(x: float, lo: float, hi: float) -> float:
+    """np.minimum(np.maximum(x, lo), hi) for one number (NaN stays NaN, as in numpy)."""
+    v = x if (x >= lo or x != x) else lo
+    return v if (v <= hi or v != v) else hi
 
 
 @register_jitable
-def _gram(dsyrk, sc, b):
-    """b.T @ b as numpy computes it: dsyrk into one triangle, then mirrored."""
+def _terms(gemv, sc, M, u, c, eps, z, r) -> None:
+    """Fill z = M @ u + c and r = sqrt(z * z + eps), in numpy's order of operations."""
+    _matvec(gemv, sc, M, u, z, True)
+    for i in range(z.size):
+        z[i] = z[i] + c[i]
+        r[i] = np.sqrt(z[i] * z[i] + eps)
+
+
+@register_jitable
+def _dense_system(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, k, ws):
+    """The ridged reduced Hessian M_F^T diag(dmat) M_F of the first ``k`` free inputs ``idx``.
+
+    As CondensedProblem._newton_direction builds it (the Gram matrix of the dense blocks scaled
+    by sqrt(dmat), by dsyrk, plus the input rows' diagonal and the ridge), in the workspace
+    ``ws`` (:func:`_workspace`); returns it as a (k, k) view.
+    """
+    n = dmat.size // 3
+    rows = dense_rows.size
+    srow, bbuf, hbuf = ws[0], ws[1], ws[2]
+    for i in range(rows):
+        srow[i] = np.sqrt(dmat[dense_rows[i]])
+    b = bbuf[: rows * k].reshape((rows, k))
+    for i in range(rows):
+        s = srow[i]
+        for j in range(k):
+            b[i, j] = m_dense[i, idx[j]] * s
+    h = hbuf[: k * k].reshape((k, k))
+    _gram(lib[2], sc, b, h)
+    hmax = -np.inf
+    for i in range(k):
+        h[i, i] += dmat[n + idx[i]] * u_scale2
+        hmax = max(hmax, h[i, i])
+    ridge = 1e-12 + 1e-12 * hmax
+    for i in range(k):
+        h[i, i] += ridge
+    return h
+
+
+@register_jitable
+def _dense_direction_into(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, k, grad, d, ws):
+    """Write -(M_F^T diag(dmat) M_F)^-1 grad_F into d_F (unchanged, -grad_F, if it fails)."""
+    h = _dense_system(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, k, ws)
+    g = ws[3][:k]
+    for j in range(k):
+        g[j] = grad[idx[j]]
+    if _cholesky_solve(lib[3], lib[4], sc, h, g):
+        for j in range(k):
+            d[idx[j]] = -g[j]
+
+
+@register_jitable
+def _gram(dsyrk, sc, b, h) -> None:
+    """Write b.T @ b into the preallocated (m, m) ``h`` as numpy computes it.
+
+    dsyrk into one triangle, then mirrored.
+    """
     chars, ints, ones = sc
     k, m = b.shape
-    h = np.empty((m, m))
     ints[0], ints[1] = m, k
     _ccall(
         dsyrk,
@@ -188,12 +249,14 @@ def _gram(dsyrk, sc, b):
     for i in range(m):
         for j in range(i + 1, m):
             h[j, i] = h[i, j]
-    return h
 
 
 @register_jitable
-def _cholesky_solve(potrf, potrs, sc, h, g):
-    """Solve h s = g by LAPACK dpotrf/dpotrs ('U'), as scipy.linalg.lapack does; (s, ok)."""
+def _cholesky_solve(potrf, potrs, sc, h, g) -> bool:
+    """Solve h s = g by LAPACK dpotrf/dpotrs ('U'), as scipy.linalg.lapack does; False if failed.
+
+    Overwrites ``h`` with its factor and ``g`` with s.
+    """
     chars, ints, _ = sc
     ints[0], ints[1], ints[3] = g.size, 1, 0
     args = (
@@ -205,8 +268,7 @@ def _cholesky_solve(potrf, potrs, sc, h, g):
     )
     _ccall(potrf, args)
     if ints[3] != 0:
-        return g, False
-    sol = g.copy()
+        return False
     _ccall(
         potrs,
         (
@@ -215,32 +277,133 @@ def _cholesky_solve(potrf, potrs, sc, h, g):
             ints[1:].ctypes.data,
             h.ctypes.data,
             ints[0:].ctypes.data,
-            sol.ctypes.data,
+            g.ctypes.data,
             ints[0:].ctypes.data,
             ints[3:].ctypes.data,
         ),
     )
-    return sol, ints[3] == 0
+    return ints[3] == 0
 
 
 @register_jitable
-def _dense_direction(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, grad):
-    """-(M_F^T diag(dmat) M_F)^-1 grad_F (ridged, as CondensedProblem._newton_direction)."""
-    n = grad.size
-    m = m_dense if idx.size == n else m_dense[:, idx]
-    b = m * np.sqrt(dmat[dense_rows]).reshape(-1, 1)
-    h = _gram(lib[2], sc, np.ascontiguousarray(b))
-    du = dmat[n : 2 * n] * u_scale2 if idx.size == n else dmat[n : 2 * n][idx] * u_scale2
-    hmax = -np.inf
-    for i in range(idx.size):
-        h[i, i] += du[i]
-        hmax = max(hmax, h[i, i])
-    ridge = 1e-12 + 1e-12 * hmax
-    for i in range(idx.size):
-        h[i, i] += ridge
-    g = grad[idx]
-    sol, ok = _cholesky_solve(lib[3], lib[4], sc, h, g)
-    return -sol if ok else -g
+def _workspace(n: int):
+    """The dense iteration's buffers, allocated once per solve.
+
+    (sqrt rows, B, H, rhs, then n-vectors u_new, grad, d, du, then 3n-vectors z, r, z_new,
+    r_new, q, dmat, y, and the free inputs' indices).
+    """
+    return (
+        np.empty(2 * n),
+        np.empty(2 * n * n),
+        np.empty(n * n),
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+        np.empty(3 * n),
+        np.empty(3 * n),
+        np.empty(3 * n),
+        np.empty(3 * n),
+        np.empty(3 * n),
+        np.empty(3 * n),
+        np.empty(3 * n),
+        np.empty(n, dtype=np.int64),
+    )
+
+
+@register_jitable
+def _residual_and_free(u, grad, lb, ub, d, idx):
+    """The projected-gradient residual, d = -grad, and the free inputs; (res, their count).
+
+    The active set and residual of CondensedProblem._projected_direction and solve.
+    """
+    n = u.size
+    res = 0.0
+    for i in range(n):
+        pg = abs(u[i] - _clip(u[i] - grad[i], lb[i], ub[i]))
+        if not pg <= res:  # keeps a NaN, as numpy's max does
+            res = pg
+    act_tol = min(1e-3, res)
+    k = 0
+    for i in range(n):
+        g = grad[i]
+        d[i] = -g
+        if not ((u[i] <= lb[i] + act_tol and g > 0) or (u[i] >= ub[i] - act_tol and g < 0)):
+            idx[k] = i
+            k += 1
+    return res, k
+
+
+@register_jitable
+def _arc_search(lib, sc, M, c, w, lb, ub, eps, u, d, grad, f, u_new, z_new, r_new, du):
+    """Armijo backtracking on the projection arc, as CondensedProblem._arc_search; (f, found)."""
+    alpha = 1.0
+    for _ in range(60):
+        for i in range(u.size):
+            u_new[i] = _clip(u[i] + alpha * d[i], lb[i], ub[i])
+            du[i] = u[i] - u_new[i]
+        _terms(lib[0], sc, M, u_new, c, eps, z_new, r_new)
+        f_new = _dot(lib[1], sc, w, r_new)
+        decrease = _dot(lib[1], sc, grad, du)
+        if f - f_new >= 1e-4 * decrease and f_new <= f:
+            return f_new, True
+        alpha *= 0.5
+    return f, False
+
+
+@register_jitable
+def _dense_iterate(M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y0, lib):
+    """The iterations of CondensedProblem.solve; (U, y, status code, iterations, f).
+
+    Every floating-point operation is the numpy version's, in its order, on preallocated
+    buffers; ``y0`` of size 0 means no dual warm start.
+    """
+    n = u0.size
+    sc = _scalars()
+    ws = _workspace(n)
+    u_new, grad, d, du = ws[4], ws[5], ws[6], ws[7]
+    z, r, z_new, r_new, q, dmat, y, idx = (
+        ws[8],
+        ws[9],
+        ws[10],
+        ws[11],
+        ws[12],
+        ws[13],
+        ws[14],
+        ws[15],
+    )
+    u = np.empty(n)
+    for i in range(n):
+        u[i] = _clip(u0[i], lb[i], ub[i])
+    _terms(lib[0], sc, M, u, c, eps, z, r)
+    f = _dot(lib[1], sc, w, r)
+    for i in range(3 * n):
+        q[i] = w[i] * z[i] / r[i]
+        y[i] = _clip(y0[i], -w[i], w[i]) if y0.size > 0 else q[i]
+    for it in range(max_iter):
+        _matvec(lib[0], sc, M, q, grad, False)
+        res, k = _residual_and_free(u, grad, lb, ub, d, idx)
+        if res < tol:
+            return u, q, _CONVERGED, it, f
+        for i in range(3 * n):
+            dmat[i] = (w[i] - y[i] * z[i] / r[i]) / r[i]
+        if k > 0:
+            _dense_direction_into(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, k, grad, d, ws)
+        f_new, found = _arc_search(
+            lib, sc, M, c, w, lb, ub, eps, u, d, grad, f, u_new, z_new, r_new, du
+        )
+        if not found:
+            return u, q, _STALLED if res < 1e3 * tol else _LS_FAILED, it, f
+        if f - f_new <= 1e-15 * abs(f) and res < 1e3 * tol:
+            for i in range(3 * n):
+                q[i] = w[i] * z_new[i] / r_new[i]
+            return u_new, q, _STALLED, it + 1, f_new
+        for i in range(3 * n):
+            y[i] = _clip(q[i] + dmat[i] * (z_new[i] - z[i]), -w[i], w[i])
+            q[i] = w[i] * z_new[i] / r_new[i]
+        u, u_new, z, z_new, r, r_new, f = u_new, u, z_new, z, r_new, r, f_new
+    return u, y, _ITER_LIMIT, max_iter, f
 
 
 @njit(cache=True)
@@ -252,44 +415,47 @@ def dense_solve(
     ``c`` = C x0; ``y0`` is used only if ``have_y``; ``lib`` = :data:`BLAS_LAPACK`. Every
     operation is the numpy version's, in its order, so the iterates are bitwise the same.
     """
-    sc = _scalars()
-    gemv, ddot = lib[0], lib[1]
-    u = _box(u0, lb, ub)
-    z = _matvec(gemv, sc, M, u, True) + c
-    r = np.sqrt(z * z + eps)
-    f = _dot(ddot, sc, w, r)
-    y = _box(y0, -w, w) if have_y else w * z / r
-    for it in range(max_iter):
-        grad = _matvec(gemv, sc, M, w * z / r, False)
-        res = np.abs(u - _box(u - grad, lb, ub)).max()
-        if res < tol:
-            return u, w * z / r, _CONVERGED, it, f
-        act_tol = min(1e-3, res)
-        active = ((u <= lb + act_tol) & (grad > 0)) | ((u >= ub - act_tol) & (grad < 0))
-        dmat = (w - y * z / r) / r
-        d = -grad  # the active entries keep the gradient step
-        idx = np.nonzero(~active)[0]
-        if idx.size > 0:
-            d[idx] = _dense_direction(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, grad)
-        alpha = 1.0
-        found = False
-        for _ in range(60):
-            u_new = _box(u + alpha * d, lb, ub)
-            z_new = _matvec(gemv, sc, M, u_new, True) + c
-            r_new = np.sqrt(z_new * z_new + eps)
-            f_new = _dot(ddot, sc, w, r_new)
-            decrease = _dot(ddot, sc, grad, u - u_new)
-            if f - f_new >= 1e-4 * decrease and f_new <= f:
-                found = True
-                break
-            alpha *= 0.5
-        if not found:
-            return u, w * z / r, _STALLED if res < 1e3 * tol else _LS_FAILED, it, f
-        if f - f_new <= 1e-15 * abs(f) and res < 1e3 * tol:
-            return u_new, w * z_new / r_new, _STALLED, it + 1, f_new
-        y = _box(w * z / r + dmat * (z_new - z), -w, w)
-        u, z, r, f = u_new, z_new, r_new, f_new
-    return u, y, _ITER_LIMIT, max_iter, f
+    y = y0 if have_y else y0[:0]
+    return _dense_iterate(
+        M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y, lib
+    )
+
+
+@njit(cache=True)
+def dense_step(M, C, m_dense, dense_rows, consts, x0, offset, u0, y0, lib):
+    """One receding-horizon step of the dense method: the whole MPC solve in one call.
+
+    c = C x0 (+ ``offset`` unless it is empty) as numpy computes it, the iterations of
+    :func:`dense_solve` from the warm start (``u0``, ``y0``; an empty ``y0``: none), then the
+    warm start of the next step (the plan and each block of duals shifted by one step, as
+    NewtonShooting.shifted). ``consts`` = [w (3n), lb (n), ub (n), u_scale2, eps, tol,
+    max_iter]. Returns (U, y, status code, iterations, f, next U, next y, U finite).
+    """
+    n = u0.size
+    w, lb, ub = consts[: 3 * n], consts[3 * n : 4 * n], consts[4 * n : 5 * n]
+    u_scale2, eps, tol, max_iter = (
+        consts[5 * n],
+        consts[5 * n + 1],
+        consts[5 * n + 2],
+        consts[5 * n + 3],
+    )
+    c = np.empty(3 * n)
+    _matvec(lib[0], _scalars(), C, x0, c, True)
+    if offset.size > 0:
+        for i in range(3 * n):
+            c[i] = c[i] + offset[i]
+    u, y, code, it, f = _dense_iterate(
+        M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, int(max_iter), u0, y0, lib
+    )
+    u_next, y_next = np.empty(n), np.empty(3 * n)
+    finite = True
+    for k in range(n):
+        j = min(k + 1, n - 1)
+        u_next[k] = u[j]
+        finite = finite and np.isfinite(u[k])
+        for b in range(3):
+            y_next[b * n + k] = y[b * n + j]
+    return u, y, code, it, f, u_next, y_next, finite
 
 
 @register_jitable
