@@ -53,37 +53,56 @@ GROUPS = {
 ITER_BINS = (0, 1, 2, 3, 4, 5, 10)  # lower edges of the iteration-count bins
 
 
-_COLD = [False]
+_COLD = [False]  # whether the running solve is a cold one (set by the shooting wrappers)
+_STACK: list[list[float]] = []  # per running timed call: [its timed callees' time, their count]
 # CPU time of this process (libsumo runs in it): on a shared machine wall time would count the
 # time other processes hold the core
-_clock = (
-    time.process_time
-)  # whether the solve running now is a cold one (set by the shooting's wrapper)
+_clock = time.process_time
 
 
 class Timed:
-    """A callable wrapper that records each call's wall time [s], result and whether cold."""
+    """A callable wrapper recording each call's CPU time [s], its own share, result and coldness.
+
+    The own share ("self" time) is the call's time less that of the timed calls inside it, so
+    the layers add up to the outermost one whatever calls whatever (the revisions differ).
+    """
 
     def __init__(self, fn: Any, warm_arg: int | None = None) -> None:
         self.fn = fn
         self.warm_arg = warm_arg  # the position of the warm start (None: not this layer's)
         self.times: list[float] = []
+        self.own: list[float] = []
         self.cold: list[bool] = []
         self.outs: list[Any] = []
 
     def __getattr__(self, name: str) -> Any:  # a numba dispatcher's attributes (signatures)
         return getattr(self.fn, name)
 
+    def clear(self) -> None:
+        """Forget the calls recorded so far."""
+        for records in (self.times, self.own, self.cold, self.outs):
+            records.clear()
+
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         """Call the wrapped function, timing it."""
         if self.warm_arg is not None:
             _COLD[0] = len(args) <= self.warm_arg or args[self.warm_arg] is None
         self.cold.append(_COLD[0])
+        _STACK.append([0.0, 0.0])
         t0 = _clock()
         out = self.fn(*args, **kwargs)
-        self.times.append(_clock() - t0)
+        elapsed = _clock() - t0
+        inner, calls = _STACK.pop()
+        self.times.append(elapsed)
+        self.own.append(elapsed - inner - calls * OVERHEAD[0])
+        if _STACK:
+            _STACK[-1][0] += elapsed
+            _STACK[-1][1] += 1
         self.outs.append(out)
         return out
+
+
+OVERHEAD = [0.0]  # a Timed layer's own cost [s] (measured by wrapper_cost)
 
 
 def _method(cls: type, name: str, timer: Timed) -> None:
@@ -96,32 +115,46 @@ def _method(cls: type, name: str, timer: Timed) -> None:
     setattr(cls, name, wrapped)
 
 
-def install() -> dict[str, Timed]:
-    """Warm up as a batch worker, then wrap each layer of act(); the timers by layer."""
-    os.environ["SUMO_ACC_WARM"] = "mpc"
-    import sumo_acc.batch._warm  # noqa: F401 - warms on import
-    from sumo_acc.controllers import _newton, _newton_kernels, _shooting, mpc
+# (layer, module, class or None for a module function, attribute, warm-start position)
+LAYERS = (
+    ("act", "mpc", "MPC", "act", None),
+    ("NewtonShooting.step", "_shooting", "NewtonShooting", "step", 2),
+    ("NewtonShooting.solve", "_shooting", "NewtonShooting", "solve", 2),
+    ("NewtonShooting.shifted", "_shooting", "NewtonShooting", "shifted", None),
+    ("NewtonSolver.step", "_newton", "NewtonSolver", "step", None),
+    ("NewtonSolver.solve", "_newton", "NewtonSolver", "solve", None),
+    ("kernel dense_step", "_newton_kernels", None, "dense_step", None),
+    ("kernel dense_solve", "_newton_kernels", None, "dense_solve", None),
+)
 
-    timers = {
-        "act": Timed(None),
-        "shooting.solve": Timed(None, warm_arg=2),  # (self, x0, warm): None is a cold solve
-        "shifted": Timed(None),
-        "newton.solve": Timed(None),
-        "kernel": Timed(_newton_kernels.dense_solve),
-    }
-    _method(mpc.MPC, "act", timers["act"])
-    _method(_shooting.NewtonShooting, "solve", timers["shooting.solve"])
-    _method(_shooting.NewtonShooting, "shifted", timers["shifted"])
-    _method(_newton.NewtonSolver, "solve", timers["newton.solve"])
-    _newton_kernels.dense_solve = timers["kernel"]  # read by NewtonSolver when it is built
-    for name in getattr(_newton_kernels, "ACT_KERNELS", ()):  # whole-step kernels, if any
-        timers[f"kernel:{name}"] = Timed(getattr(_newton_kernels, name))
-        setattr(_newton_kernels, name, timers[f"kernel:{name}"])
+
+def install(act_only: bool = False) -> dict[str, Timed]:
+    """Warm up as a batch worker, then wrap each layer of act() this revision has; the timers.
+
+    The kernels are replaced in their module before any controller is built: NewtonSolver
+    reads them from there when it is built.
+    """
+    os.environ["SUMO_ACC_WARM"] = "mpc"
+    import importlib
+
+    import sumo_acc.batch._warm  # noqa: F401 - warms on import
+
+    timers = {}
+    for layer, module, cls_name, attr, warm_arg in LAYERS[:1] if act_only else LAYERS:
+        mod = importlib.import_module(f"sumo_acc.controllers.{module}")
+        owner = getattr(mod, cls_name) if cls_name else mod
+        if not hasattr(owner, attr):
+            continue
+        timers[layer] = Timed(getattr(owner, attr), warm_arg)
+        if cls_name:
+            _method(owner, attr, timers[layer])
+        else:
+            setattr(owner, attr, timers[layer])
     return timers
 
 
 def wrapper_cost() -> float:
-    """The wall time [s] a :class:`Timed` layer adds to a call (measured on a no-op)."""
+    """The CPU time [s] a :class:`Timed` layer adds to a call (measured on a no-op)."""
     plain = Timed(lambda: None)
     nested = Timed(plain)
     for _ in range(20000):
@@ -154,7 +187,7 @@ def _fit(times: np.ndarray, iters: np.ndarray) -> tuple[float, float]:
 
 
 def _kernel_calls(timers: dict[str, Timed]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Time [s], iterations and coldness of every kernel call (dense or whole-step kernel)."""
+    """CPU time [s], iterations and coldness of every kernel call."""
     times: list[float] = []
     iters: list[int] = []
     cold: list[bool] = []
@@ -166,59 +199,54 @@ def _kernel_calls(timers: dict[str, Timed]) -> tuple[np.ndarray, np.ndarray, np.
     return np.array(times), np.array(iters), np.array(cold, dtype=bool)
 
 
-def summarise(timers: dict[str, Timed], steps: int, overhead: float) -> dict[str, Any]:
-    """The figures of one group from its timers (each layer less the wrappers inside it)."""
+def _cold_solves(timers: dict[str, Timed]) -> tuple[np.ndarray, np.ndarray]:
+    """CPU time [s] and Newton iterations of the cold (first) solves of the episodes."""
+    solve = timers["NewtonShooting.solve"]
+    cold = np.array(solve.cold, dtype=bool)
+    times = np.array(solve.times)[cold] if cold.any() else np.zeros(0)
+    iters = np.array([o.iterations for o, c in zip(solve.outs, cold, strict=True) if c])
+    return times, iters
+
+
+def summarise(timers: dict[str, Timed], steps: int) -> dict[str, Any]:
+    """The figures of one group from its timers (act() only, if only act() is timed)."""
     act = np.array(timers["act"].times)
+    if len(timers) == 1:
+        return {"steps": steps, "act_mean_us": 1e6 * float(act.mean())}
     k_t, k_it, k_cold = _kernel_calls(timers)
-    solves = timers["shooting.solve"]
-    cold = np.array(solves.cold, dtype=bool)
-    solve_t = np.array(solves.times)
-    solve_it = np.array([o.iterations for o in solves.outs])
     fixed, per_it = _fit(k_t[~k_cold], k_it[~k_cold])
-    total = {k: float(np.sum(t.times)) for k, t in timers.items()}
-    calls = {k: len(t.times) for k, t in timers.items()}
-    kernel_total = float(k_t.sum())
-    inner = {  # time in the layer itself, less its timed callees and their wrappers
-        "act() body": total["act"]
-        - total["shooting.solve"]
-        - total["shifted"]
-        - overhead * (calls["shooting.solve"] + calls["shifted"]),
-        "shooting.solve body": total["shooting.solve"]
-        - total["newton.solve"]
-        - overhead * calls["newton.solve"],
-        "NewtonSolver.solve body": total["newton.solve"] - kernel_total - overhead * k_t.size,
-        "shifted": total["shifted"],
-    }
-    hist = np.histogram(solve_it[~cold], bins=[*ITER_BINS, 10**9])[0]
+    cold_t, cold_it = _cold_solves(timers)
+    # each layer's own CPU per step (they add up to act()'s), cold solves included
+    own = {name: 1e6 * float(np.sum(t.own)) / steps for name, t in timers.items() if t.times}
+    hist = np.histogram(k_it[~k_cold], bins=[*ITER_BINS, 10**9])[0]
     return {
         "steps": steps,
         "act_mean_us": 1e6 * float(act.mean()),
         "act_median_us": 1e6 * float(np.median(act)),
         "act_p90_us": 1e6 * float(np.percentile(act, 90)),
-        "iters_mean": float(solve_it[~cold].mean()),
+        "iters_mean": float(k_it[~k_cold].mean()),
         "iters_hist": (hist / max(hist.sum(), 1)).tolist(),
-        "kernel_per_step_us": 1e6 * kernel_total / steps,
         "kernel_fixed_us": 1e6 * fixed,
         "kernel_per_iter_us": 1e6 * per_it,
-        "outside_us": {k: 1e6 * v / steps for k, v in inner.items()},
-        "cold_us": 1e6 * float(solve_t[cold].mean()) if cold.any() else 0.0,
-        "cold_iters": float(solve_it[cold].mean()) if cold.any() else 0.0,
-        "cold_per_step_us": 1e6 * float(solve_t[cold].sum()) / steps,
+        "own_us": own,
+        "cold_us": 1e6 * float(cold_t.mean()) if cold_t.size else 0.0,
+        "cold_iters": float(cold_it.mean()) if cold_it.size else 0.0,
+        "cold_per_step_us": 1e6 * float(cold_t.sum()) / steps,
     }
 
 
-def measure(count: int) -> dict[str, Any]:
+def measure(count: int, act_only: bool = False) -> dict[str, Any]:
     """Run each group's episodes in this process; figures and episode costs per group."""
-    timers = install()
+    timers = install(act_only)
     from sumo_acc.batch.runner import execute
 
-    overhead = wrapper_cost()
-    out: dict[str, Any] = {"wrapper_us": 1e6 * overhead, "load": os.getloadavg()[0]}
+    OVERHEAD[0] = wrapper_cost()
+    out: dict[str, Any] = {"wrapper_us": 1e6 * OVERHEAD[0], "load": os.getloadavg()[0]}
     for label in GROUPS:
         eps = episodes_of(label, count)
         execute(eps[0])  # builds and caches the controller outside the timed calls
         for t in timers.values():
-            t.times.clear(), t.cold.clear(), t.outs.clear()
+            t.clear()
         costs, steps = [], 0
         cpu0 = time.process_time()
         for ep in eps:
@@ -226,22 +254,23 @@ def measure(count: int) -> dict[str, Any]:
             costs.append(float(outcome.record["cost"]))
             steps += int(outcome.record["steps"])
         cpu = time.process_time() - cpu0
-        out[label] = summarise(timers, steps, overhead) | {"costs": costs, "cpu_s": cpu}
+        out[label] = summarise(timers, steps) | {"costs": costs, "cpu_s": cpu}
     return out
 
 
 def _row(label: str, r: dict[str, Any]) -> list[str]:
     hist = " ".join(f"{100 * h:.0f}" for h in r["iters_hist"])
-    parts = ", ".join(f"{k} {v:.1f}" for k, v in r["outside_us"].items())
+    parts = ", ".join(f"{k} {v:.1f}" for k, v in r["own_us"].items() if not k.startswith("kernel"))
+    kernel = sum(v for k, v in r["own_us"].items() if k.startswith("kernel"))
     return [
         f"{label}: {r['steps']} steps, CPU {r['cpu_s']:.2f} s",
         f"  act() CPU per step [us]: mean {r['act_mean_us']:.1f}, median {r['act_median_us']:.1f}, "
         f"p90 {r['act_p90_us']:.1f}",
         f"  Newton iterations per warm solve: mean {r['iters_mean']:.2f}; share [%] with "
         f"{', '.join(map(str, ITER_BINS[:-2]))}, 5-9, 10+ iterations: {hist}",
-        f"  kernel: {r['kernel_per_step_us']:.1f} us per step = {r['kernel_fixed_us']:.1f} "
-        f"fixed per call + {r['kernel_per_iter_us']:.1f} per iteration (fit on warm solves)",
-        f"  outside the kernel per step [us]: {parts}",
+        f"  kernel: {kernel:.1f} us per step; per warm call {r['kernel_fixed_us']:.1f} "
+        f"fixed + {r['kernel_per_iter_us']:.1f} per iteration (least-squares fit)",
+        f"  outside the kernel, own CPU per step [us]: {parts}",
         f"  cold first solve: {r['cold_us']:.0f} us, {r['cold_iters']:.0f} iterations "
         f"({r['cold_per_step_us']:.1f} us per step of the episode)",
     ]
@@ -259,7 +288,8 @@ def report(res: dict[str, Any]) -> None:
 def run_tree(root: Path, count: int, cache: Path) -> dict[str, Any]:
     """:func:`measure` in a fresh process on the project at ``root``."""
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
-    cmd = [sys.executable, str(Path(__file__).resolve()), "--measure", "--episodes", str(count)]
+    script = str(Path(__file__).resolve())
+    cmd = [sys.executable, script, "--measure", "--act-only", "--episodes", str(count)]
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=root, check=False)
     if proc.returncode != 0:
         raise SystemExit(f"{root}: measurement failed:\n{proc.stderr[-3000:]}")
@@ -268,7 +298,13 @@ def run_tree(root: Path, count: int, cache: Path) -> dict[str, Any]:
 
 
 def compare(args: argparse.Namespace) -> None:
-    """Alternate this tree and the baseline revision; print act() per step and the check."""
+    """Alternate this tree and the baseline revision; print act() per step and the check.
+
+    Only act() is timed there (no inner wrappers, which the revisions have different numbers
+    of); the layer breakdown of this tree follows in this process.
+    """
+    from sumo_acc.threads import single_threaded_blas
+
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from reproduce_speed import export, precompile
 
@@ -281,23 +317,28 @@ def compare(args: argparse.Namespace) -> None:
         for _ in range(args.rounds):
             for name, root in trees.items():
                 runs[name].append(run_tree(root, args.episodes, caches[name]))
-    report(runs["this tree"][-1])
+    with single_threaded_blas():
+        report(measure(args.episodes))  # the breakdown of this tree, all layers timed
     loads = [r["load"] for rs in runs.values() for r in rs]
     print(
-        f"\nact() per step [us], mean over the group's steps, best of {args.rounds} rounds "
-        f"(load {min(loads):.2f}-{max(loads):.2f})"
+        f"\nact() CPU per step [us] (mean over the group's steps) and the episodes' CPU [s], "
+        f"best of {args.rounds} rounds, load {min(loads):.2f}-{max(loads):.2f}"
     )
-    print(f"{'group':14s}{args.baseline:>14s}{'this tree':>12s}{'ratio':>8s}  closed-loop costs")
+    base_name = args.baseline[:10]
+    print(
+        f"{'group':14s}{'act ' + base_name:>16s}{'act this':>10s}{'ratio':>7s}"
+        f"{'CPU ' + base_name:>16s}{'CPU this':>10s}  closed-loop costs"
+    )
     for label in GROUPS:
-        base = min(r[label]["act_mean_us"] for r in runs[args.baseline])
-        mine = min(r[label]["act_mean_us"] for r in runs["this tree"])
+        act = [min(r[label]["act_mean_us"] for r in runs[n]) for n in (args.baseline, "this tree")]
+        cpu = [min(r[label]["cpu_s"] for r in runs[n]) for n in (args.baseline, "this tree")]
         a = np.array(runs[args.baseline][0][label]["costs"])
         b = np.array(runs["this tree"][0][label]["costs"])
         rel = float(np.max(np.abs(a - b) / np.abs(a)))
         check = "equal" if rel <= 1e-12 else "DIFFERENT"
         print(
-            f"{label:14s}{base:14.1f}{mine:12.1f}{base / mine:8.2f}  {check} "
-            f"(largest relative difference {rel:.1e})"
+            f"{label:14s}{act[0]:16.1f}{act[1]:10.1f}{act[0] / act[1]:7.2f}{cpu[0]:16.2f}"
+            f"{cpu[1]:10.2f}  {check} (largest relative difference {rel:.1e})"
         )
 
 
@@ -308,12 +349,13 @@ def main() -> None:
     ap.add_argument("--baseline", default=None, help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=2, help="rounds per revision (best kept)")
     ap.add_argument("--measure", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--act-only", action="store_true", help="time act() only, no inner layers")
     args = ap.parse_args()
     from sumo_acc.threads import single_threaded_blas
 
     if args.measure:
         with single_threaded_blas():
-            print(json.dumps(measure(args.episodes)))
+            print(json.dumps(measure(args.episodes, args.act_only)))
     elif args.baseline:
         compare(args)
     else:

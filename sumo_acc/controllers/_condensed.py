@@ -17,7 +17,7 @@ against.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -124,9 +124,8 @@ def buffered_state(x: np.ndarray, sent: np.ndarray, a0: float, length: int) -> n
     return np.concatenate([np.asarray(x, dtype=float), w])
 
 
-@dataclass(frozen=True)
-class SolveInfo:
-    """How a solve ended."""
+class SolveInfo(NamedTuple):
+    """How a solve ended (a NamedTuple: the MPC builds one every control step)."""
 
     success: bool
     iterations: int

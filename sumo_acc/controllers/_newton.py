@@ -34,6 +34,8 @@ from sumo_acc.params import ACCParams
 METHODS = ("riccati", "dense")
 
 _NO_DUALS = np.zeros(0)
+# what __getstate__ leaves out: the kernels and this process's BLAS addresses (loaded again)
+_PROCESS_LOCAL = ("_kernel", "_step_kernel", "_status", "_lib")
 
 
 class NewtonSolver:
@@ -57,6 +59,7 @@ class NewtonSolver:
         self.compiled = compiled
         self.delay = float(delay)  # [s]: x0 is then the buffered state (docs/mpc.md)
         self._zeros = np.zeros(n)
+        self._step_consts: dict[tuple[float, int], np.ndarray] = {}  # step()'s, by (tol, max_iter)
         self._w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self._lb = np.full(n, p.u_min)
         self._ub = np.full(n, p.u_max)
@@ -82,6 +85,8 @@ class NewtonSolver:
         self._kernel: Callable[..., Any] = kernel if self.compiled else kernel.py_func
         self._status = kernels.STATUS
         self._lib = kernels.BLAS_LAPACK
+        if self.compiled and self.method == "dense":
+            self._step_kernel: Callable[..., Any] = kernels.dense_step
         if self.compiled:
             # Load (or compile) the machine code now, not inside the first control step.
             self.solve(np.zeros(self.nx), max_iter=0)
@@ -111,7 +116,7 @@ class NewtonSolver:
 
     def __getstate__(self) -> dict:
         """Pickle without the kernel and the BLAS addresses (this process's); loaded again."""
-        return {k: v for k, v in self.__dict__.items() if k not in ("_kernel", "_status", "_lib")}
+        return {k: v for k, v in self.__dict__.items() if k not in _PROCESS_LOCAL}
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
@@ -157,3 +162,42 @@ class NewtonSolver:
         u, y, code, iterations, f = out
         status, ok = self._status[code]
         return u, y, SolveInfo(ok, int(iterations), status, float(f))
+
+    def step(
+        self,
+        x0: np.ndarray,
+        u0: np.ndarray,
+        y0: np.ndarray | None,
+        tol: float,
+        max_iter: int,
+        offset: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, SolveInfo, np.ndarray, np.ndarray, bool]:
+        """:meth:`solve` from (``u0``, ``y0``) at the problem's eps, and the next warm start.
+
+        The compiled dense method only, in one kernel call (``_newton_kernels.dense_step``,
+        the same iterations as :meth:`solve`; docs/mpc.md section "Implementations"). Returns
+        (U, y, info, next U, next y, whether U is finite): the next warm start is U and each
+        block of y shifted one step on, as NewtonShooting.shifted makes it.
+        """
+        consts = self._step_consts.get((tol, max_iter))
+        if consts is None:
+            p = self.problem
+            tail = np.array([p._u_scale2, self.params.eps, tol, max_iter], dtype=float)
+            consts = np.concatenate([self._w, self._lb, self._ub, tail])
+            self._step_consts[(tol, max_iter)] = consts
+        pr = self.problem
+        out = self._step_kernel(
+            pr.M,
+            pr.C,
+            pr._m_dense,
+            pr._dense_rows,
+            consts,
+            np.ascontiguousarray(x0, dtype=float),
+            _NO_DUALS if offset is None else np.ascontiguousarray(offset, dtype=float),
+            np.ascontiguousarray(u0, dtype=float),
+            _NO_DUALS if y0 is None else np.ascontiguousarray(y0, dtype=float),
+            self._lib,
+        )
+        u, y, code, iterations, f, u_next, y_next, finite = out
+        status, ok = self._status[code]
+        return u, y, SolveInfo(ok, int(iterations), status, float(f)), u_next, y_next, finite

@@ -17,8 +17,7 @@ from __future__ import annotations
 import functools
 import sys
 import time
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -56,9 +55,8 @@ _IPOPT_WARM_OPTS = {
 }
 
 
-@dataclass(frozen=True)
-class Solution:
-    """One solve of the shooting problem."""
+class Solution(NamedTuple):
+    """One solve of the shooting problem (a NamedTuple: the MPC builds two every step)."""
 
     u: np.ndarray  # input sequence [m/s^2], shape (n,)
     dual: np.ndarray  # solver-specific multipliers (IPOPT: bounds; Newton: cost-term duals)
@@ -67,6 +65,11 @@ class Solution:
     status: str
     iterations: int
     wall_s: float
+
+
+def usable(sol: Solution) -> bool:
+    """Whether a solve's plan may be applied: the solver succeeded and every input is finite."""
+    return sol.success and bool(np.isfinite(sol.u).all())
 
 
 def shift_plan(u: np.ndarray) -> np.ndarray:
@@ -278,6 +281,32 @@ class NewtonShooting:
             self._solving_s += wall
         return Solution(
             u, y, info.cost, info.success, info.status, iterations + info.iterations, wall
+        )
+
+    def step(
+        self, x0: np.ndarray, warm: Solution | None, offset: np.ndarray | None = None
+    ) -> tuple[Solution, Solution | None]:
+        """:meth:`solve`, and :meth:`shifted` of its result if usable: the MPC's control step.
+
+        Returns the solution and the next step's warm start (None if the solve failed or its
+        plan is not finite, :func:`usable`). A warm-started solve of the compiled dense method
+        does both in one kernel call (NewtonSolver.step: the same iterations, so the same
+        results; docs/mpc.md section "Implementations"); the others call the two methods.
+        """
+        if warm is None or not self.compiled or self.method != "dense":
+            sol = self.solve(x0, warm, offset)
+            return sol, self.shifted(sol) if usable(sol) else None
+        t0 = time.perf_counter()
+        y0 = warm.dual if warm.dual.shape == (3 * self.n,) else None
+        u, y, info, u_next, y_next, finite = self.newton.step(
+            x0, warm.u, y0, self.tol, self.max_iter, offset
+        )
+        wall = time.perf_counter() - t0
+        sol = Solution(u, y, info.cost, info.success, info.status, info.iterations, wall)
+        if not (info.success and finite):
+            return sol, None
+        return sol, Solution(
+            u_next, y_next, info.cost, info.success, info.status, info.iterations, wall
         )
 
     def shifted(self, sol: Solution) -> Solution:

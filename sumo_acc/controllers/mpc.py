@@ -10,7 +10,13 @@ from typing import Any
 import numpy as np
 
 from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
-from sumo_acc.controllers._shooting import SOLVERS, IpoptShooting, NewtonShooting, Solution
+from sumo_acc.controllers._shooting import (
+    SOLVERS,
+    IpoptShooting,
+    NewtonShooting,
+    Solution,
+    usable,
+)
 from sumo_acc.controllers.modes import MODE_FOLLOW, ModeSwitch, modes_on
 from sumo_acc.controllers.mpc_config import check_delay, check_preview, check_tau
 from sumo_acc.errors import UserInputError
@@ -209,27 +215,28 @@ class MPC:
         del self._sent[n_sent:]
         return self._sending(u)
 
+    def _solve(self, x0: np.ndarray, offset: np.ndarray | None) -> tuple[Solution, Solution | None]:
+        """The primary solver's solution and the next warm start (None: not usable)."""
+        if isinstance(self._primary, NewtonShooting):
+            return self._primary.step(x0, self._warm, offset)
+        sol = self._primary.solve(x0, self._warm)  # IPOPT: no preview (checked in __init__)
+        return sol, self._primary.shifted(sol) if usable(sol) else None
+
     def act(self, obs: Observation) -> float:
         """Solve the horizon problem from the measured state and return its first input [m/s^2]."""
         if modes_on(obs):
             return self._act_modes(obs)
         x0 = self._model_state(obs.state)
-        offset = self._lead_offset(obs)
-        if offset is None:
-            sol = self._primary.solve(x0, self._warm)
-        else:
-            assert isinstance(self._primary, NewtonShooting)  # checked in __init__
-            sol = self._primary.solve(x0, self._warm, offset)
+        sol, warm = self._solve(x0, self._lead_offset(obs))
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
-        ok = sol.success and bool(np.isfinite(sol.u).all())
-        if not ok and self.solver == "newton":
+        if warm is None and self.solver == "newton":
             self.fallbacks += 1
             sol = self._get_ipopt().solve(x0, self._warm)
-            ok = sol.success and bool(np.isfinite(sol.u).all())
+            warm = self._primary.shifted(sol) if usable(sol) else None
         self.last = sol
-        if ok:
-            self._warm = self._primary.shifted(sol)
+        if warm is not None:
+            self._warm = warm
             return self._sending(float(sol.u[0]))
         self.failures += 1
         if self._warm is None:
