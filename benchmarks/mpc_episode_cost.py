@@ -20,12 +20,14 @@ the kernel per step by layer, and the cold (first) solve of each episode. The wr
 cost is measured and subtracted.
 
 With ``--baseline REV`` the same measurement runs for a ``git archive`` of ``REV`` (through
-``SUMO_ACC_ROOT``) in alternating rounds with this tree, each in a fresh process, and the act()
-time per step of both is printed side by side, with a check that every episode's closed-loop
-cost is the same (1e-12 relative).
+``SUMO_ACC_ROOT``) in alternating rounds with this tree (and, with ``--riccati``, this tree with
+the MPC on the Riccati method, the fast option whose rounding differs), each in a fresh process
+with its own numba cache, filled before the rounds, and the act() CPU per step and the episodes'
+CPU of each are printed side by side, with each episode's closed-loop cost compared with the
+baseline's (equal: within 1e-12 relative).
 
 Usage: ``nice python benchmarks/mpc_episode_cost.py [--episodes 10] [--baseline REV]
-[--rounds 2]``
+[--rounds 2] [--riccati]``
 """
 
 from __future__ import annotations
@@ -235,9 +237,23 @@ def summarise(timers: dict[str, Timed], steps: int) -> dict[str, Any]:
     }
 
 
-def measure(count: int, act_only: bool = False) -> dict[str, Any]:
+def force_method(method: str) -> None:
+    """Build every MPC with the Newton ``method`` (e.g. the Riccati option) instead of its own."""
+    from sumo_acc.controllers import mpc
+
+    build = mpc.MPC.__init__
+
+    def init(self: Any, *args: Any, **kwargs: Any) -> None:
+        build(self, *args, **{**kwargs, "newton_method": method})
+
+    mpc.MPC.__init__ = init  # type: ignore[method-assign]
+
+
+def measure(count: int, act_only: bool = False, method: str | None = None) -> dict[str, Any]:
     """Run each group's episodes in this process; figures and episode costs per group."""
     timers = install(act_only)
+    if method is not None:
+        force_method(method)
     from sumo_acc.batch.runner import execute
 
     OVERHEAD[0] = wrapper_cost()
@@ -255,6 +271,53 @@ def measure(count: int, act_only: bool = False) -> dict[str, Any]:
             steps += int(outcome.record["steps"])
         cpu = time.process_time() - cpu0
         out[label] = summarise(timers, steps) | {"costs": costs, "cpu_s": cpu}
+    return out
+
+
+def blas_floor(n: int = 50, reps: int = 2000) -> dict[str, float]:
+    """CPU [us] of the BLAS/LAPACK calls of one dense iteration (all n inputs free), compiled.
+
+    The calls the dense kernel makes, each timed in a compiled loop of ``reps``: dsyrk of the
+    scaled 2n x n block, dpotrf + dpotrs of the n x n system (with the copy of H they
+    overwrite), the gradient's dgemv, and one line-search trial's dgemv and two ddot. With
+    identical iterates these are the calls an iteration has to make (docs/mpc.md, "Choosing a
+    method").
+    """
+    from numba import njit
+
+    from sumo_acc.controllers import _newton_kernels as kn
+    from sumo_acc.controllers._condensed import CondensedProblem
+    from sumo_acc.params import ACCParams
+
+    @njit(cache=False)
+    def run(part, reps, m, b, h0, h, g, u, z, q, grad, lib):  # noqa: PLR0913
+        sc = kn._scalars()
+        for _ in range(reps):
+            if part == 0:
+                kn._gram(lib[2], sc, b, h)
+            elif part == 1:
+                h[:, :] = h0
+                g[:] = grad
+                kn._cholesky_solve(lib[3], lib[4], sc, h, g)
+            elif part == 2:
+                kn._matvec(lib[0], sc, m, q, grad, False)
+            else:
+                kn._matvec(lib[0], sc, m, u, z, True)
+                kn._dot(lib[1], sc, q, z)
+                kn._dot(lib[1], sc, grad, u)
+
+    pr = CondensedProblem(n, ACCParams())
+    rng = np.random.default_rng(0)
+    b = np.ascontiguousarray(pr._m_dense * rng.uniform(0.5, 2.0, (2 * n, 1)))
+    h0 = b.T @ b + np.eye(n)
+    arrays = (pr.M, b, h0, np.empty((n, n)), np.empty(n), rng.uniform(-1, 1, n))
+    arrays += (np.empty(3 * n), rng.uniform(-1, 1, 3 * n), rng.uniform(-1, 1, n))
+    out = {}
+    for part, name in enumerate(("dsyrk", "dpotrf+dpotrs", "gradient dgemv", "trial dgemv+ddot")):
+        run(part, 1, *arrays, kn.BLAS_LAPACK)  # compile
+        t0 = _clock()
+        run(part, reps, *arrays, kn.BLAS_LAPACK)
+        out[name] = 1e6 * (_clock() - t0) / reps
     return out
 
 
@@ -277,19 +340,26 @@ def _row(label: str, r: dict[str, Any]) -> list[str]:
 
 
 def report(res: dict[str, Any]) -> None:
-    """Print one tree's breakdown."""
+    """Print one tree's breakdown, and the BLAS calls' share of an iteration."""
     print(
         f"(wrapper cost {res['wrapper_us']:.2f} us per layer, subtracted; load {res['load']:.2f})"
     )
     for label in GROUPS:
         print("\n".join(_row(label, res[label])))
+    floor = blas_floor()
+    parts = ", ".join(f"{k} {v:.1f}" for k, v in floor.items())
+    print(
+        f"BLAS/LAPACK calls of one dense iteration at n = 50 [us CPU]: {parts}; "
+        f"with one line-search trial {sum(floor.values()):.1f}"
+    )
 
 
-def run_tree(root: Path, count: int, cache: Path) -> dict[str, Any]:
-    """:func:`measure` in a fresh process on the project at ``root``."""
+def run_tree(root: Path, count: int, cache: Path, method: str | None = None) -> dict[str, Any]:
+    """:func:`measure` (act() only) in a fresh process on the project at ``root``."""
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
     script = str(Path(__file__).resolve())
     cmd = [sys.executable, script, "--measure", "--act-only", "--episodes", str(count)]
+    cmd += ["--newton-method", method] if method else []
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=root, check=False)
     if proc.returncode != 0:
         raise SystemExit(f"{root}: measurement failed:\n{proc.stderr[-3000:]}")
@@ -297,49 +367,64 @@ def run_tree(root: Path, count: int, cache: Path) -> dict[str, Any]:
     return result
 
 
+def _variants(args: argparse.Namespace, tmp: Path) -> dict[str, tuple[Path, str | None]]:
+    """The measured variants: name -> (project folder, forced Newton method or None)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from reproduce_speed import export
+
+    base = args.baseline[:10]
+    out = {base: (export(args.baseline, tmp / "base"), None), "this tree": (ROOT, None)}
+    if args.riccati:
+        out["this, riccati"] = (ROOT, "riccati")
+    return out
+
+
+def _print_comparison(runs: dict[str, list[dict[str, Any]]], rounds: int) -> None:
+    """act() CPU per step and episode CPU per variant (best of the rounds), and the costs' check."""
+    names = list(runs)
+    loads = [r["load"] for rs in runs.values() for r in rs]
+    print(
+        f"\nact() CPU per step [us] (mean over the group's steps), the episodes' CPU [s], best "
+        f"of {rounds} rounds (load {min(loads):.2f}-{max(loads):.2f}); closed-loop costs against "
+        f"{names[0]} (equal: within 1e-12 relative)"
+    )
+    print(f"{'group':14s}" + "".join(f"{n:>28s}" for n in names))
+    for label in GROUPS:
+        ref = np.array(runs[names[0]][0][label]["costs"])
+        cells = []
+        for n in names:
+            act = min(r[label]["act_mean_us"] for r in runs[n])
+            cpu = min(r[label]["cpu_s"] for r in runs[n])
+            cost = np.array(runs[n][0][label]["costs"])
+            rel = float(np.max(np.abs(cost - ref) / np.abs(ref)))
+            check = "equal" if rel <= 1e-12 else f"{rel:.0e}"
+            cells.append(f"{act:8.1f} us {cpu:6.2f} s {check:>7s}")
+        print(f"{label:14s}" + "".join(f"{c:>28s}" for c in cells))
+
+
 def compare(args: argparse.Namespace) -> None:
-    """Alternate this tree and the baseline revision; print act() per step and the check.
+    """Alternate the variants in fresh processes; print act() per step and the costs' check.
 
     Only act() is timed there (no inner wrappers, which the revisions have different numbers
-    of); the layer breakdown of this tree follows in this process.
+    of); the layer breakdown of this tree follows, measured in this process.
     """
     from sumo_acc.threads import single_threaded_blas
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from reproduce_speed import export, precompile
+    from reproduce_speed import precompile
 
     with tempfile.TemporaryDirectory(prefix="mpc-episode-cost-") as tmp:
-        trees = {"this tree": ROOT, args.baseline: export(args.baseline, Path(tmp) / "base")}
-        caches = {name: Path(tmp) / f"cache{i}" for i, name in enumerate(trees)}
-        for name, root in trees.items():
-            precompile(root, caches[name])
+        variants = _variants(args, Path(tmp))
+        caches = {root: Path(tmp) / f"cache{i}" for i, (root, _) in enumerate(variants.values())}
+        for root, cache in caches.items():
+            precompile(root, cache)
         runs: dict[str, list[dict[str, Any]]] = defaultdict(list)
         for _ in range(args.rounds):
-            for name, root in trees.items():
-                runs[name].append(run_tree(root, args.episodes, caches[name]))
+            for name, (root, method) in variants.items():
+                runs[name].append(run_tree(root, args.episodes, caches[root], method))
     with single_threaded_blas():
-        report(measure(args.episodes))  # the breakdown of this tree, all layers timed
-    loads = [r["load"] for rs in runs.values() for r in rs]
-    print(
-        f"\nact() CPU per step [us] (mean over the group's steps) and the episodes' CPU [s], "
-        f"best of {args.rounds} rounds, load {min(loads):.2f}-{max(loads):.2f}"
-    )
-    base_name = args.baseline[:10]
-    print(
-        f"{'group':14s}{'act ' + base_name:>16s}{'act this':>10s}{'ratio':>7s}"
-        f"{'CPU ' + base_name:>16s}{'CPU this':>10s}  closed-loop costs"
-    )
-    for label in GROUPS:
-        act = [min(r[label]["act_mean_us"] for r in runs[n]) for n in (args.baseline, "this tree")]
-        cpu = [min(r[label]["cpu_s"] for r in runs[n]) for n in (args.baseline, "this tree")]
-        a = np.array(runs[args.baseline][0][label]["costs"])
-        b = np.array(runs["this tree"][0][label]["costs"])
-        rel = float(np.max(np.abs(a - b) / np.abs(a)))
-        check = "equal" if rel <= 1e-12 else "DIFFERENT"
-        print(
-            f"{label:14s}{act[0]:16.1f}{act[1]:10.1f}{act[0] / act[1]:7.2f}{cpu[0]:16.2f}"
-            f"{cpu[1]:10.2f}  {check} (largest relative difference {rel:.1e})"
-        )
+        report(measure(args.episodes))
+    _print_comparison(runs, args.rounds)
 
 
 def main() -> None:
@@ -350,12 +435,14 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=2, help="rounds per revision (best kept)")
     ap.add_argument("--measure", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--act-only", action="store_true", help="time act() only, no inner layers")
+    ap.add_argument("--newton-method", default=None, help="force this MPC Newton method")
+    ap.add_argument("--riccati", action="store_true", help="also this tree with the Riccati option")
     args = ap.parse_args()
     from sumo_acc.threads import single_threaded_blas
 
     if args.measure:
         with single_threaded_blas():
-            print(json.dumps(measure(args.episodes, args.act_only)))
+            print(json.dumps(measure(args.episodes, args.act_only, args.newton_method)))
     elif args.baseline:
         compare(args)
     else:

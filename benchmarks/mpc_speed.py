@@ -17,8 +17,9 @@ Three tables, all from x0 = [5, 5, 0] over the 200-step COM episode:
 3. **Compilation and first call** (fresh processes): import of the controller registry, import
    of the kernel module (numba itself), construction of the MPC (which loads or compiles its
    kernel), the first ``act()`` (a cold solve) and the same cold ``act()`` again after
-   ``reset()`` (the difference is what the first call still pays), with an empty on-disk cache
-   (numba compiles) and then with the cache it left (numba loads).
+   ``reset()`` (the difference is what the first call still pays), and the first warm-started
+   ``act()`` (the MPC's whole-step kernel, loaded at construction too), with an empty on-disk
+   cache (numba compiles) and then with the cache it left (numba loads).
 
 Usage: ``python benchmarks/mpc_speed.py [--repeats 3] [--json]`` (the best of the repeats is
 reported, which filters out interference from other processes on a shared machine).
@@ -216,10 +217,12 @@ mpc = c.MPC(horizon=5.0, newton_method={method!r}, compiled=True)
 t2 = time.perf_counter()
 mpc.act(Observation.exact(np.array([5.0, 5.0, 0.0])))
 t3 = time.perf_counter()
+mpc.act(Observation.exact(np.array([5.1, 4.9, 0.1])))  # the first warm-started step
+t3b = time.perf_counter()
 mpc.reset()  # the same cold solve again, now that everything is loaded
 mpc.act(Observation.exact(np.array([5.0, 5.0, 0.0])))
 t4 = time.perf_counter()
-print(t1 - t0, t1b - t1, t2 - t1b, t3 - t2, t4 - t3, numba_at_import)
+print(t1 - t0, t1b - t1, t2 - t1b, t3 - t2, t4 - t3b, t3b - t3, numba_at_import)
 """
 
 
@@ -238,13 +241,16 @@ def first_call_table() -> dict[str, dict[str, float]]:
                     text=True,
                     check=True,
                 )
-                t_imp, t_numba, t_build, t_first, t_second, numba_at_import = res.stdout.split()
+                t_imp, t_numba, t_build, t_first, t_second, t_warm, numba_at_import = (
+                    res.stdout.split()
+                )
                 out[f"{method}, {state}"] = {
                     "import_s": float(t_imp),
                     "numba_import_s": float(t_numba),
                     "construct_s": float(t_build),
                     "first_act_ms": 1e3 * float(t_first),
                     "again_act_ms": 1e3 * float(t_second),
+                    "first_warm_act_ms": 1e3 * float(t_warm),
                     "numba_at_import": numba_at_import == "True",
                 }
     return out
@@ -295,13 +301,14 @@ def report(
     print(
         f"{'kernel, cache':38s} {'import s':>9s} {'numba s':>8s} {'construct s':>12s} "
         f"{'1st act ms':>11s} "
-        f"{'again ms':>9s} {'numba imported by registry':>27s}"
+        f"{'again ms':>9s} {'1st warm ms':>12s} {'numba imported by registry':>27s}"
     )
     for name, r in first.items():
         print(
             f"{name:38s} {r['import_s']:9.3f} {r['numba_import_s']:8.3f} {r['construct_s']:12.3f} "
             f"{r['first_act_ms']:11.3f} "
-            f"{r['again_act_ms']:9.3f} {str(r['numba_at_import']):>27s}"
+            f"{r['again_act_ms']:9.3f} {r['first_warm_act_ms']:12.3f} "
+            f"{str(r['numba_at_import']):>27s}"
         )
 
 

@@ -88,8 +88,10 @@ class NewtonSolver:
         if self.compiled and self.method == "dense":
             self._step_kernel: Callable[..., Any] = kernels.dense_step
         if self.compiled:
-            # Load (or compile) the machine code now, not inside the first control step.
+            # Load (or compile) the machine code now, not inside the first control steps.
             self.solve(np.zeros(self.nx), max_iter=0)
+            if self.method == "dense":
+                self.step(np.zeros(self.nx), self._zeros, None, 1e-9, 0)
 
     @property
     def nx(self) -> int:

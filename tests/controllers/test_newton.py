@@ -12,6 +12,7 @@ from sumo_acc.controllers import _newton_kernels as kernels
 from sumo_acc.controllers import _shooting as shooting
 from sumo_acc.controllers._condensed import CondensedProblem, discrete_matrices
 from sumo_acc.controllers._newton import NewtonSolver
+from sumo_acc.controllers._shooting import NewtonShooting
 from sumo_acc.errors import UserInputError
 from sumo_acc.experiment import com_episode
 from sumo_acc.observation import Observation
@@ -248,3 +249,66 @@ def test_delayed_ipo_riccati_plan_equals_dense(params, delay, x0):
     b = IPO(params, delay=delay, newton_method="dense").plan(x0)
     assert a.success and b.success
     assert a.cost == pytest.approx(b.cost, rel=1e-12)
+
+
+# --- The MPC's whole-step kernel (docs/mpc.md section "Implementations") ---------------------
+
+
+@pytest.mark.parametrize(("delay", "preview"), [(0.0, False), (0.25, False), (0.0, True)])
+def test_whole_step_kernel_is_the_numpy_solve_and_shift(params, delay, preview):
+    # NewtonShooting.step, compiled dense (one kernel call: C x0, the iterations, the shifted
+    # warm start), against the numpy reference's solve then shifted, bitwise, along a closed
+    # loop on the model with disturbances (so the warm-started solves take several iterations)
+    n = params.steps(2.5)
+    fast = NewtonShooting(n, params, 1e-7, method="dense", compiled=True, delay=delay)
+    ref = NewtonShooting(n, params, 1e-7, method="dense", compiled=False, delay=delay)
+    rng = np.random.default_rng(5)
+    offset = ref.problem.lead_matrix @ rng.uniform(-1, 1, n) if preview else None
+    x = np.zeros(ref.problem.nx)
+    x[:3] = [-5.0, 2.5, 2.0]
+    warm = None
+    iterations = []
+    for _ in range(8):
+        sol, nxt = fast.step(x, warm, offset)
+        expected = ref.solve(x, warm, offset)
+        assert sol._replace(wall_s=0.0, u=None, dual=None) == expected._replace(
+            wall_s=0.0, u=None, dual=None
+        )
+        np.testing.assert_array_equal(sol.u, expected.u)
+        np.testing.assert_array_equal(sol.dual, expected.dual)
+        shifted = ref.shifted(expected)
+        assert nxt is not None
+        np.testing.assert_array_equal(nxt.u, shifted.u)
+        np.testing.assert_array_equal(nxt.dual, shifted.dual)
+        iterations.append(sol.iterations)
+        x = ref.problem.predict(sol.u, x)[1]
+        x[:3] += rng.normal(0.0, [0.5, 0.3, 0.2])
+        warm = nxt
+    assert max(iterations[1:]) >= 2  # the warm-started steps did iterate
+
+
+def test_whole_step_kernel_as_python_is_the_compiled_kernel(params):
+    rng = np.random.default_rng(6)
+    solver = NewtonSolver(20, params, "dense", compiled=True)
+    x0 = np.array([-5.0, 2.5, 1.0])
+    u0 = rng.uniform(params.u_min, params.u_max, 20)
+    compiled = solver.step(x0, u0, None, 1e-9, 100)
+    solver._step_kernel = kernels.dense_step.py_func  # the kernel's source, run by the interpreter
+    plain = solver.step(x0, u0, None, 1e-9, 100)
+    assert compiled[2] == plain[2] and compiled[2].iterations > 2 and compiled[5] == plain[5]
+    for a, b in zip(compiled[:2] + compiled[3:5], plain[:2] + plain[3:5], strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_delay_aware_mpc_compiled_is_bitwise_numpy(params):
+    # the buffered state (nx > 3) through MPC.act's whole-step path, on a delayed plant
+    plant = plant_config("com", delay=0.2)
+    got = com_episode(
+        MPC(params, 2.5, delay=0.2, compiled=True), [-5, 2.5, 2], plant, params=params
+    )
+    ref = com_episode(
+        MPC(params, 2.5, delay=0.2, compiled=False), [-5, 2.5, 2], plant, params=params
+    )
+    assert got.summary["solver_failures"] == 0
+    assert [r["u"] for r in got.rows] == [r["u"] for r in ref.rows]
+    assert got.summary["cost"] == ref.summary["cost"]
