@@ -11,7 +11,7 @@ loaded, so the MPC's auto mode runs it from the first solve):
 - ``4.3 delayed``: the normal grid behind a 0.2 s plant delay, delay-unaware MPC;
 - ``4.5 hwfet``: the HWFET drive cycle in SUMO, HFM plant.
 
-Each layer of the call is timed by a wrapper (``process_time``: CPU time): ``MPC.act``, the Newton
+Each layer of the call is timed by a wrapper (``thread_time``: CPU time): ``MPC.act``, the Newton
 shooting's ``solve`` and ``shifted``, ``NewtonSolver.solve`` and the numba kernel itself. It
 prints per group: act() per step (mean, median, p90), Newton iterations per solve (mean and
 distribution), the kernel's time split by a least-squares fit of time against iterations over
@@ -57,9 +57,9 @@ ITER_BINS = (0, 1, 2, 3, 4, 5, 10)  # lower edges of the iteration-count bins
 
 _COLD = [False]  # whether the running solve is a cold one (set by the shooting wrappers)
 _STACK: list[list[float]] = []  # per running timed call: [its timed callees' time, their count]
-# CPU time of this process (libsumo runs in it): on a shared machine wall time would count the
-# time other processes hold the core
-_clock = time.process_time
+# CPU time of this thread (libsumo and BLAS run in it, single-threaded): on a shared machine
+# wall time would count the time other processes hold the core
+_clock = time.thread_time
 
 
 class Timed:
@@ -188,17 +188,19 @@ def _fit(times: np.ndarray, iters: np.ndarray) -> tuple[float, float]:
     return float(intercept), float(slope)
 
 
-def _kernel_calls(timers: dict[str, Timed]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """CPU time [s], iterations and coldness of every kernel call."""
+def _kernel_calls(timers: dict[str, Timed]) -> tuple[np.ndarray, ...]:
+    """CPU time [s], iterations, status code and coldness of every kernel call."""
     times: list[float] = []
     iters: list[int] = []
+    codes: list[int] = []
     cold: list[bool] = []
     for name, t in timers.items():
         if name.startswith("kernel"):
             times += t.times
             iters += [int(o[3]) for o in t.outs]
+            codes += [int(o[2]) for o in t.outs]
             cold += t.cold
-    return np.array(times), np.array(iters), np.array(cold, dtype=bool)
+    return np.array(times), np.array(iters), np.array(codes), np.array(cold, dtype=bool)
 
 
 def _cold_solves(timers: dict[str, Timed]) -> tuple[np.ndarray, np.ndarray]:
@@ -215,7 +217,11 @@ def summarise(timers: dict[str, Timed], steps: int) -> dict[str, Any]:
     act = np.array(timers["act"].times)
     if len(timers) == 1:
         return {"steps": steps, "act_mean_us": 1e6 * float(act.mean())}
-    k_t, k_it, k_cold = _kernel_calls(timers)
+    k_t, k_it, k_code, k_cold = _kernel_calls(timers)
+    from sumo_acc.controllers._newton_kernels import STATUS
+
+    warm_codes = k_code[~k_cold]
+    status = {text: float(np.mean(warm_codes == i)) for i, (text, _) in enumerate(STATUS)}
     fixed, per_it = _fit(k_t[~k_cold], k_it[~k_cold])
     cold_t, cold_it = _cold_solves(timers)
     # each layer's own CPU per step (they add up to act()'s), cold solves included
@@ -228,6 +234,7 @@ def summarise(timers: dict[str, Timed], steps: int) -> dict[str, Any]:
         "act_p90_us": 1e6 * float(np.percentile(act, 90)),
         "iters_mean": float(k_it[~k_cold].mean()),
         "iters_hist": (hist / max(hist.sum(), 1)).tolist(),
+        "status": status,
         "kernel_fixed_us": 1e6 * fixed,
         "kernel_per_iter_us": 1e6 * per_it,
         "own_us": own,
@@ -330,7 +337,8 @@ def _row(label: str, r: dict[str, Any]) -> list[str]:
         f"  act() CPU per step [us]: mean {r['act_mean_us']:.1f}, median {r['act_median_us']:.1f}, "
         f"p90 {r['act_p90_us']:.1f}",
         f"  Newton iterations per warm solve: mean {r['iters_mean']:.2f}; share [%] with "
-        f"{', '.join(map(str, ITER_BINS[:-2]))}, 5-9, 10+ iterations: {hist}",
+        f"{', '.join(map(str, ITER_BINS[:-2]))}, 5-9, 10+ iterations: {hist}; ends [%]: "
+        + ", ".join(f"{k} {100 * v:.1f}" for k, v in r["status"].items() if v),
         f"  kernel: {kernel:.1f} us per step; per warm call {r['kernel_fixed_us']:.1f} "
         f"fixed + {r['kernel_per_iter_us']:.1f} per iteration (least-squares fit)",
         f"  outside the kernel, own CPU per step [us]: {parts}",

@@ -21,8 +21,9 @@ Three tables, all from x0 = [5, 5, 0] over the 200-step COM episode:
    ``act()`` (the MPC's whole-step kernel, loaded at construction too), with an empty on-disk
    cache (numba compiles) and then with the cache it left (numba loads).
 
-Usage: ``python benchmarks/mpc_speed.py [--repeats 3] [--json]`` (the best of the repeats is
-reported, which filters out interference from other processes on a shared machine).
+Usage: ``python benchmarks/mpc_speed.py [--repeats 3] [--json] [--first-call]`` (the best of the
+repeats is reported, which filters out interference from other processes on a shared machine;
+``--first-call``: table 3 only).
 """
 
 from __future__ import annotations
@@ -297,6 +298,11 @@ def report(
             f"    tol {tol}: cost rel. {r['cost_rel']:.1e}, {r['steps_apart']} steps with inputs "
             f"> 1e-9 apart, input difference grown up to {r['max_growth']:.1e}x in one step"
         )
+    first_call_report(first)
+
+
+def first_call_report(first: dict) -> None:
+    """Print table 3 (compilation and first calls)."""
     print("\n3. fresh process: import, construction (kernel compile/load), first act()")
     print(
         f"{'kernel, cache':38s} {'import s':>9s} {'numba s':>8s} {'construct s':>12s} "
@@ -316,9 +322,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--first-call", action="store_true", help="only table 3 (compile, first call)")
     args = ap.parse_args()
     p = ACCParams()
     first = first_call_table()
+    if args.first_call:
+        print(f"load {os.getloadavg()[0]:.2f}")
+        first_call_report(first)
+        return
     with single_threaded_blas():
         ref_cost, solvers = solver_table(p, args.repeats)
         horizons = horizon_table(p, args.repeats)
