@@ -1,7 +1,7 @@
 """One episode without SUMO: a controller, a plant, a point lead (docs/experiments.md 4.1-4.4).
 
 A thin preset over the batch engine's point-lead episode
-(:func:`sumo_acc.batch.scenarios.point_lead_episode`), for a live controller object or a
+(:func:`sumo_acc.batch.com_kind.point_lead_episode`), for a live controller object or a
 registered controller config (:data:`sumo_acc.controllers.CONTROLLERS`).
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from sumo_acc.batch.scenarios import point_lead_episode
+from sumo_acc.batch.com_kind import point_lead_episode
 from sumo_acc.controllers import Controller, make_controller
 from sumo_acc.loop import DEFAULT_V0, EpisodeResult
 from sumo_acc.params import ACCParams, validate_state

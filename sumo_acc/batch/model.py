@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sumo_acc.batch.scenarios import ScenarioCase
+from sumo_acc.batch.case import ScenarioCase
 from sumo_acc.controllers import CONTROLLERS
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import project_root

@@ -19,8 +19,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from sumo_acc.batch.case import resolve_path
 from sumo_acc.batch.model import BatchSpec, ComponentEntry, Scenario, label_of
-from sumo_acc.batch.scenarios import SCENARIO_KINDS, resolve_path
+from sumo_acc.batch.scenarios import SCENARIO_KINDS
 from sumo_acc.configs import convert, field_types
 from sumo_acc.configs import from_mapping as config_from_mapping
 from sumo_acc.controllers import CONTROLLERS

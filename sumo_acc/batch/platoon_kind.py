@@ -35,7 +35,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from sumo_acc.batch.scenarios import ScenarioCase, resolve_path
+from sumo_acc.batch.case import ScenarioCase, resolve_path
 from sumo_acc.configs import from_mapping
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import MAX_SPEED, PARAM_RANGES, ACCParams, validate_state

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import dataclasses
 
+from sumo_acc.batch.case import ScenarioCase
 from sumo_acc.batch.model import BatchSpec, Scenario
-from sumo_acc.batch.scenarios import SCENARIO_KINDS, ScenarioCase
+from sumo_acc.batch.scenarios import SCENARIO_KINDS
 
 
 def _spread(n: int, m: int) -> list[int]:

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from sumo_acc.batch.scenarios import ScenarioCase, initial_states
+from sumo_acc.batch.case import ScenarioCase, initial_states
 from sumo_acc.controllers.base import Controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.highway.config import HighwayScenario

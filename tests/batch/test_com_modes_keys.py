@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acc.batch.scenarios import SCENARIO_KINDS, modes_key
+from sumo_acc.batch.case import modes_key
+from sumo_acc.batch.scenarios import SCENARIO_KINDS
 from sumo_acc.controllers.linear import LinearACC
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams

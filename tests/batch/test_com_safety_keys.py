@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sumo_acc.batch.scenarios import SCENARIO_KINDS, brake_key
+from sumo_acc.batch.case import brake_key
+from sumo_acc.batch.scenarios import SCENARIO_KINDS
 from sumo_acc.controllers.linear import LinearACC, LinearACCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams

@@ -6,7 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acc.batch.scenarios import SCENARIO_KINDS, ComScenario, SumoScenario, scenario_config
+from sumo_acc.batch.case import scenario_config
+from sumo_acc.batch.com_kind import ComScenario
+from sumo_acc.batch.scenarios import SCENARIO_KINDS
+from sumo_acc.batch.sumo_kind import SumoScenario
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir

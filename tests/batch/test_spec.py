@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from sumo_acc.batch import load_batch, run_batch
-from sumo_acc.batch.scenarios import resolve_path
+from sumo_acc.batch.case import resolve_path
 from sumo_acc.cli import main
 from sumo_acc.controllers import CONTROLLERS
 from sumo_acc.errors import UserInputError

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sumo_acc.batch.scenarios import point_lead_episode
+from sumo_acc.batch.com_kind import point_lead_episode
 from sumo_acc.controllers.drl import DRLController
 from sumo_acc.controllers.linear import LinearACC
 from sumo_acc.controllers.modes import MODE_CRUISE, MODE_FOLLOW, CruiseLaw, ModeSwitch
