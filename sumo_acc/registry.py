@@ -91,6 +91,16 @@ class Registry(Mapping[str, Component]):
         """The config of ``kind`` from a mapping (TOML table, ...), checked by type and value."""
         return from_mapping(self.config_class(kind, where), data, where)
 
+    def config(self, kind: str, where: str = "", **fields: Any) -> Any:
+        """The config of ``kind`` with ``fields`` (a None value: the field's default).
+
+        Strict, as for a batch table (docs/batch.md "Components"): an unknown kind, an unknown
+        field, a wrong type or a bad value is a one-line ``UserInputError`` prefixed by ``where``
+        (default ``"<role> <kind>"``) that names the field and what is allowed.
+        """
+        given = {k: v for k, v in fields.items() if v is not None}
+        return self.load(kind, given, where or f"{self.role} {kind}")
+
     def check(self, config: Any, params: Any, where: str = "") -> None:
         """Run the config's ``check(params)`` hook, if it has one; ``where`` prefixes errors."""
         hook = getattr(config, "check", None)

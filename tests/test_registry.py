@@ -81,6 +81,24 @@ def test_unknown_keys_and_wrong_types_are_one_line_errors(registry: Registry, ki
         assert msg.startswith(f"f.toml: {name} must be ") and "got {'a': 1}" in msg, msg
 
 
+@pytest.mark.parametrize(("registry", "kind"), COMPONENTS, ids=IDS)
+def test_config_by_name_is_the_strict_loader(registry: Registry, kind: str) -> None:
+    cls = registry.config_class(kind)
+    default = cls()
+    assert registry.config(kind) == default
+    for name, value in columns(default).items():  # a None field keeps its default
+        assert registry.config(kind, **{name: None}) == default
+        if value is not None:
+            assert registry.config(kind, **{name: value}) == from_mapping(cls, {name: value}, "")
+    with pytest.raises(UserInputError) as info:
+        registry.config(kind, no_such_field=1)
+    msg = str(info.value)
+    assert msg.startswith(f"{registry.role} {kind}: unknown key(s) no_such_field; allowed: ")
+    assert all(name in msg for name in field_types(cls)) and "\n" not in msg
+    with pytest.raises(UserInputError, match=f"^--x: unknown {registry.role} 'no-such'; choose"):
+        registry.config("no-such", "--x")
+
+
 def test_an_unknown_kind_names_the_registered_ones() -> None:
     with pytest.raises(
         UserInputError, match="unknown controller 'pid'; choose one of drl, drl-safe, ipo"

@@ -68,19 +68,9 @@ def with_plant_delay(config: Any, plant_delay: float | None) -> Any:
     return dataclasses.replace(config, model_delay=plant_delay or None)
 
 
-def controller_config(kind: str, where: str = "", **fields: Any) -> Any:
-    """The registered config of controller ``kind`` with ``fields`` (a None value: the default).
-
-    Unknown fields and wrong types are one-line errors prefixed by ``where`` (the registry's
-    loader, as for a batch table).
-    """
-    given = {k: v for k, v in fields.items() if v is not None}
-    return CONTROLLERS.load(kind, given, where or f"controller {kind}")
-
-
-def check_config(config: Any, params: ACCParams, where: str = "") -> None:
-    """Validate a controller config against ``params`` without building anything."""
-    CONTROLLERS.check(config, params, where)
+# the public names; the logic is the registry's, once for every role
+controller_config = CONTROLLERS.config
+check_config = CONTROLLERS.check
 
 
 def make_controller(config: Any, params: ACCParams | None = None) -> Controller:

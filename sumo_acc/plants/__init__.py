@@ -27,18 +27,11 @@ PLANTS = Registry(
 
 
 def plant_config(kind: str = "com", where: str = "", **fields: Any) -> Any:
-    """The registered config of plant ``kind`` with ``fields`` (a None value: the default).
-
-    Unknown fields and wrong types are one-line errors prefixed by ``where`` (the registry's
-    loader, as for a batch table).
-    """
-    given = {k: v for k, v in fields.items() if v is not None}
-    return PLANTS.load(kind, given, where or f"plant {kind}")
+    """:meth:`PLANTS.config <sumo_acc.registry.Registry.config>`, the COM by default."""
+    return PLANTS.config(kind, where, **fields)
 
 
-def check_config(config: Any, params: ACCParams, where: str = "") -> None:
-    """Validate a plant config against ``params`` without building the plant."""
-    PLANTS.check(config, params, where)
+check_config = PLANTS.check  # the public name; the logic is the registry's
 
 
 def make_plant(config: Any, params: ACCParams | None = None) -> Plant:
