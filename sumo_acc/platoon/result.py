@@ -1,8 +1,8 @@
 """The N-vehicle episode's results (docs/platoons.md section 5).
 
-One summary per vehicle (:func:`sumo_acc.loop.vehicle_summary`, the keys of
+One summary per vehicle (:func:`sumo_acc.runlog.vehicle_summary`, the keys of
 :func:`sumo_acc.loop.run_episode`'s), the episode's own summary and trajectories keyed by
-vehicle, from the one loop's log (:class:`sumo_acc.loop.RunLog`, (N, T) arrays).
+vehicle, from the one loop's log (:class:`sumo_acc.runlog.RunLog`, (N, T) arrays).
 """
 
 from __future__ import annotations
@@ -14,13 +14,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sumo_acc.loop import (
+from sumo_acc.loop import VehicleLoop
+from sumo_acc.runlog import (
     COST_COLUMNS,
     ROW_ORDER,
     STATE_COLUMNS,
     Finished,
     RunLog,
-    VehicleLoop,
     log_order,
     vehicle_summary,
 )
