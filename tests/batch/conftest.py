@@ -89,6 +89,8 @@ VOLATILE = {
     "solve_s_p99",
     "solve_s_max",
     "solve_s_total",
+    "sumo_step_us_median",
+    "highway_step_us_median",
 }
 
 
