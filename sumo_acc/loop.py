@@ -30,25 +30,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from sumo_acc import runlog
 from sumo_acc.controllers.base import Controller
 from sumo_acc.errors import UserInputError
 from sumo_acc.model import cost_terms, gap_error
 from sumo_acc.observation import EMPTY, Observation, ObservationBatch, V2VMessage
 from sumo_acc.params import DEFAULT_V0, ACCParams, validate_state
 from sumo_acc.plants.base import EgoState, Plant
-from sumo_acc.runlog import (
-    CONSTRAINT_COLUMNS,
-    COST_COLUMNS,
-    ROW_ORDER,
-    STATE_COLUMNS,
-    Finished,
-    RunLog,
-    log_order,
-    mode_summary,
-    summarize,
-    summarize_columns,
-    vehicle_summary,
-)
+from sumo_acc.runlog import *  # noqa: F403  (the log's names stay importable from here)
+from sumo_acc.runlog import Finished, RunLog, log_order, vehicle_summary
 from sumo_acc.scene import LeadView, Motion, Scene, StepEvents
 from sumo_acc.sensor import PERFECT, Sensor, SensorConfig, V2VChannel
 
@@ -56,27 +46,17 @@ if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = [
-    "CONSTRAINT_COLUMNS",
-    "COST_COLUMNS",
     "DEFAULT_V0",
-    "ROW_ORDER",
-    "STATE_COLUMNS",
     "ControlLoop",
     "EpisodeResult",
-    "Finished",
-    "RunLog",
     "StepOutcome",
     "VehicleLoop",
     "acc_state",
     "commands_wanted",
     "controller_groups",
-    "log_order",
-    "mode_summary",
     "run_episode",
     "run_vehicles",
-    "summarize",
-    "summarize_columns",
-    "vehicle_summary",
+    *runlog.__all__,
 ]
 
 
