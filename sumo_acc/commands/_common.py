@@ -69,26 +69,25 @@ def format_table(rows: Sequence[Mapping[str, Any]], columns: Iterable[str]) -> s
     return "\n".join(lines)
 
 
-def positive_float(text: str) -> float:
-    """Argparse type: a finite float > 0."""
+def _float_arg(text: str, allowed: Callable[[float], bool], what: str) -> float:
+    """``text`` as a float that ``allowed`` accepts; else argparse's error, naming ``what``."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    if not allowed(value):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
     return value
+
+
+def positive_float(text: str) -> float:
+    """Argparse type: a finite float > 0."""
+    return _float_arg(text, lambda v: math.isfinite(v) and v > 0, "a positive number")
 
 
 def finite_float(text: str) -> float:
     """Argparse type: a finite float."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
+    return _float_arg(text, math.isfinite, "a finite number")
 
 
 def seed_int(text: str) -> int:

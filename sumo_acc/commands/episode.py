@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -149,38 +150,54 @@ def one_episode(
 def run(args: argparse.Namespace) -> int:
     """Run the episode (a one-episode batch, in this process) and print its summary."""
     plan = validate(args)
-    from sumo_acc.fileio import atomic_write_text
-
     params, x0 = plan.params, plan.x0
     scenario = {"kind": "com", "x0": x0.tolist(), "v0": args.v0}
     given = dataclasses.asdict(params) if args.params else {}
     res, build_s = one_episode(args, scenario, plan, given)
+    config = {
+        "controller": args.controller,
+        **config_json(plan.controller),
+        "plant": args.plant,
+        "plant_config": config_json(plan.plant),
+        "x0": x0.tolist(),
+        "v0": args.v0,
+        "delay": plan.plant.delay,
+        "seed": args.seed,
+        "params": dataclasses.asdict(params),
+    }
+    return report(args, res, build_s, config, text_rows)
+
+
+def text_rows(summary: dict[str, Any]) -> list[dict[str, Any]]:
+    """The summary as (metric, value) rows: :data:`SUMMARY_KEYS` first, then the others."""
+    rows = [{"metric": k, "value": summary[k]} for k in SUMMARY_KEYS if k in summary]
+    rows += [{"metric": k, "value": v} for k, v in summary.items() if k not in SUMMARY_KEYS]
+    return rows
+
+
+def report(
+    args: argparse.Namespace,
+    res: EpisodeResult,
+    build_s: float,
+    config: dict[str, Any],
+    rows: Callable[[dict[str, Any]], list[dict[str, Any]]],
+) -> int:
+    """Write the trajectory (``--trajectory``) and print the summary with the build time [s].
+
+    ``--json``: the summary, ``config``, the diagnostics and the provenance as one JSON object;
+    else a table of ``rows(summary)``. The one output step of the one-episode commands.
+    """
     summary = dict(res.summary)
     summary["build_s"] = build_s
     if args.trajectory is not None:
+        from sumo_acc.fileio import atomic_write_text
+
         atomic_write_text(args.trajectory, res.trajectory.to_csv(index=False))
     if args.json:
         from sumo_acc.provenance import provenance  # git and package versions: JSON only
 
-        out = {
-            **summary,
-            "config": {
-                "controller": args.controller,
-                **config_json(plan.controller),
-                "plant": args.plant,
-                "plant_config": config_json(plan.plant),
-                "x0": x0.tolist(),
-                "v0": args.v0,
-                "delay": plan.plant.delay,
-                "seed": args.seed,
-                "params": dataclasses.asdict(params),
-            },
-            "diagnostics": res.diagnostics,
-            **provenance(),
-        }
+        out = {**summary, "config": config, "diagnostics": res.diagnostics, **provenance()}
         print(dump_json(out))
     else:
-        rows = [{"metric": k, "value": summary[k]} for k in SUMMARY_KEYS if k in summary]
-        rows += [{"metric": k, "value": v} for k, v in summary.items() if k not in SUMMARY_KEYS]
-        print(format_table(rows, ["metric", "value"]))
+        print(format_table(rows(summary), ["metric", "value"]))
     return 0

@@ -19,13 +19,11 @@ from sumo_acc.commands._common import (
     check_component,
     component_from_args,
     config_json,
-    dump_json,
     finite_float,
-    format_table,
     seed_int,
 )
 from sumo_acc.commands.episode import SUMMARY_KEYS as EPISODE_KEYS
-from sumo_acc.commands.episode import one_episode
+from sumo_acc.commands.episode import one_episode, report
 from sumo_acc.controllers import CONTROLLERS, with_plant_delay
 from sumo_acc.fileio import check_output_file
 from sumo_acc.params import ACCParams, check_speed, validate_state
@@ -137,8 +135,6 @@ def validate(args: argparse.Namespace) -> Plan:
 def run(args: argparse.Namespace) -> int:
     """Run the episode (a one-episode batch, in this process) and print its summary."""
     plan = validate(args)
-    from sumo_acc.fileio import atomic_write_text
-
     x0, v0 = plan.x0, plan.v0
     setup = plan.sumo
     scenario = {
@@ -152,37 +148,22 @@ def run(args: argparse.Namespace) -> int:
         "gui": setup.gui,
     }
     res, build_s = one_episode(args, scenario, plan, dataclasses.asdict(plan.params))
-    summary = dict(res.summary)
-    summary["build_s"] = build_s
-    if args.trajectory is not None:
-        atomic_write_text(args.trajectory, res.trajectory.to_csv(index=False))
-    if args.json:
-        from sumo_acc.provenance import provenance  # git and package versions: JSON only
-
-        out = {
-            **summary,
-            "config": {
-                "route": str(args.route),
-                "controller": args.controller,
-                **config_json(plan.controller),
-                "plant": args.plant,
-                "plant_config": config_json(plan.plant),
-                "x0": x0.tolist(),
-                "v0": v0,
-                "delay": plan.plant.delay,
-                "seed": args.seed,
-                "sumo_backend": args.sumo_backend,
-                "sumo_options": dict(plan.sumo.options),
-                "quiet": args.quiet,
-                "gui": args.gui,
-            },
-            "diagnostics": res.diagnostics,
-            **provenance(),
-        }
-        print(dump_json(out))
-    else:
-        print(format_table(text_rows(summary), ["metric", "value"]))
-    return 0
+    config = {
+        "route": str(args.route),
+        "controller": args.controller,
+        **config_json(plan.controller),
+        "plant": args.plant,
+        "plant_config": config_json(plan.plant),
+        "x0": x0.tolist(),
+        "v0": v0,
+        "delay": plan.plant.delay,
+        "seed": args.seed,
+        "sumo_backend": args.sumo_backend,
+        "sumo_options": dict(plan.sumo.options),
+        "quiet": args.quiet,
+        "gui": args.gui,
+    }
+    return report(args, res, build_s, config, text_rows)
 
 
 def text_rows(summary: dict[str, Any]) -> list[dict[str, Any]]:
