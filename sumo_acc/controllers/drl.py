@@ -33,9 +33,10 @@ from sumo_acc.observation import Observation, ObservationBatch
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
 from sumo_acc.rl import agents
+from sumo_acc.rl.config import MAX_OBS_COMMANDS
 
 DEFAULT_AGENT = f"{agents.DEFAULT_AGENT}.zip"  # in agents/; chosen in sumo_acc/rl/agents.py
-OBS_DIM = 3  # [e, e_v, a]
+OBS_DIM = 3  # [e, e_v, a]; an agent may see the last K commands after them (docs/rl.md)
 
 
 def default_agent_path() -> Path:
@@ -202,7 +203,8 @@ def numpy_actor(policy: Any) -> NumpyActor:
             raise UserInputError(f"agent actor has an unsupported layer {layer!r}")
     if hasattr(actor.mu, "inner"):
         # tanh(D(h(x) - h(0)) + offset): h(0) is a constant of the last bias
-        h0 = NumpyActor(tuple(weights), tuple(biases), tuple(acts))(np.zeros((1, OBS_DIM)))[0]
+        zero = np.zeros((1, weights[0].shape[1]))
+        h0 = NumpyActor(tuple(weights), tuple(biases), tuple(acts))(zero)[0]
         biases[-1] = biases[-1] - h0
         mu = actor.mu
         output = (float(mu.dead_zone), float(mu.leak), float(mu.offset))
@@ -228,11 +230,11 @@ def load_policy(path: Path) -> Any:
             f"agent file {path} is not a stable-baselines3 agent (no policy inside)"
         )
     obs_space, act_space = data.get("observation_space"), data.get("action_space")
-    if getattr(obs_space, "shape", None) != (OBS_DIM,):
-        shape = getattr(obs_space, "shape", None)
+    shape = getattr(obs_space, "shape", None)
+    if not (shape and len(shape) == 1 and OBS_DIM <= shape[0] <= OBS_DIM + MAX_OBS_COMMANDS):
         raise UserInputError(
-            f"agent {path} was trained for observations of shape {shape};"
-            f" the ACC state needs ({OBS_DIM},) = [e, e_v, a]"
+            f"agent {path} was trained for observations of shape {shape}; the ACC state needs"
+            f" ({OBS_DIM} + K,) = [e, e_v, a, K commands] with 0 <= K <= {MAX_OBS_COMMANDS}"
         )
     if (
         act_space is None
@@ -271,7 +273,14 @@ def build(params: ACCParams, config: DRLConfig) -> DRLController:
 
 
 class DRLController:
-    """Deterministic actor of a trained agent; ``act`` returns u [m/s^2]."""
+    """Deterministic actor of a trained agent; ``act`` returns u [m/s^2].
+
+    An agent trained with the commands in its observation (``obs_commands`` K, declared by its
+    input width and its metadata; docs/rl.md, "The robust agent") sees [e, e_v, a] and the last
+    K commands sent, oldest first: the Observation's ``commands`` (the controller asks the loop
+    for them through ``observation_commands``), else the commands it issued itself (the
+    initial acceleration before the first).
+    """
 
     name = "drl"
 
@@ -281,12 +290,15 @@ class DRLController:
         self.actor = load_actor(self.agent)
         meta = metadata_path(self.agent)
         self.metadata: dict[str, Any] = json.loads(meta.read_text()) if meta.is_file() else {}
+        self.observation_commands = _commands_of(self.actor, self.metadata, self.agent)
+        self._sent: np.ndarray | None = None  # commands issued, oldest first, (N, K)
         self._nonfinite = 0
         self.modes = ModeSwitch(self.params)
 
     def reset(self) -> None:
-        """Stateless policy: only the counters are reset."""
+        """Counters and the commands issued are reset (the policy itself is stateless)."""
         self._nonfinite = 0
+        self._sent = None
         self.modes.reset()
 
     @property
@@ -305,15 +317,38 @@ class DRLController:
             u_follow = self._agent(obs) if obs.leader else None
             if u_follow is not None and not math.isfinite(u_follow):
                 return u_follow
-            return self.modes.select(obs, u_follow, self.modes.cruise(obs))
-        return self._agent(obs)
+            u = self.modes.select(obs, u_follow, self.modes.cruise(obs))
+        else:
+            u = self._agent(obs)
+        if self.observation_commands:
+            self._issued(np.array([u]), obs.state[None, 2])
+        return u
 
     def _agent(self, obs: Observation) -> float:
-        a = self.actor.single(obs.state)
+        state = obs.state
+        if self.observation_commands:
+            commands = self._commands(obs.commands[None], obs.state[None, 2])[0]
+            state = np.concatenate([state, commands])
+        a = self.actor.single(state)
         if not np.isfinite(a):
             self._nonfinite += 1
             return a
         return self.params.action_to_u(min(1.0, max(-1.0, a)))
+
+    def _commands(self, observed: np.ndarray, a0: np.ndarray) -> np.ndarray:
+        """The last K commands (N, K), oldest first: observed ones if there are K, else issued."""
+        k = self.observation_commands
+        if observed.shape[-1] >= k:
+            return observed[:, observed.shape[-1] - k :]
+        if self._sent is None or self._sent.shape[0] != a0.shape[0]:
+            self._sent = np.repeat(np.asarray(a0, dtype=float)[:, None], k, axis=1)
+        return self._sent
+
+    def _issued(self, u: np.ndarray, a0: np.ndarray) -> None:
+        """Remember the commands just issued (N,) [m/s^2]."""
+        sent = self._commands(np.zeros((a0.shape[0], 0)), a0)
+        sent[:, :-1] = sent[:, 1:]
+        sent[:, -1] = u
 
     def act_batch(self, batch: ObservationBatch) -> np.ndarray:
         """The commands u [m/s^2] of N vehicles in one actor call, shape (N,).
@@ -321,12 +356,18 @@ class DRLController:
         Equal to :meth:`act` row by row to rounding (a matrix product instead of N
         matrix-vector products); non-finite actions pass through unchanged and are counted.
         """
-        a = self.actor(batch.state)[:, 0]
+        state = batch.state
+        if self.observation_commands:
+            state = np.hstack([state, self._commands(batch.commands, batch.state[:, 2])])
+        a = self.actor(state)[:, 0]
         finite = np.isfinite(a)
         self._nonfinite += int(a.size - np.count_nonzero(finite))
         to_u = self.params.action_to_u
         u = np.array([to_u(x) for x in np.clip(a, -1.0, 1.0).tolist()])
-        return np.where(finite, u, a)
+        u = np.where(finite, u, a)
+        if self.observation_commands:
+            self._issued(u, batch.state[:, 2])
+        return u
 
     def diagnostics(self) -> dict[str, Any]:
         """The agent used and how many non-finite actions were produced."""
@@ -335,3 +376,18 @@ class DRLController:
             "nonfinite_actions": self._nonfinite,
             "solver_failures": 0,
         }
+
+
+def _commands_of(actor: NumpyActor, metadata: dict[str, Any], agent: Path) -> int:
+    """The commands K in the agent's observation: its input width past [e, e_v, a].
+
+    Metadata that declares another K (``hyper_parameters.obs_commands``) is an error.
+    """
+    k = int(actor.weights[0].shape[1]) - OBS_DIM
+    declared = metadata.get("hyper_parameters", {}).get("obs_commands", k)
+    if declared != k:
+        raise UserInputError(
+            f"agent {agent}: its metadata declares obs_commands {declared!r} but the actor "
+            f"reads {k} commands"
+        )
+    return k

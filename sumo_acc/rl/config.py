@@ -90,6 +90,8 @@ def _check_bounds(c: TrainConfig) -> None:
 RANGE_FIELDS = ("rand_delay", "rand_tau", "rand_noise", "init_e")
 # Largest randomised delay [s] and lag [s], gap error [m]: the study's delays end at 0.4 s.
 MAX_RAND_DELAY, MAX_RAND_TAU, MAX_INIT_E = 1.0, 10.0, 100.0
+# Most commands in the observation: 5 s of them at the 0.1 s step, far past any delay studied.
+MAX_OBS_COMMANDS = 50
 
 
 def _check_pair(c: TrainConfig, name: str, lo: float, hi: float, unit: str) -> None:
@@ -122,6 +124,25 @@ def _check_randomisation(c: TrainConfig) -> None:
     corr = c.rand_lead_tau
     if not (math.isfinite(corr) and 1e-3 <= corr <= 100):
         raise UserInputError(f"TrainConfig.rand_lead_tau must be in [0.001, 100] s, got {corr!r}")
+    _check_robust_options(c)
+
+
+def _check_robust_options(c: TrainConfig) -> None:
+    """The commands in the observation, the delay curriculum, the nominal validation weight."""
+    k = c.obs_commands
+    if not (isinstance(k, int) and 0 <= k <= MAX_OBS_COMMANDS):
+        raise UserInputError(
+            f"TrainConfig.obs_commands must be an integer in [0, {MAX_OBS_COMMANDS}], got {k!r}"
+        )
+    for name in ("delay_curriculum", "val_nominal_weight"):
+        value = getattr(c, name)
+        if not (math.isfinite(value) and 0 <= value <= 1):
+            raise UserInputError(f"TrainConfig.{name} must be in [0, 1], got {value!r}")
+    if c.delay_curriculum > 0 and c.rand_delay[1] <= c.rand_delay[0]:
+        raise UserInputError(
+            "TrainConfig.delay_curriculum needs a delay range to widen (--rand-delay LOW HIGH "
+            f"with LOW < HIGH), got rand_delay {c.rand_delay!r}"
+        )
 
 
 @dataclass(frozen=True)
@@ -194,6 +215,15 @@ class TrainConfig:
     )
     init_e: tuple[float, float] = _f(TRAINING_RANGE.e, "initial gap error LOW HIGH", "m")
     init_agent: str = _f("", "warm start: actor and critic of this agent zip; '' = none")
+    # The robust agent's observation, curriculum and selection (docs/rl.md, "The robust
+    # agent"); the defaults leave the training as it was.
+    obs_commands: int = _f(0, "last K commands sent, appended to the observation", "-")
+    delay_curriculum: float = _f(
+        0.0, "fraction of the run over which the delay range widens to rand_delay", "-"
+    )
+    val_nominal_weight: float = _f(
+        0.0, "weight of the nominal validation (no delay) in the robust one", "-"
+    )
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -282,15 +312,23 @@ class TrainConfig:
 
     @property
     def randomised(self) -> bool:
-        """Whether any ``rand_*`` or ``init_e`` field differs from the nominal training env."""
+        """Whether the run needs the randomised env (any robust-agent field off its default)."""
         return (
             max(self.rand_delay) > 0
+            or self.obs_commands > 0
+            or self.delay_curriculum > 0
+            or self.val_nominal_weight > 0
             or max(self.rand_tau) > 0
             or self.rand_lead_std > 0
             or max(self.rand_noise) > 0
             or tuple(self.init_e) != TRAINING_RANGE.e
             or bool(self.init_agent)
         )
+
+    @property
+    def full_obs_scale(self) -> tuple[float, ...]:
+        """Scales of the whole observation: ``obs_scale``, then a's scale for each command."""
+        return (*self.obs_scale, *(self.obs_scale[2],) * self.obs_commands)
 
     @property
     def use_batch_norm(self) -> bool:

@@ -60,10 +60,10 @@ TARGET_NOISE, TARGET_NOISE_CLIP = 0.1, 0.0
 class Replay(NamedTuple):
     """The replay memory (``done`` is always 0: COM episodes end by truncation only)."""
 
-    obs: jax.Array  # (N, 3) observations
+    obs: jax.Array  # (N, d) observations (d = 3 + the commands in the observation)
     act: jax.Array  # (N, 1) actions taken, noise included, in [-1, 1]
     rew: jax.Array  # (N,) rewards
-    nxt: jax.Array  # (N, 3) next observations
+    nxt: jax.Array  # (N, d) next observations
 
 
 class Carry(NamedTuple):
@@ -145,16 +145,14 @@ class Schedule:
 
 def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, jax.Array]:
     """SBX policy with initialised train states, and the run's PRNG key (from the seed)."""
-    from sumo_acc.envs.com_env import CarFollowingEnv
-
-    env = CarFollowingEnv(params)
+    env = training_env(config, params)
     policy = ACCJaxPolicy(
         env.observation_space,
         env.action_space,
         lambda _: config.actor_lr,
         net_arch=list(config.hidden),
         n_critics=1,
-        obs_scale=config.obs_scale,
+        obs_scale=config.full_obs_scale,
         pin_action=params.u_to_action(0.0) if config.pin_equilibrium else None,
         dead_zone=config.dead_zone,
         reward_params=params if config.reward_critic else None,
@@ -163,6 +161,15 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
     if config.init_agent:
         warm_start(policy, config.init_agent)
     return policy, key
+
+
+def training_env(config: TrainConfig, params: ACCParams) -> Any:
+    """The gym env of the run's observation (its spaces; with ``obs_commands`` the commands)."""
+    from sumo_acc.envs.com_env import CarFollowingEnv
+
+    if config.obs_commands == 0:
+        return CarFollowingEnv(params)
+    return CarFollowingEnv(params, config={"obs_commands": config.obs_commands})
 
 
 def initial_carry(policy: ACCJaxPolicy, key: jax.Array, sched: Schedule) -> Carry:
@@ -182,17 +189,19 @@ def _fresh_carry(
         return jax.tree.map(jnp.copy, tree)
 
     x0, dr = jax_env.sample_state(reset_key), None
+    d = 3  # observation width
     if sched.domain is not None:
         x0, dr = jax_reset(sched.domain, reset_key, jax, jnp)
+        d += sched.domain.n_commands
     carry = Carry(
         actor=actor.replace(target_params=copy(actor.target_params)),
         critic=critic.replace(target_params=copy(critic.target_params)),
         avg=copy(actor.params),
         replay=Replay(
-            jnp.zeros((n, 3), jnp.float32),
+            jnp.zeros((n, d), jnp.float32),
             jnp.zeros((n, 1), jnp.float32),
             jnp.zeros((n,), jnp.float32),
-            jnp.zeros((n, 3), jnp.float32),
+            jnp.zeros((n, d), jnp.float32),
         ),
         pos=jnp.zeros((), jnp.int32),
         size=jnp.zeros((), jnp.int32),
@@ -337,7 +346,7 @@ def env_step(
     if sched.domain is None:
         x_new = jnp.where(done, jax_env.sample_state(reset_key), x_next)
     else:
-        fresh_x, fresh = jax_reset(sched.domain, reset_key, jax, jnp)
+        fresh_x, fresh = jax_reset(sched.domain, reset_key, jax, jnp, c.t)
         x_new = jnp.where(done, fresh_x, x_next)
         dr = jax.tree.map(lambda a, b: jnp.where(done, a, b), fresh, dr)
     c = c._replace(
@@ -483,6 +492,11 @@ class Run:
         self.states = validation_states(config.n_val)
         # The SB3 model of the same architecture that writes the agent files (never trained).
         self.env = make_env(params, 1, None, config.seed)
+        if config.obs_commands:  # the agent file's observation space holds the commands
+            from stable_baselines3.common.vec_env import DummyVecEnv
+
+            self.env.close()
+            self.env = DummyVecEnv([lambda: training_env(config, params)])
         self.sb3 = build_model(config, self.env, params)
         self.best = float(prior.get("best_val_cost", float("inf")))
         self.best_step = int(prior.get("best_step", -1))

@@ -159,7 +159,8 @@ class ACCJaxPolicy(TD3Policy):
     def build(self, key: jax.Array, lr_schedule: Any, qf_learning_rate: float) -> jax.Array:
         """Create the actor and critic train states (targets start equal to the nets)."""
         key, actor_key, qf_key = jax.random.split(key, 3)
-        obs = jnp.zeros((1, 3), jnp.float32)
+        shape = self.observation_space.shape or (3,)  # a Box's: (3 + commands,)
+        obs = jnp.zeros((1, *shape), jnp.float32)
         action = jnp.zeros((1, 1), jnp.float32)
         # SBX types these as its own Actor/VectorCritic; ours take the same inputs and outputs
         self.actor = ACCActor(self.net_arch_pi, self.inv_scale, self.pin_offset, self.dead_zone)  # type: ignore[assignment]

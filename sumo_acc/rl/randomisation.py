@@ -27,6 +27,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from sumo_acc.errors import UserInputError
 from sumo_acc.model import com_step, cost_terms, delay_split
 from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange
 
@@ -91,6 +92,8 @@ class Domain:
     init: StateRange  # initial states
     n_buf: int  # command buffer length
     dt: float  # control step [s]
+    n_commands: int = 0  # last commands sent in the observation [-]
+    ramp: int = 0  # transitions over which the delay range widens to ``delay`` (0: none)
 
     @classmethod
     def of(cls, config: Any, params: ACCParams) -> Domain | None:
@@ -106,9 +109,16 @@ class Domain:
             math.exp(-params.dt / config.rand_lead_tau),
             tuple(config.rand_noise),
             init,
-            buffer_length(config.rand_delay[1], params.dt),
+            max(buffer_length(config.rand_delay[1], params.dt), config.obs_commands),
             params.dt,
+            config.obs_commands,
+            round(config.delay_curriculum * config.total_steps),
         )
+
+    def delay_top(self, t: Any, jnp: Any) -> Any:
+        """Top of the delay range after ``t`` transitions [s]: the curriculum's linear widening."""
+        low, high = self.delay
+        return low + (high - low) * jnp.minimum(1.0, t.astype(jnp.float32) / self.ramp)
 
 
 class Episode(NamedTuple):
@@ -121,16 +131,24 @@ class Episode(NamedTuple):
     noise: Any  # (2,) observation noise std [m, m/s]
     hist: Any  # (n_buf,) commands sent, newest first [m/s^2]
     a_lead: Any  # lead acceleration now [m/s^2]
-    obs: Any  # (3,) what the policy sees now
+    obs: Any  # (3 + n_commands,) what the policy sees now
 
 
-def jax_reset(dom: Domain, key: Any, jax: Any, jnp: Any) -> tuple[Any, Episode]:
-    """A fresh episode: the true initial state (3,) and its :class:`Episode` (float32)."""
+def jax_reset(dom: Domain, key: Any, jax: Any, jnp: Any, t: Any = None) -> tuple[Any, Episode]:
+    """A fresh episode: the true initial state (3,) and its :class:`Episode` (float32).
+
+    With a curriculum (``dom.ramp``) the delay is drawn up to :meth:`Domain.delay_top` after
+    ``t`` transitions.
+    """
     ks = jax.random.split(key, 8)
     f32 = jnp.float32
     low, high = jnp.asarray(dom.init.low, f32), jnp.asarray(dom.init.high, f32)
     x = jax.random.uniform(ks[0], (3,), f32, low, high)
-    delay = jax.random.uniform(ks[1], (), f32, *dom.delay)
+    if dom.ramp > 0:
+        top = dom.delay_top(jnp.zeros((), jnp.int32) if t is None else t, jnp)
+        delay = jax.random.uniform(ks[1], (), f32, dom.delay[0], top)
+    else:
+        delay = jax.random.uniform(ks[1], (), f32, *dom.delay)
     m, r = split_delay(delay, dom.dt, jnp)
     tau = jax.random.uniform(ks[2], (), f32, *dom.tau)
     lead_std = jax.random.uniform(ks[3], (), f32, 0.0, dom.lead_std)
@@ -138,13 +156,20 @@ def jax_reset(dom: Domain, key: Any, jax: Any, jnp: Any) -> tuple[Any, Episode]:
     a_lead = lead_std * jax.random.normal(ks[5], (), f32)
     hist = jnp.full((dom.n_buf,), x[2], f32)
     ep = Episode(m, r.astype(f32), tau, lead_std, noise, hist, a_lead, x)
-    return x, ep._replace(obs=observe(x, ep, ks[6], jax, jnp))
+    return x, ep._replace(obs=observe(x, ep, ks[6], jax, jnp, dom.n_commands))
 
 
-def observe(x: Any, ep: Episode, key: Any, jax: Any, jnp: Any) -> Any:
-    """The observation: the true state plus this episode's noise on e and e_v."""
+def observe(x: Any, ep: Episode, key: Any, jax: Any, jnp: Any, n_commands: int = 0) -> Any:
+    """The observation: the true state with this episode's noise on e and e_v, then commands.
+
+    The last ``n_commands`` commands sent follow, oldest first (exact; the layout of the gym
+    env's and the loop's ``Observation.commands``, docs/observation.md section 1).
+    """
     kick = jax.random.normal(key, (2,), jnp.float32) * ep.noise
-    return x + jnp.concatenate([kick, jnp.zeros((1,), jnp.float32)])
+    obs = x + jnp.concatenate([kick, jnp.zeros((1,), jnp.float32)])
+    if n_commands == 0:
+        return obs
+    return jnp.concatenate([obs, ep.hist[:n_commands][::-1].astype(jnp.float32)])
 
 
 def jax_step(
@@ -161,7 +186,7 @@ def jax_step(
     kick = ep.lead_std * math.sqrt(1.0 - dom.lead_phi**2) * jax.random.normal(lead_key, ())
     ep = ep._replace(hist=hist, a_lead=dom.lead_phi * ep.a_lead + kick)
     x_next = x_next.astype(jnp.float32)
-    return x_next, ep._replace(obs=observe(x_next, ep, obs_key, jax, jnp))
+    return x_next, ep._replace(obs=observe(x_next, ep, obs_key, jax, jnp, dom.n_commands))
 
 
 def warm_start(policy: Any, agent: str) -> None:
@@ -169,7 +194,9 @@ def warm_start(policy: Any, agent: str) -> None:
 
     The actor, the critic and their targets take the agent's weights (the same architecture:
     hidden layers, pinning, reward critic); the optimisers start afresh. The curriculum of the
-    robust agent: the nominal agent first, then the randomised domain (docs/rl.md).
+    robust agent: the nominal agent first, then the randomised domain (docs/rl.md). An agent
+    without the commands in its observation starts a policy with them: their first-layer
+    weights are zero, so the warm-started networks compute the agent's own functions.
     """
     from sumo_acc.controllers.drl import load_policy
     from sumo_acc.rl.jax_policy import from_sb3
@@ -178,28 +205,57 @@ def warm_start(policy: Any, agent: str) -> None:
     template = {"actor": a.params, "actor_target": a.target_params}
     template |= {"qf": q.params, "qf_target": q.target_params}
     trees = from_sb3(load_policy(Path(agent)), template)
+    trees = {k: _widen_inputs(trees[k], template[k], agent) for k in trees}
     policy.actor_state = a.replace(params=trees["actor"], target_params=trees["actor_target"])
     policy.qf_state = q.replace(params=trees["qf"], target_params=trees["qf_target"])
 
 
+def _widen_inputs(tree: Any, template: Any, agent: str) -> Any:
+    """``tree`` with zero first-layer rows for the inputs it lacks against ``template``.
+
+    The rows go after the state's three (the commands come after [e, e_v, a], before the
+    critic's action input).
+    """
+    import jax.numpy as jnp
+
+    out = {"params": dict(tree["params"])}
+    for name, layers in tree["params"].items():
+        kernel = layers["l0"]["kernel"]
+        want = template["params"][name]["l0"]["kernel"].shape[0]
+        if kernel.shape[0] == want:
+            continue
+        extra = want - kernel.shape[0]
+        if extra < 0 or kernel.shape[0] != (3 if name == "mu" else 4):  # the actor's, a critic's
+            raise UserInputError(
+                f"TrainConfig.init_agent: {agent} has {kernel.shape[0]} inputs in {name}, "
+                f"this run {want}; only an agent without commands can be widened"
+            )
+        zeros = jnp.zeros((extra, kernel.shape[1]), kernel.dtype)
+        wide = jnp.concatenate([kernel[:3], zeros, kernel[3:]], axis=0)
+        out["params"][name] = {**layers, "l0": {**layers["l0"], "kernel": wide}}
+    return out
+
+
 def delayed_costs(
-    policy: Any, states: np.ndarray, params: ACCParams, delay: float = 0.0
+    policy: Any, states: np.ndarray, params: ACCParams, delay: float = 0.0, n_commands: int = 0
 ) -> np.ndarray:
     """Episode costs (n,) of a batch policy behind a constant-speed lead with ``delay`` [s].
 
     As :func:`sumo_acc.rl.evaluation.com_episode_costs` (float32 observations, actions clipped
     to [-1, 1], cost of docs/formulation.md section 2 summed over ``n_steps``), on the delayed
-    COM of :func:`delayed_step`; with ``delay = 0`` the same episodes.
+    COM of :func:`delayed_step`; with ``delay = 0`` the same episodes. The policy sees the
+    last ``n_commands`` commands after the state, oldest first, as in the training env.
     """
     from sumo_acc.rl.evaluation import policy_commands
 
     p = params
     x = np.atleast_2d(np.asarray(states, dtype=float)).T.copy()  # (3, n)
     m, r = delay_split(delay, p.dt)
-    hist = np.repeat(x[2][None], m + 2, axis=0)
+    hist = np.repeat(x[2][None], max(m + 2, n_commands), axis=0)
     costs = np.zeros(x.shape[1])
     for _ in range(p.n_steps):
-        u = policy_commands(policy, x, p)
+        obs = np.vstack([x, hist[:n_commands][::-1]]) if n_commands else x
+        u = policy_commands(policy, obs, p)
         c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
         costs += c_e + c_u + c_j
         x, hist = delayed_step(x, u, hist, m, r, p, 0.0, p.dt, np)
@@ -221,6 +277,19 @@ def validation_sets(config: Any) -> list[tuple[np.ndarray, float]]:
 
 
 def robust_validation_cost(policy: Any, config: Any, params: ACCParams) -> float:
-    """Mean episode cost over :func:`validation_sets` (the randomised run's model selection)."""
-    costs = [delayed_costs(policy, s, params, d) for s, d in validation_sets(config)]
-    return float(np.mean(np.concatenate(costs)))
+    """The randomised run's model selection (docs/rl.md, "The robust agent").
+
+    The mean episode cost over :func:`validation_sets`, blended with weight
+    ``val_nominal_weight`` with the mean over the fixed validation states of the training
+    ranges at no delay: ``(1 - w) robust + w nominal``.
+    """
+    from sumo_acc.rl.evaluation import validation_states
+
+    k = config.obs_commands
+    costs = [delayed_costs(policy, s, params, d, k) for s, d in validation_sets(config)]
+    robust = float(np.mean(np.concatenate(costs)))
+    w = config.val_nominal_weight
+    if w == 0:
+        return robust
+    nominal = float(np.mean(delayed_costs(policy, validation_states(config.n_val), params, 0.0, k)))
+    return (1.0 - w) * robust + w * nominal

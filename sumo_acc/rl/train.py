@@ -99,7 +99,7 @@ def build_model(
     policy_kwargs: dict[str, Any] = {
         "net_arch": list(config.hidden),
         "features_extractor_class": ScaledObs,
-        "features_extractor_kwargs": {"scale": list(config.obs_scale)},
+        "features_extractor_kwargs": {"scale": list(config.full_obs_scale)},
         # Fused Adam: the same update in one kernel per step (speed only).
         "optimizer_kwargs": {"fused": True} if config.fused_adam else {},
     }
