@@ -7,15 +7,18 @@ delay. Every figure is a mean episode cost (docs/formulation.md section 2) of th
 episodes, both agents through the normal ``drl`` controller.
 
     python benchmarks/robust_agent.py [--agent agents/ddpg_robust.zip] [--baseline ...]
-        [--quick] [--write-metadata]
+        [--compare OTHER.zip ...] [--quick] [--write-metadata] [--workers N]
 
-``--write-metadata`` stores the figures in the candidate agent's JSON (key ``targets``).
-``--quick``: two grid states, 60 s of each cycle (a smoke run, not the targets).
+``--compare`` measures more candidates in the same run (e.g. the robust agent a new one is
+to replace), each against the same baseline figures. ``--write-metadata`` stores the
+figures in the candidate agent's JSON (key ``targets``; the compared agents' rows under
+``compared``). ``--quick``: two grid states, 60 s of each cycle (a smoke run, not the targets).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import time
@@ -25,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from sumo_acc.batch.parsing import parse_batch
-from sumo_acc.batch.runner import run_in_memory
+from sumo_acc.batch.runner import WorkerPool, run_in_memory
 from sumo_acc.controllers.drl import default_agent_path, metadata_path
 from sumo_acc.params import GRIDS, TRAINING_RANGE, StateRange
 from sumo_acc.paths import data_dir
@@ -52,13 +55,16 @@ def _plain(column: str, value: Any) -> Any:
 
 
 def _mean_costs(
-    doc: dict[str, Any], agents: dict[str, Path], by: tuple[str, ...]
+    doc: dict[str, Any], agents: dict[str, Path], by: tuple[str, ...], pool: Any = None
 ) -> dict[tuple[Any, ...], float]:
     """Mean cost per (agent's name, *by) of a batch document run in this process."""
     root = data_dir("agents").parent  # the record's agent path is relative to the project
     names = {path.resolve(): name for name, path in agents.items()}
     spec = parse_batch(doc, data_dir("experiments") / "robust_agent.toml")
-    rows = [o.record for o in run_in_memory(spec, raise_errors=True)]
+    rows = [o.record for o in run_in_memory(spec, pool=pool, raise_errors=True)]
+    failed = [r for r in rows if r.get("status") == "failed"]  # a pool records errors
+    if failed:
+        raise RuntimeError(f"{len(failed)} episodes failed, e.g. {failed[0].get('error')}")
     groups: dict[tuple[Any, ...], list[float]] = {}
     for r in rows:
         key = (names[(root / r["agent"]).resolve()], *(_plain(k, r[k]) for k in by))
@@ -66,7 +72,9 @@ def _mean_costs(
     return {k: float(np.mean(v)) for k, v in groups.items()}
 
 
-def com_figures(agents: dict[str, Path], quick: bool) -> dict[tuple[Any, ...], float]:
+def com_figures(
+    agents: dict[str, Path], quick: bool, pool: Any = None
+) -> dict[tuple[Any, ...], float]:
     """Normal grid at every delay and the wide states, per agent."""
     grid = GRIDS["normal"].states()[: 2 if quick else None].tolist()
     doc = {
@@ -78,10 +86,12 @@ def com_figures(agents: dict[str, Path], quick: bool) -> dict[tuple[Any, ...], f
         "controllers": _controllers(agents),
         "plants": [{"kind": "com", "delay": list(DELAYS)}],
     }
-    return _mean_costs(doc, agents, ("scenario", "delay"))
+    return _mean_costs(doc, agents, ("scenario", "delay"), pool)
 
 
-def hfm_figures(agents: dict[str, Path], quick: bool) -> dict[tuple[Any, ...], float]:
+def hfm_figures(
+    agents: dict[str, Path], quick: bool, pool: Any = None
+) -> dict[tuple[Any, ...], float]:
     """The three drive cycles on the HFM in SUMO, per agent."""
     scen: dict[str, Any] = {"name": "cycles", "kind": "sumo", "route": list(CYCLES)}
     scen |= {"x0": [0.0, 0.0, 0.0], "v0": 0.0}
@@ -93,11 +103,16 @@ def hfm_figures(agents: dict[str, Path], quick: bool) -> dict[tuple[Any, ...], f
         "controllers": _controllers(agents),
         "plants": [{"kind": "hfm"}],
     }
-    return _mean_costs(doc, agents, ("route",))
+    return _mean_costs(doc, agents, ("route",), pool)
 
 
-def targets(com: dict[tuple[Any, ...], float], hfm: dict[tuple[Any, ...], float]) -> list[dict]:
-    """One row per target: the figure, both agents' mean costs, the change and the verdict."""
+def targets(
+    com: dict[tuple[Any, ...], float], hfm: dict[tuple[Any, ...], float], cand: str = "robust"
+) -> list[dict]:
+    """One row per target: the figure, the baseline's and ``cand``'s mean costs, verdict.
+
+    The candidate's cost is under the key ``robust``, the change in ``change_pct``.
+    """
     out = []
 
     def row(what: str, base: float, cand: float, limit_pct: float) -> None:
@@ -119,51 +134,67 @@ def targets(com: dict[tuple[Any, ...], float], hfm: dict[tuple[Any, ...], float]
             row(
                 f"normal grid, delay {d:g} s",
                 com["baseline", "normal", d],
-                com["robust", "normal", d],
+                com[cand, "normal", d],
                 limit,
             )
     row(
         "wide states (e in [-15, 15] m)",
         com["baseline", "wide", 0.0],
-        com["robust", "wide", 0.0],
+        com[cand, "wide", 0.0],
         0.0,
     )
     for route in CYCLES:
         key = next(k for k in hfm if k[0] == "baseline" and str(k[1]).endswith(route))
-        row(f"HFM {Path(route).name.split('.')[0]}", hfm[key], hfm["robust", key[1]], 0.0)
+        row(f"HFM {Path(route).name.split('.')[0]}", hfm[key], hfm[cand, key[1]], 0.0)
     return out
+
+
+def _print_rows(name: str, rows: list[dict]) -> None:
+    print(f"{'figure':34s} {'baseline':>10s} {name[:12]:>12s} {'change':>8s}  target")
+    for r in rows:
+        verdict = "met" if r["met"] else "MISSED"
+        print(
+            f"{r['figure']:34s} {r['baseline']:10.3f} {r['robust']:12.3f} "
+            f"{r['change_pct']:+7.2f}%  < {r['limit_pct']:+.0f}% {verdict}"
+        )
+    print(f"{name}: {sum(r['met'] for r in rows)} of {len(rows)} targets met")
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--agent", type=Path, default=data_dir("agents") / "ddpg_robust.zip")
     ap.add_argument("--baseline", type=Path, default=default_agent_path())
+    ap.add_argument("--compare", type=Path, nargs="*", default=[])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--write-metadata", action="store_true")
+    ap.add_argument("--workers", type=int, default=1, help="episode processes (1: this one)")
     args = ap.parse_args(argv)
-    agents = {"baseline": args.baseline, "robust": args.agent}
+    others = {f"compare:{p.stem}": p for p in args.compare}
+    agents = {"baseline": args.baseline, "robust": args.agent, **others}
     t0 = time.perf_counter()
-    com = com_figures(agents, args.quick)
-    t_com = time.perf_counter() - t0
-    hfm = hfm_figures(agents, args.quick)
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(WorkerPool(args.workers)) if args.workers > 1 else None
+        com = com_figures(agents, args.quick, pool)
+        t_com = time.perf_counter() - t0
+        hfm = hfm_figures(agents, args.quick, pool)
     rows = targets(com, hfm)
+    compared = {name: targets(com, hfm, name) for name in others}
     print(
         f"load average {os.getloadavg()[0]:.2f}; COM {t_com:.0f} s, all "
         f"{time.perf_counter() - t0:.0f} s; baseline {args.baseline}, robust {args.agent}"
     )
-    print(f"{'figure':34s} {'baseline':>10s} {'robust':>10s} {'change':>8s}  target")
-    for r in rows:
-        verdict = "met" if r["met"] else "MISSED"
-        print(
-            f"{r['figure']:34s} {r['baseline']:10.3f} {r['robust']:10.3f} "
-            f"{r['change_pct']:+7.2f}%  < {r['limit_pct']:+.0f}% {verdict}"
-        )
+    for name, r in {f"robust ({args.agent.name})": rows, **compared}.items():
+        _print_rows(name, r)
     delays = {f"{d:g}": {n: com[n, "normal", d] for n in agents} for d in DELAYS}
     print("normal grid by delay:", json.dumps(delays))
     if args.write_metadata and not args.quick:
         meta_file = metadata_path(args.agent)
         meta = json.loads(meta_file.read_text())
         meta["targets"] = {"baseline": args.baseline.name, "rows": rows, "normal_by_delay": delays}
+        if compared:
+            meta["targets"]["compared"] = {
+                str(args.compare[i]): r for i, r in enumerate(compared.values())
+            }
         meta_file.write_text(json.dumps(meta, indent=2))
     return 0
 
