@@ -176,6 +176,11 @@ class DRLSafe:
         self._tol = MARGIN_TOL
         self.reset()
 
+    @property
+    def observation_commands(self) -> int:
+        """How many commands the agent observes (docs/rl.md, "The robust agent"): those sent."""
+        return int(self.drl.observation_commands)
+
     def reset(self) -> None:
         """Forget the commands in flight and the counters."""
         self.drl.reset()

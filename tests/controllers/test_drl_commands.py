@@ -88,3 +88,13 @@ def test_metadata_must_declare_the_same_commands(agent) -> None:
 
 def test_the_shipped_agents_see_no_commands() -> None:
     assert DRLController(default_agent_path(), P).observation_commands == 0
+
+
+def test_the_safety_filter_asks_for_its_agents_commands(agent) -> None:
+    """drl-safe forwards the window, so its agent observes the filtered commands actually sent."""
+    from sumo_acc.controllers.drl_safe import DRLSafe, DRLSafeConfig
+
+    safe = DRLSafe(DRLController(agent, P), P, DRLSafeConfig(horizon=2.0))
+    assert safe.observation_commands == K
+    plain = DRLSafe(DRLController(None, P), P, DRLSafeConfig(horizon=2.0))
+    assert plain.observation_commands == 0
