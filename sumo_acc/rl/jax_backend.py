@@ -28,7 +28,7 @@ import signal
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -108,6 +108,8 @@ class Schedule:
     ou_scale: float  # OU: sigma_ou sqrt(dt)
     avg_decay: float
     domain: Domain | None = None  # what the episodes are drawn from (None: the nominal env)
+    batch_norm: bool = False  # sumo_acc.rl.jax_bn's nets and update
+    soft_stats: bool = False  # batch norm: targets' running statistics soft-updated with tau
 
     @classmethod
     def of(cls, config: TrainConfig, params: ACCParams) -> Schedule:
@@ -140,6 +142,7 @@ class Schedule:
             ou_scale,
             config.policy_avg,
             Domain.of(config, params),
+            config.use_batch_norm,
         )
 
 
@@ -158,6 +161,7 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
         pin_action=params.u_to_action(0.0) if config.pin_equilibrium else None,
         dead_zone=config.dead_zone,
         reward_params=params if config.reward_critic else None,
+        batch_norm=config.use_batch_norm,
     )
     key = policy.build(jax.random.PRNGKey(config.seed), lambda _: config.actor_lr, config.critic_lr)
     if config.init_agent:
@@ -256,7 +260,16 @@ def gradient_step(c: Carry, sched: Schedule, key: jax.Array) -> Carry:
     key, idx_key = jax.random.split(key)
     idx = jax.random.randint(idx_key, (sched.batch_size,), 0, c.size)
     batch = Batch(*(a[idx] for a in c.replay))
-    actor, critic, losses, _ = ddpg_update(c.actor, c.critic, batch, sched.gamma, sched.tau, key)
+    if sched.batch_norm:
+        from sumo_acc.rl.jax_bn import bn_update
+
+        actor, critic, losses = bn_update(
+            c.actor, c.critic, batch, sched.gamma, sched.tau, sched.soft_stats
+        )
+    else:
+        actor, critic, losses, _ = ddpg_update(
+            c.actor, c.critic, batch, sched.gamma, sched.tau, key
+        )
     return c._replace(
         actor=actor, critic=critic, losses=c.losses + losses, n_updates=c.n_updates + 1
     )
@@ -574,7 +587,7 @@ class Run:
         self.sb3.save(self.out_dir / CHECKPOINT)
         save_carry(c, self.out_dir / JAX_STATE)
 
-    def write_run(self, c: Carry, interrupted: bool, compile_s: float) -> None:
+    def write_run(self, c: Carry, interrupted: bool, compile_s: float, sched: Schedule) -> None:
         """``run.json``: the SB3 backend's record plus the backend and the JAX versions."""
         from sumo_acc.provenance import provenance
         from sumo_acc.rl.train import EVAL_CSV, RUN_JSON
@@ -594,6 +607,7 @@ class Run:
             "validation": {"n": len(self.states), "states": self.states.tolist()},
             "interrupted": interrupted,
             "backend": "jax",
+            "bn_soft_stats": sched.soft_stats,
             "jit_compile_s": compile_s,
             "jax_versions": jax_versions(),
             "xla_flags": os.environ.get("XLA_FLAGS", ""),
@@ -617,11 +631,15 @@ def train(
     progress_bar: bool = True,
     params: ACCParams | None = None,
     tensorboard: bool = True,
+    soft_stats: bool = False,
 ) -> Any:
     """Train per ``config`` into ``out_dir`` (as :func:`sumo_acc.rl.train.train`, JAX backend).
 
-    Ctrl-C stops after the chunk being run, saves a checkpoint and returns; ``resume``
-    continues bit for bit from ``checkpoint_jax.npz`` to ``config.total_steps`` transitions.
+    ``soft_stats`` (batch norm only; not a :class:`TrainConfig` field, like the SB3 backend's
+    ``policy_overrides``) soft-updates the targets' running statistics with ``tau`` instead of
+    copying them (docs/rl.md, "Batch norm in JAX"). Ctrl-C stops after the chunk being run, saves
+    a checkpoint and returns; ``resume`` continues bit for bit from ``checkpoint_jax.npz`` to
+    ``config.total_steps`` transitions.
     """
     from stable_baselines3.common.logger import configure
 
@@ -635,7 +653,7 @@ def train(
     prior = prepare_out_dir(config, out_dir, resume, backend="jax")
     if resume and not (out_dir / JAX_STATE).is_file():
         raise UserInputError(f"cannot resume: no {JAX_STATE} in {out_dir}")
-    sched = Schedule.of(config, params)
+    sched = replace(Schedule.of(config, params), soft_stats=soft_stats)
     policy, key = build_policy(config, params)
     carry = initial_carry(policy, key, sched)
     if resume:
@@ -653,6 +671,6 @@ def train(
             run.checkpoint(carry)
             bar.update(n)
         run.checkpoint(carry)
-        run.write_run(carry, stop.requested, program.compile_s)
+        run.write_run(carry, stop.requested, program.compile_s, sched)
     run.close()
     return TrainResult(out_dir, run.best, int(carry.t), run.wall(), stop.requested)

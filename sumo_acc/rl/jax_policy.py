@@ -138,6 +138,7 @@ class ACCJaxPolicy(TD3Policy):
         pin_action: If set, the actor's action at observation 0 (a pinned actor).
         dead_zone: Soft-threshold half-width of a pinned actor (pre-tanh units).
         reward_params: If set, the critic is the reward critic for this cost.
+        batch_norm: Batch norm after each hidden layer (:mod:`sumo_acc.rl.jax_bn`).
         **kwargs: As for ``TD3Policy``.
     """
 
@@ -148,9 +149,11 @@ class ACCJaxPolicy(TD3Policy):
         pin_action: float | None = None,
         dead_zone: float = 0.0,
         reward_params: ACCParams | None = None,
+        batch_norm: bool = False,
         **kwargs: Any,
     ) -> None:
         super().__init__(*args, **kwargs)
+        self.batch_norm = bool(batch_norm)
         self.inv_scale = tuple(float(1.0 / np.float32(s)) for s in obs_scale)
         self.pin_offset = None if pin_action is None else float(np.arctanh(pin_action))
         self.dead_zone = float(dead_zone)
@@ -161,8 +164,7 @@ class ACCJaxPolicy(TD3Policy):
         key, actor_key, qf_key = jax.random.split(key, 3)
         obs = jnp.zeros((1, 3), jnp.float32)
         action = jnp.zeros((1, 1), jnp.float32)
-        # SBX types these as its own Actor/VectorCritic; ours take the same inputs and outputs
-        self.actor = ACCActor(self.net_arch_pi, self.inv_scale, self.pin_offset, self.dead_zone)  # type: ignore[assignment]
+        self._make_modules()
         # jitted: eager initialisation would compile every primitive op on its own
         actor_params = jax.jit(self.actor.init)(actor_key, obs)
         self.actor_state = RLTrainState.create(
@@ -171,7 +173,6 @@ class ACCJaxPolicy(TD3Policy):
             target_params=actor_params,
             tx=adam(lr_schedule(1)),
         )
-        self.qf = ACCCritic(self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params)  # type: ignore[assignment]
         qf_params = jax.jit(self.qf.init)(qf_key, obs, action)
         self.qf_state = RLTrainState.create(
             apply_fn=self.qf.apply,
@@ -181,10 +182,23 @@ class ACCJaxPolicy(TD3Policy):
         )
         return key
 
+    def _make_modules(self) -> None:
+        """The actor and critic modules (batch-norm ones from :mod:`sumo_acc.rl.jax_bn`)."""
+        # SBX types these as its own Actor/VectorCritic; ours take the same inputs and outputs
+        if self.batch_norm:
+            from sumo_acc.rl.jax_bn import BNActor, BNCritic
+
+            self.actor = BNActor(self.net_arch_pi, self.inv_scale)  # type: ignore[assignment]
+            self.qf = BNCritic(self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params)  # type: ignore[assignment]
+            return
+        self.actor = ACCActor(self.net_arch_pi, self.inv_scale, self.pin_offset, self.dead_zone)  # type: ignore[assignment]
+        self.qf = ACCCritic(self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params)  # type: ignore[assignment]
+
 
 def _dense(tree: Any, name: str) -> list[tuple[Any, Any]]:
     layers = tree["params"][name]
-    return [(layers[f"l{i}"]["kernel"], layers[f"l{i}"]["bias"]) for i in range(len(layers))]
+    n = sum(1 for k in layers if k.startswith("l"))  # batch-norm layers are "bn0", ...
+    return [(layers[f"l{i}"]["kernel"], layers[f"l{i}"]["bias"]) for i in range(n)]
 
 
 def _torch_linears(module: Any) -> list[Any]:
@@ -193,17 +207,14 @@ def _torch_linears(module: Any) -> list[Any]:
     return [m for m in module.modules() if isinstance(m, nn.Linear)]
 
 
-def _sb3_nets(policy: Any) -> dict[str, list[Any]]:
-    """Torch linears of each SB3 network, keyed like the JAX trees ("actor/mu", "qf/qf0", ...)."""
-    out = {
-        "actor/mu": _torch_linears(policy.actor.mu),
-        "actor_target/mu": _torch_linears(policy.actor_target.mu),
-    }
+def _sb3_nets(policy: Any) -> dict[str, Any]:
+    """Each SB3 network's torch module, keyed like the JAX trees ("actor/mu", "qf/qf0", ...)."""
+    out = {"actor/mu": policy.actor.mu, "actor_target/mu": policy.actor_target.mu}
     for i, (q, qt) in enumerate(
         zip(policy.critic.q_networks, policy.critic_target.q_networks, strict=True)
     ):
-        out[f"qf/qf{i}"] = _torch_linears(q)
-        out[f"qf_target/qf{i}"] = _torch_linears(qt)
+        out[f"qf/qf{i}"] = q
+        out[f"qf_target/qf{i}"] = qt
     return out
 
 
@@ -212,9 +223,11 @@ def to_sb3(
 ) -> None:
     """Copy JAX parameter trees into an SB3 ``BNTD3Policy`` of the same architecture (in place).
 
-    Targets default to the nets themselves.
+    Targets default to the nets themselves; batch-norm layers carry their running statistics.
     """
     import torch as th
+
+    from sumo_acc.rl.jax_bn import copy_bn_to_torch, torch_bn_layers
 
     trees = {
         "actor": actor,
@@ -223,14 +236,17 @@ def to_sb3(
         "qf_target": critic if critic_target is None else critic_target,
     }
     with th.no_grad():
-        for key, linears in _sb3_nets(policy).items():
+        for key, module in _sb3_nets(policy).items():
             tree, name = key.split("/")
+            linears = _torch_linears(module)
             layers = _dense(trees[tree], name)
             if len(layers) != len(linears):
                 raise ValueError(f"{key}: {len(layers)} JAX layers, {len(linears)} torch layers")
             for (kernel, bias), lin in zip(layers, linears, strict=True):
                 lin.weight.copy_(th.as_tensor(np.asarray(kernel).T.copy()))
                 lin.bias.copy_(th.as_tensor(np.asarray(bias).copy()))
+            if "batch_stats" in trees[tree] or torch_bn_layers(module):
+                copy_bn_to_torch(trees[tree], name, torch_bn_layers(module))
 
 
 def from_sb3(policy: Any, template: dict[str, Any]) -> dict[str, Any]:
@@ -238,11 +254,14 @@ def from_sb3(policy: Any, template: dict[str, Any]) -> dict[str, Any]:
 
     ``template`` gives each tree's structure (e.g. the trees of an :class:`ACCJaxPolicy`).
     """
+    from sumo_acc.rl.jax_bn import copy_bn_from_torch, torch_bn_layers
+
     out = {k: jax.tree.map(lambda a: a, v) for k, v in template.items()}
-    for key, linears in _sb3_nets(policy).items():
+    for key, module in _sb3_nets(policy).items():
         tree, name = key.split("/")
         layers = out[tree]["params"][name]
-        for i, lin in enumerate(linears):
+        copy_bn_from_torch(out[tree], name, torch_bn_layers(module))
+        for i, lin in enumerate(_torch_linears(module)):
             layers[f"l{i}"] = {
                 "kernel": jnp.asarray(lin.weight.detach().numpy().T),
                 "bias": jnp.asarray(lin.bias.detach().numpy()),

@@ -26,7 +26,6 @@ def check_config(config: TrainConfig) -> None:
     """Raise a one-line :class:`UserInputError` for settings the JAX backend does not have."""
     problems = [
         (config.algo != "ddpg", f"algo ddpg only (got {config.algo})"),
-        (config.use_batch_norm, "no batch norm (add --no-batch-norm)"),
         (config.n_step != 1, f"1-step returns only (got --n-step {config.n_step})"),
         (config.n_envs != 1, f"one env (got --n-envs {config.n_envs}; the env is compiled)"),
         (

@@ -1,0 +1,240 @@
+"""Batch norm in the JAX backend, as the SB3 backend's (docs/rl.md, "Batch norm in JAX").
+
+The SB3 backend's batch-norm policy (:class:`sumo_acc.rl.policies.BNTD3Policy`, ``BatchNorm1d``
+after each hidden ``Linear`` of actor and critic, Linear -> BN -> ReLU) and its DDPG update
+(SB3's ``TD3.train`` with :class:`sumo_acc.rl.policies.ObjectiveCritic`), layer for layer:
+
+* :class:`TorchBatchNorm` is torch's ``BatchNorm1d``: in train mode it normalises by the
+  batch's mean and biased variance and moves the running statistics by ``momentum`` 0.1 towards
+  the batch's mean and *unbiased* variance; in eval mode it uses the running statistics. Its
+  variables are the ``batch_stats`` collection (``mean``, ``var``) beside ``params``
+  (``scale``, ``bias``); a train state's ``params`` is then the whole variable dict.
+* :func:`bn_update` is one DDPG update in SB3's order: the TD loss with the online critic in
+  train mode (batch statistics; its running statistics updated) against targets computed in
+  eval mode; the actor objective ``-mean Q1(s, mu(s))`` with the actor in train mode (its
+  running statistics updated, as SB3's train mode does) and the critic's BN in eval mode (the
+  fix of docs/rl.md, "The fix"); then the targets' weights soft-updated with ``tau`` and their
+  running statistics copied (SB3's ``polyak_update(..., 1.0)``), or soft-updated with ``tau``
+  too (``soft_stats``, the candidate of "The other candidates, measured").
+* Rollouts and validation call the nets without ``train``: eval mode, as SB3's ``predict``.
+
+:func:`torch_bn_layers` and :func:`copy_bn` carry the BN layers to and from the SB3 model, so
+the agent file (and the numpy actor folded from it) is the SB3 backend's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import flax.linen as fnn
+import jax
+import jax.numpy as jnp
+import optax
+from sbx.common.type_aliases import RLTrainState
+
+from sumo_acc.params import ACCParams
+from sumo_acc.rl.jax_env import reward
+from sumo_acc.rl.jax_policy import TorchDense
+
+if TYPE_CHECKING:  # jax_backend imports this module
+    from sumo_acc.rl.jax_backend import Batch
+
+TORCH_BN_MOMENTUM = 0.1  # torch.nn.BatchNorm1d's default, the SB3 backend's [-]
+TORCH_BN_EPS = 1e-5  # torch.nn.BatchNorm1d's default [-]
+
+
+class TorchBatchNorm(fnn.Module):
+    """torch's ``BatchNorm1d`` over the batch axis 0 (see the module docstring)."""
+
+    @fnn.compact
+    def __call__(self, x: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
+        n = x.shape[-1]
+        scale = self.param("scale", fnn.initializers.ones, (n,), jnp.float32)
+        bias = self.param("bias", fnn.initializers.zeros, (n,), jnp.float32)
+        mean = self.variable("batch_stats", "mean", jnp.zeros, (n,), jnp.float32)
+        var = self.variable("batch_stats", "var", jnp.ones, (n,), jnp.float32)
+        if not train:
+            return (x - mean.value) / jnp.sqrt(var.value + TORCH_BN_EPS) * scale + bias
+        mu = jnp.mean(x, axis=0)
+        biased = jnp.mean(jnp.square(x - mu), axis=0)
+        if not self.is_initializing():
+            m = x.shape[0]
+            unbiased = jax.lax.stop_gradient(biased * (m / (m - 1)))
+            mean.value = (1 - TORCH_BN_MOMENTUM) * mean.value + TORCH_BN_MOMENTUM * (
+                jax.lax.stop_gradient(mu)
+            )
+            var.value = (1 - TORCH_BN_MOMENTUM) * var.value + TORCH_BN_MOMENTUM * unbiased
+        return (x - mu) / jnp.sqrt(biased + TORCH_BN_EPS) * scale + bias
+
+
+class BNMLP(fnn.Module):
+    """Dense -> BN -> ReLU per hidden width, then a linear output (``l0``.., ``bn0``..)."""
+
+    widths: Sequence[int]  # hidden widths, then the output width
+
+    @fnn.compact
+    def __call__(self, x: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
+        for i, width in enumerate(self.widths):
+            x = TorchDense(width, name=f"l{i}")(x)
+            if i < len(self.widths) - 1:
+                x = fnn.relu(TorchBatchNorm(name=f"bn{i}")(x, train))
+        return x
+
+
+class BNActor(fnn.Module):
+    """The batch-norm actor on raw observations [e, e_v, a]; output in (-1, 1)."""
+
+    hidden: Sequence[int]
+    inv_scale: Sequence[float]
+
+    @fnn.compact
+    def __call__(self, obs: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
+        x = obs * jnp.asarray(self.inv_scale, jnp.float32)
+        return jnp.tanh(BNMLP((*self.hidden, 1), name="mu")(x, train))
+
+
+class BNCritic(fnn.Module):
+    """``n_critics`` batch-norm Q heads on [obs / scale, action], shape (n_critics, batch, 1)."""
+
+    hidden: Sequence[int]
+    inv_scale: Sequence[float]
+    n_critics: int = 1
+    reward_params: ACCParams | None = None  # set: the reward critic
+
+    @fnn.compact
+    def __call__(  # noqa: D102
+        self, obs: jax.Array, action: jax.Array, train: bool = False
+    ) -> jax.Array:
+        x = jnp.concatenate([obs * jnp.asarray(self.inv_scale, jnp.float32), action], axis=-1)
+        heads = [BNMLP((*self.hidden, 1), name=f"qf{i}")(x, train) for i in range(self.n_critics)]
+        q = jnp.stack(heads)
+        if self.reward_params is not None:
+            q = q + reward(obs, action, self.reward_params)[None, :, None]
+        return q
+
+
+def _with_stats(variables: Any, params: Any) -> dict[str, Any]:
+    return {"params": params, "batch_stats": variables["batch_stats"]}
+
+
+def _step(state: RLTrainState, grads: Any, stats: Any) -> RLTrainState:
+    """Adam on ``params`` (zero gradient on the statistics), then the new running statistics."""
+    full = {"params": grads, "batch_stats": jax.tree.map(jnp.zeros_like, stats)}
+    state = state.apply_gradients(grads=full)
+    return state.replace(params={"params": state.params["params"], "batch_stats": stats})
+
+
+def td_targets(actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float) -> jax.Array:
+    """``r + gamma min_i Q'_i(s', mu'(s'))`` with both targets in eval mode, shape (batch, 1).
+
+    SB3's target-policy noise for DDPG is clipped to 0, so none is added.
+    """
+    nxt_act = jnp.clip(actor.apply_fn(actor.target_params, batch.nxt), -1.0, 1.0)
+    q_next = jnp.min(critic.apply_fn(critic.target_params, batch.nxt, nxt_act), axis=0)
+    return jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
+
+
+def critic_update(
+    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float
+) -> tuple[RLTrainState, jax.Array]:
+    """The TD step with the critic in train mode; returns it and SBX's loss (0.5 MSE summed)."""
+    y = td_targets(actor, critic, batch, gamma)
+
+    def loss(p: Any) -> tuple[jax.Array, Any]:
+        q, new = critic.apply_fn(
+            _with_stats(critic.params, p), batch.obs, batch.act, train=True, mutable="batch_stats"
+        )
+        return 0.5 * jnp.sum(jnp.mean(jnp.square(y - q), axis=1)), new["batch_stats"]
+
+    (value, stats), grads = jax.value_and_grad(loss, has_aux=True)(critic.params["params"])
+    return _step(critic, grads, stats), value
+
+
+def actor_update(
+    actor: RLTrainState, critic: RLTrainState, batch: Batch
+) -> tuple[RLTrainState, jax.Array]:
+    """``-mean Q1(s, mu(s))``: the actor in train mode, the critic's BN in eval mode."""
+
+    def loss(p: Any) -> tuple[jax.Array, Any]:
+        act, new = actor.apply_fn(
+            _with_stats(actor.params, p), batch.obs, train=True, mutable="batch_stats"
+        )
+        return -jnp.mean(critic.apply_fn(critic.params, batch.obs, act)[0]), new["batch_stats"]
+
+    (value, stats), grads = jax.value_and_grad(loss, has_aux=True)(actor.params["params"])
+    return _step(actor, grads, stats), value
+
+
+def soft_update(state: RLTrainState, tau: float, soft_stats: bool) -> RLTrainState:
+    """Target weights moved by ``tau``; running statistics copied (or moved by ``tau`` too)."""
+    online, target = state.params, state.target_params
+    stats_rate = tau if soft_stats else 1.0
+    return state.replace(
+        target_params={
+            "params": optax.incremental_update(online["params"], target["params"], tau),
+            "batch_stats": optax.incremental_update(
+                online["batch_stats"], target["batch_stats"], stats_rate
+            ),
+        }
+    )
+
+
+def bn_update(
+    actor: RLTrainState,
+    critic: RLTrainState,
+    batch: Batch,
+    gamma: float,
+    tau: float,
+    soft_stats: bool = False,
+) -> tuple[RLTrainState, RLTrainState, jax.Array]:
+    """One DDPG update of batch-norm nets in SB3's order; (critic loss, actor loss) as SBX's."""
+    critic, critic_loss = critic_update(actor, critic, batch, gamma)
+    actor, actor_loss = actor_update(actor, critic, batch)
+    critic, actor = soft_update(critic, tau, soft_stats), soft_update(actor, tau, soft_stats)
+    return actor, critic, jnp.stack([critic_loss, actor_loss])
+
+
+def torch_bn_layers(module: Any) -> list[Any]:
+    """The ``BatchNorm1d`` layers of a torch module, in order (``bn0``, ``bn1``, ...)."""
+    from torch import nn
+
+    return [m for m in module.modules() if isinstance(m, nn.BatchNorm1d)]
+
+
+def bn_names(tree: Any, name: str) -> list[str]:
+    """The BN layer names of network ``name`` in a variable tree, in order ([] without BN)."""
+    layers = tree["params"][name]
+    return [f"bn{i}" for i in range(len(layers)) if f"bn{i}" in layers]
+
+
+def copy_bn_to_torch(tree: Any, name: str, layers: Sequence[Any]) -> None:
+    """Write network ``name``'s BN scale, bias and running statistics into torch ``layers``."""
+    import numpy as np
+    import torch as th
+
+    names = bn_names(tree, name)
+    if len(names) != len(layers):
+        raise ValueError(f"{name}: {len(names)} JAX BN layers, {len(layers)} torch BN layers")
+    for bn, layer in zip(names, layers, strict=True):
+        p, s = tree["params"][name][bn], tree["batch_stats"][name][bn]
+        for torch_value, value in (
+            (layer.weight, p["scale"]),
+            (layer.bias, p["bias"]),
+            (layer.running_mean, s["mean"]),
+            (layer.running_var, s["var"]),
+        ):
+            torch_value.copy_(th.as_tensor(np.asarray(value).copy()))
+
+
+def copy_bn_from_torch(tree: Any, name: str, layers: Sequence[Any]) -> None:
+    """Inverse of :func:`copy_bn_to_torch`, into ``tree`` (a mutable copy) in place."""
+    for i, layer in enumerate(layers):
+        tree["params"][name][f"bn{i}"] = {
+            "scale": jnp.asarray(layer.weight.detach().numpy()),
+            "bias": jnp.asarray(layer.bias.detach().numpy()),
+        }
+        tree["batch_stats"][name][f"bn{i}"] = {
+            "mean": jnp.asarray(layer.running_mean.detach().numpy()),
+            "var": jnp.asarray(layer.running_var.detach().numpy()),
+        }
