@@ -10,9 +10,16 @@ and optionally the other candidates of docs/rl.md, "Batch normalisation":
 
 Every ``--eval-every`` transitions it prints the mean validation cost (the 20 fixed states of
 ``train``), the fraction of saturated actions (|a| > 0.99) and the mean Q of the critic on a
-replay sample (rewards lie in [-1, 0], so Q must lie in [-1 / (1 - gamma), 0]). Usage::
+replay sample (rewards lie in [-1, 0], so Q must lie in [-1 / (1 - gamma), 0]).
+
+``--backend jax`` trains with the JAX backend's batch norm (docs/rl.md, "Batch norm in JAX"),
+variants ``fixed``, ``soft-stats`` (the fixed objective, targets' statistics soft-updated) and
+``no-bn``; SB3's train-mode objective (``sb3``) exists in the SB3 backend only. Its runs are one
+compiled call each, so the curve comes from their ``eval.csv`` and the markers from the final
+state's replay only (the other rows print nan). Usage::
 
     nice python benchmarks/bn_recipe.py --steps 40000 --seeds 0 1 --jobs 2 [--out runs/bn]
+    nice python benchmarks/bn_recipe.py --backend jax --variants fixed no-bn --out runs/bnj
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ from typing import Any
 import numpy as np
 
 VARIANTS = ("fixed", "sb3", "soft-stats", "no-bn")
+JAX_VARIANTS = ("fixed", "soft-stats", "no-bn")
 SATURATED = 0.99  # |action| above this is at the tanh bound
 
 
@@ -105,6 +113,53 @@ def _write_run(
     (run_dir / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
 
 
+def _jax_markers(run_dir: Path, seed: int) -> tuple[float, float]:
+    """:func:`_markers` of a JAX run's final state (``checkpoint_jax.npz``), eval mode."""
+    import jax.numpy as jnp
+
+    from sumo_acc.params import ACCParams
+    from sumo_acc.rl.config import TrainConfig
+    from sumo_acc.rl.jax_backend import JAX_STATE, Schedule, build_policy, initial_carry, load_carry
+
+    config = TrainConfig.from_dict(json.loads((run_dir / "config.json").read_text()))
+    params = ACCParams()
+    policy, key = build_policy(config, params)
+    c = load_carry(run_dir / JAX_STATE, initial_carry(policy, key, Schedule.of(config, params)))
+    idx = np.random.default_rng(seed).integers(0, int(c.size), 1000)
+    obs = jnp.asarray(np.asarray(c.replay.obs)[idx])
+    act = c.actor.apply_fn(c.actor.params, obs)
+    q = c.critic.apply_fn(c.critic.params, obs, act)[0]
+    return float(jnp.mean(jnp.abs(act) > SATURATED)), float(jnp.mean(q))
+
+
+def run_jax(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[str, Any]:
+    """:func:`run` on the JAX backend: one ``sumo-acc train --backend jax`` run per variant."""
+    import tempfile
+
+    from sumo_acc.rl.config import TrainConfig
+    from sumo_acc.rl.jax_train import train
+
+    config = TrainConfig(
+        total_steps=steps, seed=seed, batch_norm=variant != "no-bn", eval_every=eval_every
+    )
+    root = Path(out) if out else Path(tempfile.mkdtemp(prefix="bn_recipe_"))
+    run_dir = root / f"jax-{variant}-s{seed}"
+    t0 = time.perf_counter()
+    train(
+        config, run_dir, progress_bar=False, tensorboard=False, soft_stats=variant == "soft-stats"
+    )
+    wall = time.perf_counter() - t0
+    with (run_dir / "eval.csv").open() as fh:
+        rows = [line.split(",") for line in fh.read().splitlines()[1:]]
+    markers = _jax_markers(run_dir, seed)
+    curve = [(int(r[0]), float(r[2]), np.nan, np.nan) for r in rows[:-1]]
+    curve.append((int(rows[-1][0]), float(rows[-1][2]), *markers))
+    for step, cost, sat, q in curve:
+        print(f"{variant:<11} {seed:>4} {step:>7} {cost:9.2f} {sat:10.3f} {q:7.2f} {wall:7.0f}s")
+    sys.stdout.flush()
+    return {"variant": variant, "seed": seed, "curve": curve, "wall": wall}
+
+
 def run(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[str, Any]:
     """Train one variant and seed; the validation curve and markers at every evaluation.
 
@@ -154,15 +209,22 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=40_000)
     ap.add_argument("--eval-every", type=int, default=5_000)
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
-    ap.add_argument("--variants", nargs="+", choices=VARIANTS, default=["sb3", "fixed"])
+    ap.add_argument(
+        "--variants", nargs="+", choices=VARIANTS, help="default: sb3 fixed (jax: fixed no-bn)"
+    )
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (one thread each)")
     ap.add_argument("--out", default="", help="folder for each run's best model and curve")
+    ap.add_argument("--backend", choices=("sb3", "jax"), default="sb3")
     a = ap.parse_args()
+    a.variants = a.variants or (["fixed", "no-bn"] if a.backend == "jax" else ["sb3", "fixed"])
+    if a.backend == "jax" and not set(a.variants) <= set(JAX_VARIANTS):
+        ap.error(f"--backend jax: --variants from {', '.join(JAX_VARIANTS)} (got {a.variants})")
+    worker = run_jax if a.backend == "jax" else run
     # seed-major: with fewer jobs than runs, every variant's first seed finishes first
     jobs = [(v, s, a.steps, a.eval_every, a.out) for s in a.seeds for v in a.variants]
     print("variant     seed   steps  val_cost  saturated  mean_Q    wall")
     with ProcessPoolExecutor(max_workers=a.jobs) as pool:
-        results = list(pool.map(run, *zip(*jobs, strict=True)))
+        results = list(pool.map(worker, *zip(*jobs, strict=True)))
     for r in results:
         print(f"{r['variant']:<11} {r['seed']:>4}  wall {r['wall']:.0f} s")
     print("\nmean validation cost over seeds (min-max)")

@@ -157,9 +157,8 @@ def actor_update(
     """``-mean Q1(s, mu(s))``: the actor in train mode, the critic's BN in eval mode."""
 
     def loss(p: Any) -> tuple[jax.Array, Any]:
-        act, new = actor.apply_fn(
-            _with_stats(actor.params, p), batch.obs, train=True, mutable="batch_stats"
-        )
+        variables = _with_stats(actor.params, p)
+        act, new = actor.apply_fn(variables, batch.obs, train=True, mutable="batch_stats")
         return -jnp.mean(critic.apply_fn(critic.params, batch.obs, act)[0]), new["batch_stats"]
 
     (value, stats), grads = jax.value_and_grad(loss, has_aux=True)(actor.params["params"])

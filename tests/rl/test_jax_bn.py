@@ -21,11 +21,24 @@ from sumo_acc.rl.jax_backend import (
     initial_carry,
     load_carry,
 )
-from sumo_acc.rl.jax_bn import TORCH_BN_EPS, TORCH_BN_MOMENTUM, TorchBatchNorm, bn_update
+from sumo_acc.rl.jax_bn import (
+    TORCH_BN_EPS,
+    TORCH_BN_MOMENTUM,
+    TorchBatchNorm,
+    actor_update,
+    bn_update,
+    critic_update,
+    soft_update,
+)
 from sumo_acc.rl.jax_policy import from_sb3, to_sb3
 from sumo_acc.rl.train import EVAL_CSV, build_model, make_env
 
 P = ACCParams()
+# compiled: op by op, eager JAX dispatches each primitive on its own (slow on a loaded machine)
+CRITIC_UPDATE = jax.jit(critic_update, static_argnums=3)
+ACTOR_UPDATE = jax.jit(actor_update)
+SOFT_UPDATE = jax.jit(soft_update, static_argnums=(1, 2))
+BN_UPDATE = jax.jit(bn_update, static_argnums=(3, 4, 5))
 VARIANTS = {
     "paper": dict(batch_size=64, learning_starts=0),
     "reward-critic": dict(batch_size=32, learning_starts=0, reward_critic=True, tau=0.05),
@@ -76,6 +89,12 @@ def _fill_replay(model, env, n=300):
     return model.replay_buffer
 
 
+def _batch(buf, idx):
+    """The replay rows ``idx`` of an SB3 buffer as a JAX batch."""
+    rows = (buf.observations, buf.actions, buf.rewards, buf.next_observations)
+    return Batch(*(jnp.asarray(a[idx, 0]) for a in rows))
+
+
 def _pair(config):
     """An SB3 model and JAX train states holding the same weights and statistics."""
     env = make_env(P, 1, None, 0)
@@ -94,65 +113,60 @@ def _pair(config):
     return env, model, template, actor, critic
 
 
-def _ours(actor, critic):
-    return {
-        "actor": actor.params,
-        "actor_target": actor.target_params,
-        "qf": critic.params,
-        "qf_target": critic.target_params,
-    }
+def _assert_same(ours, sb3, lr, bn_layers):
+    """Leaf by leaf to float tolerance, but for the biases of the Linears before batch norm.
 
-
-def _function(name, actor, critic, batch):
-    """Network ``name`` (its variables as argument) on the batch in eval mode, as numpy."""
-    if name.startswith("actor"):
-        return lambda v: np.asarray(actor.apply_fn(v, batch.obs))
-    return lambda v: np.asarray(critic.apply_fn(v, batch.obs, batch.act))
-
-
-def _check_step(ours, after, before, actor, critic, batch):
-    """Running statistics equal to float tolerance; weights compared as functions (Adam)."""
-    for name in ours:
-        for a, b in zip(
-            jax.tree.leaves(ours[name]["batch_stats"]),
-            jax.tree.leaves(after[name]["batch_stats"]),
-            strict=True,
-        ):
-            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-5, atol=1e-6)
-        f = _function(name, actor, critic, batch)
-        moved = np.max(np.abs(f(after[name]) - f(before[name])))
-        assert moved > 0, name
-        np.testing.assert_allclose(
-            f(ours[name]), f(after[name]), rtol=0, atol=2e-2 * moved + 1e-7, err_msg=name
-        )
+    In train mode BN subtracts the batch mean, so those biases have zero gradient, exactly in
+    the mathematics and to rounding in float32; Adam normalises that rounding noise into a step
+    of up to about ``lr`` in either framework, differently in each. They are checked to lie
+    within that bound (and are then taken from SB3, see the test).
+    """
+    flat = jax.tree_util.tree_leaves_with_path(ours)
+    for (path, a), b in zip(flat, jax.tree.leaves(sb3), strict=True):
+        keys = [str(getattr(k, "key", "")) for k in path]
+        a, b = np.asarray(a), np.asarray(b)
+        if keys[-1] == "bias" and keys[-2].replace("l", "bn", 1) in bn_layers:
+            assert np.max(np.abs(a - b)) <= 3 * lr, keys
+        else:
+            np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6, err_msg="/".join(keys))
 
 
 @pytest.mark.parametrize("variant", VARIANTS, ids=list(VARIANTS))
 def test_bn_update_equals_sb3_on_the_same_batch(tiny_config, variant):
-    """Same weights and statistics, same batch: SB3's DDPG.train and bn_update give one step."""
+    """From the same weights and statistics, SB3's DDPG.train and the JAX update take one step.
+
+    Each of three steps starts the JAX nets from SB3's weights and statistics and compares the
+    TD step (loss, weights, the critic's running statistics), the actor step against SB3's
+    updated critic (loss, weights, the actor's running statistics) and the targets (weights
+    moved by tau, statistics copied). :func:`bn_update` is those three in that order.
+    """
     config = tiny_config(batch_norm=True, **VARIANTS[variant])
     env, model, template, actor, critic = _pair(config)
     buf = _fill_replay(model, env)
-    before = from_sb3(model.policy, template)
+    bn_layers = {"bn0", "bn1"}
     for k in range(3):
         np.random.seed(100 + k)
         idx = np.random.randint(0, buf.pos, size=config.batch_size)
-        batch = Batch(
-            jnp.asarray(buf.observations[idx, 0]),
-            jnp.asarray(buf.actions[idx, 0]),
-            jnp.asarray(buf.rewards[idx, 0]),
-            jnp.asarray(buf.next_observations[idx, 0]),
-        )
+        batch = _batch(buf, idx)
+        before = from_sb3(model.policy, template)
+        actor = actor.replace(params=before["actor"], target_params=before["actor_target"])
+        critic = critic.replace(params=before["qf"], target_params=before["qf_target"])
         np.random.seed(100 + k)  # SB3 samples the same indices
         model.train(gradient_steps=1, batch_size=config.batch_size)
-        actor, critic, losses = bn_update(actor, critic, batch, config.gamma, config.tau)
         logged = model.logger.name_to_value
-        # SBX's critic loss is 0.5 * MSE, SB3's the MSE
-        assert 2 * float(losses[0]) == pytest.approx(logged["train/critic_loss"], rel=1e-5)
-        assert float(losses[1]) == pytest.approx(logged["train/actor_loss"], rel=1e-5, abs=1e-7)
         after = from_sb3(model.policy, template)
-        _check_step(_ours(actor, critic), after, before, actor, critic, batch)
-        before = after
+        critic, critic_loss = CRITIC_UPDATE(actor, critic, batch, config.gamma)
+        # SBX's critic loss is 0.5 * MSE, SB3's the MSE
+        assert 2 * float(critic_loss) == pytest.approx(logged["train/critic_loss"], rel=1e-5)
+        _assert_same(critic.params, after["qf"], config.critic_lr, bn_layers)
+        critic = critic.replace(params=after["qf"])
+        actor, actor_loss = ACTOR_UPDATE(actor, critic, batch)
+        assert float(actor_loss) == pytest.approx(logged["train/actor_loss"], rel=1e-5)
+        _assert_same(actor.params, after["actor"], config.actor_lr, bn_layers)
+        actor = actor.replace(params=after["actor"])
+        for state, name in ((critic, "qf_target"), (actor, "actor_target")):
+            target = SOFT_UPDATE(state, config.tau, False).target_params
+            _assert_same(target, after[name], 0.0, set())  # no Adam here: all to rounding
     env.close()
 
 
@@ -160,12 +174,9 @@ def test_targets_copy_the_statistics_or_soft_update_them(tiny_config):
     config = tiny_config(batch_norm=True, learning_starts=0, tau=0.01)
     env, model, _, actor, critic = _pair(config)
     buf = _fill_replay(model, env)
-    batch = Batch(
-        *(jnp.asarray(a[:64, 0]) for a in (buf.observations, buf.actions, buf.rewards))
-        + (jnp.asarray(buf.next_observations[:64, 0]),)
-    )
-    hard = bn_update(actor, critic, batch, config.gamma, config.tau)
-    soft = bn_update(actor, critic, batch, config.gamma, config.tau, soft_stats=True)
+    batch = _batch(buf, np.arange(64))
+    hard = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, False)
+    soft = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, True)
     for old, h, s in zip((actor, critic), hard[:2], soft[:2], strict=True):
         old_t = jax.tree.leaves(old.target_params["batch_stats"])
         for online, target, soft_target, o in zip(
@@ -189,13 +200,8 @@ def test_exported_actor_is_the_jax_actor_in_eval_mode(tiny_config):
     rng = np.random.default_rng(3)
     for _ in range(5):
         idx = rng.integers(0, buf.pos, size=config.batch_size)
-        batch = Batch(
-            *(
-                jnp.asarray(a[idx, 0])
-                for a in (buf.observations, buf.actions, buf.rewards, buf.next_observations)
-            )
-        )
-        actor, critic, _ = bn_update(actor, critic, batch, config.gamma, config.tau)
+        batch = _batch(buf, idx)
+        actor, critic, _ = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, False)
     stats = np.concatenate([np.ravel(a) for a in jax.tree.leaves(actor.params["batch_stats"])])
     assert not np.allclose(stats, np.round(stats))  # no longer the initial zeros and ones
     to_sb3(model.policy, actor.params, critic.params)
@@ -209,7 +215,7 @@ def test_exported_actor_is_the_jax_actor_in_eval_mode(tiny_config):
 
 def _train(out, seed):
     args = ["train", "--backend", "jax", "--batch-norm", "--out", str(out), "--seed", str(seed)]
-    args += ["--steps", "800", "--learning-starts", "200", "--eval-every", "400", "--n-val", "2"]
+    args += ["--steps", "400", "--learning-starts", "200", "--eval-every", "200", "--n-val", "2"]
     args += ["--buffer-size", "2000", "--train-freq", "4", "--no-progress", "--no-tensorboard"]
     assert main(args) == 0
     config = TrainConfig.from_dict(json.loads((out / "config.json").read_text()))

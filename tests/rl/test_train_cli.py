@@ -57,7 +57,7 @@ def test_cli_trains_and_episode_accepts_drl(tmp_path, capsys):
 @pytest.mark.parametrize(
     "extra, message",
     [
-        ([], "no batch norm"),
+        (["--batch-norm", "--n-envs", "2"], "one env"),  # batch norm itself is accepted
         (["--no-batch-norm", "--algo", "td3"], "algo ddpg only"),
         (["--no-batch-norm", "--n-step", "3"], "1-step returns"),
         (["--no-batch-norm", "--train-freq", "3", "--eval-every", "1000"], "multiple of"),
