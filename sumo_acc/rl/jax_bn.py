@@ -18,8 +18,9 @@ after each hidden ``Linear`` of actor and critic, Linear -> BN -> ReLU) and its 
   too (``soft_stats``, the candidate of "The other candidates, measured").
 * Rollouts and validation call the nets without ``train``: eval mode, as SB3's ``predict``.
 
-:func:`torch_bn_layers` and :func:`copy_bn` carry the BN layers to and from the SB3 model, so
-the agent file (and the numpy actor folded from it) is the SB3 backend's.
+:func:`copy_bn_to_torch` and :func:`copy_bn_from_torch` carry the BN layers to and from the SB3
+model (for :func:`sumo_acc.rl.jax_policy.to_sb3` and ``from_sb3``), so the agent file (and the
+numpy actor folded from it) is the SB3 backend's.
 """
 
 from __future__ import annotations
