@@ -1,0 +1,235 @@
+"""Batch norm in the JAX backend against the SB3 backend's (docs/rl.md, "Batch norm in JAX")."""
+
+import json
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.logger import configure
+
+from sumo_acc.cli import main
+from sumo_acc.controllers.drl import numpy_actor
+from sumo_acc.params import ACCParams
+from sumo_acc.rl.config import TrainConfig
+from sumo_acc.rl.jax_backend import (
+    JAX_STATE,
+    Batch,
+    Schedule,
+    build_policy,
+    initial_carry,
+    load_carry,
+)
+from sumo_acc.rl.jax_bn import (
+    TORCH_BN_EPS,
+    TORCH_BN_MOMENTUM,
+    TorchBatchNorm,
+    actor_update,
+    bn_update,
+    critic_update,
+    soft_update,
+)
+from sumo_acc.rl.jax_policy import from_sb3, to_sb3
+from sumo_acc.rl.train import EVAL_CSV, build_model, make_env
+
+P = ACCParams()
+# compiled: op by op, eager JAX dispatches each primitive on its own (slow on a loaded machine)
+CRITIC_UPDATE = jax.jit(critic_update, static_argnums=3)
+ACTOR_UPDATE = jax.jit(actor_update)
+SOFT_UPDATE = jax.jit(soft_update, static_argnums=(1, 2))
+BN_UPDATE = jax.jit(bn_update, static_argnums=(3, 4, 5))
+VARIANTS = {
+    "paper": dict(batch_size=64, learning_starts=0),
+    "reward-critic": dict(batch_size=32, learning_starts=0, reward_critic=True, tau=0.05),
+}
+
+
+def test_batch_norm_layer_is_torchs_in_train_and_eval_mode():
+    rng = np.random.default_rng(0)
+    x = rng.normal(2.0, 3.0, size=(16, 5)).astype(np.float32)
+    torch_bn = th.nn.BatchNorm1d(5)
+    assert (torch_bn.momentum, torch_bn.eps) == (TORCH_BN_MOMENTUM, TORCH_BN_EPS)
+    with th.no_grad():
+        torch_bn.weight.copy_(th.as_tensor(rng.uniform(0.5, 2, 5).astype(np.float32)))
+        torch_bn.bias.copy_(th.as_tensor(rng.normal(size=5).astype(np.float32)))
+    layer = TorchBatchNorm()
+    variables = layer.init(jax.random.PRNGKey(0), jnp.asarray(x))
+    variables = {
+        "params": {
+            "scale": jnp.asarray(torch_bn.weight.detach().numpy()),
+            "bias": jnp.asarray(torch_bn.bias.detach().numpy()),
+        },
+        "batch_stats": variables["batch_stats"],
+    }
+    for _ in range(3):  # the running statistics move from their initial 0 and 1
+        y, new = layer.apply(variables, jnp.asarray(x), train=True, mutable="batch_stats")
+        variables = {**variables, "batch_stats": new["batch_stats"]}
+        y_torch = torch_bn.train()(th.as_tensor(x)).detach().numpy()
+        np.testing.assert_allclose(np.asarray(y), y_torch, rtol=1e-5, atol=1e-5)
+        x = x * 1.5 + 1.0
+    stats = variables["batch_stats"]
+    np.testing.assert_allclose(stats["mean"], torch_bn.running_mean.numpy(), rtol=1e-6)
+    np.testing.assert_allclose(stats["var"], torch_bn.running_var.numpy(), rtol=1e-6)
+    y_eval = layer.apply(variables, jnp.asarray(x))  # eval mode by default, as SB3's predict
+    expected = torch_bn.eval()(th.as_tensor(x)).detach().numpy()
+    np.testing.assert_allclose(np.asarray(y_eval), expected, rtol=1e-5, atol=1e-5)
+
+
+def _fill_replay(model, env, n=300):
+    """SB3's replay filled with real env transitions under random actions."""
+    rng = np.random.default_rng(1)
+    obs = env.reset()
+    for _ in range(n):
+        action = rng.uniform(-1, 1, size=(1, 1)).astype(np.float32)
+        nxt, reward, done, infos = env.step(action)
+        real_next = infos[0]["terminal_observation"][None] if done[0] else nxt
+        model.replay_buffer.add(obs, real_next, action, reward, done, infos)
+        obs = nxt
+    return model.replay_buffer
+
+
+def _batch(buf, idx):
+    """The replay rows ``idx`` of an SB3 buffer as a JAX batch."""
+    rows = (buf.observations, buf.actions, buf.rewards, buf.next_observations)
+    return Batch(*(jnp.asarray(a[idx, 0]) for a in rows))
+
+
+def _pair(config):
+    """An SB3 model and JAX train states holding the same weights and statistics."""
+    env = make_env(P, 1, None, 0)
+    model = build_model(config, env, P)
+    model.set_logger(configure(None, [""]))
+    policy, _ = build_policy(config, P)
+    template = {
+        "actor": policy.actor_state.params,
+        "actor_target": policy.actor_state.target_params,
+        "qf": policy.qf_state.params,
+        "qf_target": policy.qf_state.target_params,
+    }
+    trees = from_sb3(model.policy, template)
+    actor = policy.actor_state.replace(params=trees["actor"], target_params=trees["actor_target"])
+    critic = policy.qf_state.replace(params=trees["qf"], target_params=trees["qf_target"])
+    return env, model, template, actor, critic
+
+
+def _assert_same(ours, sb3, lr, bn_layers):
+    """Leaf by leaf to float tolerance, but for the biases of the Linears before batch norm.
+
+    In train mode BN subtracts the batch mean, so those biases have zero gradient, exactly in
+    the mathematics and to rounding in float32; Adam normalises that rounding noise into a step
+    of up to about ``lr`` in either framework, differently in each. They are checked to lie
+    within that bound (and are then taken from SB3, see the test).
+    """
+    flat = jax.tree_util.tree_leaves_with_path(ours)
+    for (path, a), b in zip(flat, jax.tree.leaves(sb3), strict=True):
+        keys = [str(getattr(k, "key", "")) for k in path]
+        a, b = np.asarray(a), np.asarray(b)
+        if keys[-1] == "bias" and keys[-2].replace("l", "bn", 1) in bn_layers:
+            assert np.max(np.abs(a - b)) <= 3 * lr, keys
+        else:
+            np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6, err_msg="/".join(keys))
+
+
+@pytest.mark.parametrize("variant", VARIANTS, ids=list(VARIANTS))
+def test_bn_update_equals_sb3_on_the_same_batch(tiny_config, variant):
+    """From the same weights and statistics, SB3's DDPG.train and the JAX update take one step.
+
+    Each of three steps starts the JAX nets from SB3's weights and statistics and compares the
+    TD step (loss, weights, the critic's running statistics), the actor step against SB3's
+    updated critic (loss, weights, the actor's running statistics) and the targets (weights
+    moved by tau, statistics copied). :func:`bn_update` is those three in that order.
+    """
+    config = tiny_config(batch_norm=True, **VARIANTS[variant])
+    env, model, template, actor, critic = _pair(config)
+    buf = _fill_replay(model, env)
+    bn_layers = {"bn0", "bn1"}
+    for k in range(3):
+        np.random.seed(100 + k)
+        idx = np.random.randint(0, buf.pos, size=config.batch_size)
+        batch = _batch(buf, idx)
+        before = from_sb3(model.policy, template)
+        actor = actor.replace(params=before["actor"], target_params=before["actor_target"])
+        critic = critic.replace(params=before["qf"], target_params=before["qf_target"])
+        np.random.seed(100 + k)  # SB3 samples the same indices
+        model.train(gradient_steps=1, batch_size=config.batch_size)
+        logged = model.logger.name_to_value
+        after = from_sb3(model.policy, template)
+        critic, critic_loss = CRITIC_UPDATE(actor, critic, batch, config.gamma)
+        # SBX's critic loss is 0.5 * MSE, SB3's the MSE
+        assert 2 * float(critic_loss) == pytest.approx(logged["train/critic_loss"], rel=1e-5)
+        _assert_same(critic.params, after["qf"], config.critic_lr, bn_layers)
+        critic = critic.replace(params=after["qf"])
+        actor, actor_loss = ACTOR_UPDATE(actor, critic, batch)
+        assert float(actor_loss) == pytest.approx(logged["train/actor_loss"], rel=1e-5)
+        _assert_same(actor.params, after["actor"], config.actor_lr, bn_layers)
+        actor = actor.replace(params=after["actor"])
+        for state, name in ((critic, "qf_target"), (actor, "actor_target")):
+            target = SOFT_UPDATE(state, config.tau, False).target_params
+            _assert_same(target, after[name], 0.0, set())  # no Adam here: all to rounding
+    env.close()
+
+
+def test_targets_copy_the_statistics_or_soft_update_them(tiny_config):
+    config = tiny_config(batch_norm=True, learning_starts=0, tau=0.01)
+    env, model, _, actor, critic = _pair(config)
+    buf = _fill_replay(model, env)
+    batch = _batch(buf, np.arange(64))
+    hard = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, False)
+    soft = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, True)
+    for old, h, s in zip((actor, critic), hard[:2], soft[:2], strict=True):
+        old_t = jax.tree.leaves(old.target_params["batch_stats"])
+        for online, target, soft_target, o in zip(
+            jax.tree.leaves(h.params["batch_stats"]),
+            jax.tree.leaves(h.target_params["batch_stats"]),
+            jax.tree.leaves(s.target_params["batch_stats"]),
+            old_t,
+            strict=True,
+        ):
+            assert np.array_equal(online, target)  # SB3's polyak_update(..., 1.0)
+            np.testing.assert_allclose(soft_target, o + config.tau * (online - o), rtol=1e-6)
+            assert not np.array_equal(online, o)
+    env.close()
+
+
+def test_exported_actor_is_the_jax_actor_in_eval_mode(tiny_config):
+    """After updates (statistics away from 0 and 1) the numpy actor equals the JAX forward."""
+    config = tiny_config(batch_norm=True, learning_starts=0)
+    env, model, _, actor, critic = _pair(config)
+    buf = _fill_replay(model, env)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        idx = rng.integers(0, buf.pos, size=config.batch_size)
+        batch = _batch(buf, idx)
+        actor, critic, _ = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, False)
+    stats = np.concatenate([np.ravel(a) for a in jax.tree.leaves(actor.params["batch_stats"])])
+    assert not np.allclose(stats, np.round(stats))  # no longer the initial zeros and ones
+    to_sb3(model.policy, actor.params, critic.params)
+    obs = rng.uniform(-5, 5, size=(50, 3)).astype(np.float32)
+    ours = np.asarray(actor.apply_fn(actor.params, jnp.asarray(obs)))
+    np.testing.assert_allclose(numpy_actor(model.policy)(obs), ours, rtol=1e-5, atol=1e-6)
+    sb3_action, _ = model.predict(obs, deterministic=True)  # SB3's eval-mode rollout action
+    np.testing.assert_allclose(sb3_action, ours, rtol=1e-5, atol=1e-6)
+    env.close()
+
+
+def _train(out, seed):
+    args = ["train", "--backend", "jax", "--batch-norm", "--out", str(out), "--seed", str(seed)]
+    args += ["--steps", "400", "--learning-starts", "200", "--eval-every", "200", "--n-val", "2"]
+    args += ["--buffer-size", "2000", "--train-freq", "4", "--no-progress", "--no-tensorboard"]
+    assert main(args) == 0
+    config = TrainConfig.from_dict(json.loads((out / "config.json").read_text()))
+    policy, key = build_policy(config, P)
+    carry = load_carry(out / JAX_STATE, initial_carry(policy, key, Schedule.of(config, P)))
+    return jax.tree.leaves(carry), (out / EVAL_CSV).read_text()
+
+
+def test_batch_norm_run_same_seed_is_bit_identical(tmp_path):
+    a, csv_a = _train(tmp_path / "a", 3)
+    b, csv_b = _train(tmp_path / "b", 3)
+    c, _ = _train(tmp_path / "c", 4)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    assert [r.split(",")[2] for r in csv_a.splitlines()] == [
+        r.split(",")[2] for r in csv_b.splitlines()
+    ]
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c, strict=True))
