@@ -8,6 +8,11 @@ the selection table and the test figures of sections 4.1-4.2 against IPO) and
 ``NAME_training.png`` (drawn by ``analysis/training_curve.py`` from the runs' CSV logs).
 
     python scripts/ship_agent.py RUN [RUN ...] --ipo-cache FILE [--name ddpg_com]
+        [--select grids --selection-ipo-cache agents/selection_ipo_reference.json]
+
+``--select grids`` picks, instead of the runs' best validated model, the snapshot (runs trained
+with ``--snapshots``) with the best selection score of ``sumo_acc.rl.evaluation`` (docs/rl.md,
+"Selection that predicts the grids"); the test grids still play no part in the choice.
 
 It lives in ``scripts/``, not ``analysis/``, because it evaluates the agent (runs episodes);
 analysis scripts only read stored results. (Agents shipped before the move record the command
@@ -25,15 +30,23 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_acc.controllers.drl import DRLController, load_policy, save_numpy_actor
+from sumo_acc.controllers.drl import DRLController, load_actor, load_policy, save_numpy_actor
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import GRIDS, SINGLE_X0
 from sumo_acc.paths import data_dir
 from sumo_acc.provenance import provenance
 from sumo_acc.report import training
-from sumo_acc.rl.evaluation import VALIDATION_SEED, validation_states
+from sumo_acc.rl.evaluation import (
+    SELECTION_SEED,
+    SELECTION_SIZE,
+    VALIDATION_SEED,
+    com_episode_costs,
+    selection_figures,
+    selection_states,
+    validation_states,
+)
 from sumo_acc.rl.reference import increase_pct, ipo_costs
-from sumo_acc.rl.train import row_cost
+from sumo_acc.rl.train import SNAPSHOTS, row_cost
 from sumo_acc.threads import single_threaded_blas
 
 
@@ -58,7 +71,40 @@ def summarise_run(run: Path) -> dict[str, object]:
         "steps_per_s": info["steps"] / info["wall_s"],  # wall clock, validations included
         "backend": info.get("backend", "sb3"),
         "interrupted": info["interrupted"],
+        "command": info.get("command", ""),
+        "agent_file": str(run / "best_model.zip"),
     }
+
+
+def select_snapshot(runs: list[dict[str, object]], sel_cache: Path) -> dict[str, object]:
+    """The run summary of the snapshot with the lowest selection score, over all ``runs``.
+
+    Its ``best_*`` fields become the snapshot's (step, wall time from ``eval.csv``, its val20
+    cost) and ``selection`` holds its selection figures [% over IPO].
+    """
+    states = selection_states()
+    ipo = {k: float(ipo_costs(x, sel_cache).mean()) for k, x in states.items()}
+    val = validation_states()
+    best: dict[str, object] | None = None
+    for summary in runs:
+        run = Path(str(summary["run"]))
+        walls = {int(r["steps"]): float(r["wall_s"]) for r in _eval_rows(run)}
+        for snap in sorted((run / SNAPSHOTS).glob("*.zip")):
+            actor = load_actor(snap)
+            figs = selection_figures(actor, states, ipo)
+            if best is None or figs["score"] < best["selection"]["score"]:  # type: ignore[index]
+                step = int(snap.stem.split("_")[0])
+                best = {
+                    **summary,
+                    "best_val_cost": float(com_episode_costs(actor, val).mean()),
+                    "best_step": step,
+                    "wall_s_at_best": walls[step],
+                    "agent_file": str(snap),
+                    "selection": {**figs, "snapshot": snap.name},
+                }
+    if best is None:
+        raise SystemExit("--select grids: no snapshots in the runs (train with --snapshots)")
+    return best
 
 
 def grid_figures(ctrl: DRLController, states: np.ndarray, cache: Path) -> dict[str, object]:
@@ -88,8 +134,8 @@ def per_e0(fig: dict[str, object]) -> dict[str, float]:
     return out
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Select, copy, evaluate, describe."""
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    """The command line."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", type=Path, nargs="+")
     ap.add_argument("--ipo-cache", type=Path, required=True)
@@ -102,31 +148,51 @@ def main(argv: list[str] | None = None) -> None:
         default=None,
         help="runs drawn in the training-curve PNG (default: all)",
     )
-    args = ap.parse_args(argv)
-    runs = [summarise_run(r) for r in args.runs]
-    chosen = min(runs, key=lambda r: r["best_val_cost"])
-    run = Path(chosen["run"])
-    out = data_dir("agents")
-    out.mkdir(exist_ok=True)
-    agent = out / f"{args.name}.zip"
-    shutil.copyfile(run / "best_model.zip", agent)
-    save_numpy_actor(load_policy(agent), agent)  # the torch-free actor DRLController loads
-    info = json.loads((run / "run.json").read_text())
-    with single_threaded_blas():
-        ctrl = DRLController(agent)
-        val = validation_states(info["validation"]["n"])
-        ipo_val = float(ipo_costs(val, args.ipo_cache).mean())
-        t0 = time.perf_counter()
-        figures = {
-            "single_x0": grid_figures(ctrl, np.array([SINGLE_X0]), args.ipo_cache),
-            "normal": grid_figures(ctrl, GRIDS["normal"].states(), args.ipo_cache),
-            "cutin": grid_figures(ctrl, GRIDS["cutin"].states(), args.ipo_cache),
-        }
-        eval_s = time.perf_counter() - t0
+    ap.add_argument(
+        "--select",
+        choices=("val20", "grids"),
+        default="val20",
+        help="val20: the runs' best validated model; grids: the best snapshot by selection score",
+    )
+    ap.add_argument(
+        "--selection-ipo-cache",
+        type=Path,
+        default=data_dir("agents") / "selection_ipo_reference.json",
+    )
+    return ap.parse_args(argv)
+
+
+def test_figures(agent: Path, ipo_cache: Path) -> tuple[dict[str, object], float]:
+    """The agent against IPO at x0 = [5, 5, 0] and on both grids, and the seconds it took."""
+    ctrl = DRLController(agent)
+    t0 = time.perf_counter()
+    figures = {
+        "single_x0": grid_figures(ctrl, np.array([SINGLE_X0]), ipo_cache),
+        "normal": grid_figures(ctrl, GRIDS["normal"].states(), ipo_cache),
+        "cutin": grid_figures(ctrl, GRIDS["cutin"].states(), ipo_cache),
+    }
+    eval_s = time.perf_counter() - t0
     figures["cutin_vs_ipo_pct_by_e0"] = per_e0(figures["cutin"])
     figures["normal_vs_ipo_pct_by_e0"] = per_e0(figures["normal"])
-    meta = {
-        "agent": agent.name,
+    return figures, eval_s
+
+
+def metadata(
+    args: argparse.Namespace,
+    runs: list[dict[str, object]],
+    chosen: dict[str, object],
+    figures: dict[str, object],
+    eval_s: float,
+) -> dict[str, object]:
+    """``NAME.json``: recipe, the chosen run and snapshot, selection, test figures, provenance."""
+    run = Path(str(chosen["run"]))
+    info = json.loads((run / "run.json").read_text())
+    val = validation_states(info["validation"]["n"])
+    ipo_val = float(ipo_costs(val, args.ipo_cache).mean())
+    best_val = float(chosen["best_val_cost"])  # type: ignore[arg-type]
+    grids = args.select == "grids"
+    return {
+        "agent": f"{args.name}.zip",
         "algo": info["config"]["algo"],
         "hyper_parameters": info["config"],
         "seed": chosen["seed"],
@@ -134,15 +200,25 @@ def main(argv: list[str] | None = None) -> None:
         "wall_s": chosen["wall_s_at_best"],
         "steps_per_s": chosen["steps_per_s"],
         "backend": chosen["backend"],
-        "training_run": {**chosen, "run": run.name},
+        "training_run": {
+            **chosen,
+            "run": run.name,
+            "agent_file": Path(str(chosen["agent_file"])).name,
+        },
         "validation": {
             "n": len(val),
             "seed": VALIDATION_SEED,
-            "cost": chosen["best_val_cost"],
+            "cost": best_val,
             "ipo_cost": ipo_val,
-            "vs_ipo_pct": 100 * (chosen["best_val_cost"] / ipo_val - 1),
+            "vs_ipo_pct": 100 * (best_val / ipo_val - 1),
         },
         "selection": [{**r, "run": Path(str(r["run"])).name} for r in runs],
+        "selected_by": {
+            "method": args.select,
+            "seed": SELECTION_SEED if grids else VALIDATION_SEED,
+            "states_per_grid_box": SELECTION_SIZE if grids else None,
+            **dict(chosen.get("selection", {})),  # type: ignore[call-overload]
+        },
         "test": {
             k: (
                 {kk: vv for kk, vv in v.items() if kk != "per_state"}
@@ -152,10 +228,30 @@ def main(argv: list[str] | None = None) -> None:
             for k, v in figures.items()
         },
         "test_eval_s": eval_s,
-        "command": args.command,
+        "command": args.command or "; ".join(str(r["command"]) for r in runs if r["command"]),
         "training_provenance": {"git_revision": info["git_revision"], "versions": info["versions"]},
         "shipping_provenance": provenance(),
     }
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Select, copy, evaluate, describe."""
+    args = parse_args(argv)
+    runs = [summarise_run(r) for r in args.runs]
+    with single_threaded_blas():
+        chosen = (
+            select_snapshot(runs, args.selection_ipo_cache)
+            if args.select == "grids"
+            else min(runs, key=lambda r: float(r["best_val_cost"]))  # type: ignore[arg-type]
+        )
+    out = data_dir("agents")
+    out.mkdir(exist_ok=True)
+    agent = out / f"{args.name}.zip"
+    shutil.copyfile(Path(str(chosen["agent_file"])), agent)
+    save_numpy_actor(load_policy(agent), agent)  # the torch-free actor DRLController loads
+    with single_threaded_blas():
+        figures, eval_s = test_figures(agent, args.ipo_cache)
+    meta = metadata(args, runs, chosen, figures, eval_s)
     agent.with_suffix(".json").write_text(json.dumps(meta, indent=2))
     (out / f"{args.name}_per_state.json").write_text(json.dumps(figures, indent=1))
     training.main(
@@ -167,11 +263,8 @@ def main(argv: list[str] | None = None) -> None:
             str(args.ipo_cache),
         ]
     )
-    print(
-        json.dumps(
-            {"chosen": chosen, "validation": meta["validation"], "test": meta["test"]}, indent=2
-        )
-    )
+    summary = {"chosen": chosen, "validation": meta["validation"], "test": meta["test"]}
+    print(json.dumps(summary, indent=2))
 
 
 if __name__ == "__main__":

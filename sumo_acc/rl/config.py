@@ -181,6 +181,9 @@ class TrainConfig:
     dead_zone: float = _f(0.0, "pinned actor's soft-threshold half-width, pre-tanh units", "-")
     reward_critic: bool = _f(False, "Q = known stage reward + learned remainder (ddpg/td3)")
     policy_avg: float = _f(0.0, "EMA decay per transition of an averaged actor; 0 = off", "-")
+    # Every validated actor kept for selection after the run (docs/rl.md, "Selection that
+    # predicts the grids"); changes no number of the training.
+    snapshots: bool = _f(False, "keep every validated actor (live, averaged) in OUT/snapshots/")
     # Domain randomisation (docs/rl.md, "The robust agent"; sumo_acc.rl.randomisation): the
     # defaults randomise nothing and leave the training as it was.
     rand_delay: tuple[float, float] = _f((0.0, 0.0), "per-episode actuation delay LOW HIGH", "s")

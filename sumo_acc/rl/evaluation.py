@@ -5,20 +5,28 @@ distribution (``TRAINING_RANGE``); it never contains the test grids of section 4
 in lockstep on one :class:`~sumo_acc.envs.com_env.CarFollowingEnv` per initial state so the policy
 is queried once per step for the whole batch. The cost is the unclipped episode cost of section 2
 (the sum of stage costs), i.e. the figure the tables compare with IPO.
+
+A second, larger set selects among a run's saved actors (docs/rl.md, "Selection that predicts
+the grids"): :func:`selection_states` draws states uniformly from the box of each test grid of
+section 4.2 (normal and cut-in), never the grid states themselves, and :func:`selection_figures`
+scores an actor on them against IPO, as the grids are scored.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
 from sumo_acc.envs.com_env import CarFollowingEnv
 from sumo_acc.model import com_step, cost_terms
-from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange
+from sumo_acc.params import GRIDS, TRAINING_RANGE, ACCParams, Grid, StateRange
 
 VALIDATION_SEED = 20_240_613  # fixed: the validation set is part of the method, not a knob
 VALIDATION_SIZE = 20
+
+SELECTION_SEED = 20_241_218  # fixed, like VALIDATION_SEED; drawn apart from the validation set
+SELECTION_SIZE = 100  # states per grid box
 
 BatchPolicy = Callable[[np.ndarray], np.ndarray]  # (n, 3) observations -> (n, 1) actions in [-1, 1]
 
@@ -104,3 +112,42 @@ def sb3_batch_policy(model: object) -> BatchPolicy:
         return action
 
     return act
+
+
+def grid_box(grid: Grid) -> StateRange:
+    """The smallest box [e, e_v, a] that holds every state of ``grid`` [m, m/s, m/s^2]."""
+    e, e_v, a = grid.e, grid.e_v, grid.a
+    return StateRange(e=(min(e), max(e)), e_v=(min(e_v), max(e_v)), a=(min(a), max(a)))
+
+
+def selection_states(n: int = SELECTION_SIZE, seed: int = SELECTION_SEED) -> dict[str, np.ndarray]:
+    """``n`` states per test grid, uniform in the grid's box (:func:`grid_box`), shape (n, 3).
+
+    One generator per grid, seeded ``seed + i`` in the order of ``GRIDS``, so a grid's states do
+    not change when another grid is added.
+    """
+    if n < 1:
+        raise ValueError(f"need at least one selection state per grid, got n={n}")
+    return {
+        name: grid_box(grid).sample(np.random.default_rng(seed + i), n)
+        for i, (name, grid) in enumerate(GRIDS.items())
+    }
+
+
+def selection_figures(
+    policy: BatchPolicy,
+    states: Mapping[str, np.ndarray],
+    ipo_mean: Mapping[str, float],
+    params: ACCParams | None = None,
+) -> dict[str, float]:
+    """Mean cost increase over IPO [%] per grid box, and ``"score"``, their mean.
+
+    ``ipo_mean`` is IPO's mean episode cost on the same states (``sumo_acc.rl.reference``); the
+    figure is the grids' ratio of averages (docs/rl.md, "Selection that predicts the grids").
+    """
+    out = {
+        name: 100.0 * (float(np.mean(com_episode_costs(policy, x, params))) / ipo_mean[name] - 1.0)
+        for name, x in states.items()
+    }
+    out["score"] = float(np.mean(list(out.values())))
+    return out

@@ -521,15 +521,19 @@ class Run:
 
     def validate(self, c: Carry, logger: Any) -> None:
         """Validate live (and averaged) actor, keep the best, append to ``eval.csv``."""
-        from sumo_acc.rl.train import BEST, EVAL_CSV, save_agent
+        from sumo_acc.rl.train import BEST, EVAL_CSV, save_agent, save_snapshot
 
         step = int(c.t)
         self.load(c, c.actor.params)
         cost = self.cost()
+        if self.config.snapshots:
+            save_snapshot(self.sb3, self.out_dir, step, "live")
         avg_cost = math.nan
         if self.config.policy_avg > 0:
             self.load(c, c.avg)
             avg_cost = self.cost()
+            if self.config.snapshots:
+                save_snapshot(self.sb3, self.out_dir, step, "avg")
             if avg_cost < min(cost, self.best):
                 self.best, self.best_step = avg_cost, step
                 save_agent(self.sb3, self.out_dir / BEST)
@@ -577,7 +581,7 @@ class Run:
     def write_run(self, c: Carry, interrupted: bool, compile_s: float) -> None:
         """``run.json``: the SB3 backend's record plus the backend and the JAX versions."""
         from sumo_acc.provenance import provenance
-        from sumo_acc.rl.train import EVAL_CSV, RUN_JSON
+        from sumo_acc.rl.train import EVAL_CSV, RUN_JSON, run_command
 
         path = self.out_dir / EVAL_CSV
         rows = path.read_text().splitlines()[1:] if path.exists() else []
@@ -597,6 +601,7 @@ class Run:
             "jit_compile_s": compile_s,
             "jax_versions": jax_versions(),
             "xla_flags": os.environ.get("XLA_FLAGS", ""),
+            "command": run_command(),
             **provenance(),
         }
         (self.out_dir / RUN_JSON).write_text(json.dumps(record, indent=2))

@@ -22,6 +22,8 @@ from __future__ import annotations
 import csv
 import json
 import math
+import shlex
+import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -146,6 +148,21 @@ def save_agent(model: BaseAlgorithm, path: Path) -> None:
     save_numpy_actor(model.policy, path)
 
 
+SNAPSHOTS = "snapshots"  # OUT/snapshots/: every validated actor when TrainConfig.snapshots
+
+
+def save_snapshot(model: BaseAlgorithm, out_dir: Path, step: int, which: str) -> Path:
+    """Keep the actor just validated as ``snapshots/<step>_<which>.zip`` (``live`` / ``avg``).
+
+    For selection after the run (docs/rl.md, "Selection that predicts the grids"); the zip is
+    an agent file like ``best_model.zip``, with its numpy actor beside it.
+    """
+    path = Path(out_dir) / SNAPSHOTS / f"{step:09d}_{which}.zip"
+    path.parent.mkdir(exist_ok=True)
+    save_agent(model, path)
+    return path
+
+
 def exploration_noise(
     config: TrainConfig, sigma: float, n_act: int, dt: float
 ) -> ActionNoise | None:
@@ -240,9 +257,11 @@ class ValidationCallback(BaseCallback):
         wall_before: float = 0.0,
         best: float = float("inf"),
         avg_decay: float = 0.0,
+        snapshots: bool = False,
     ) -> None:
         super().__init__(verbose=0)
         self.avg_decay = avg_decay
+        self.snapshots = snapshots
         self.average: ActorAverage | None = None
         self.out_dir = out_dir
         self.states = states
@@ -274,10 +293,14 @@ class ValidationCallback(BaseCallback):
         With an averaged actor both are validated and the better one is the candidate.
         """
         cost = self._cost()
+        if self.snapshots:
+            save_snapshot(self.model, self.out_dir, self.num_timesteps, "live")
         avg_cost = math.nan
         if self.average is not None:
             with self.average.swapped_in():
                 avg_cost = self._cost()
+                if self.snapshots:
+                    save_snapshot(self.model, self.out_dir, self.num_timesteps, "avg")
                 if avg_cost < min(cost, self.best):
                     self.best, self.best_step = avg_cost, self.num_timesteps
                     save_agent(self.model, self.out_dir / BEST)
@@ -359,9 +382,15 @@ def _write_run(
         "interrupted": interrupted,
         "torch_threads": th.get_num_threads(),
         "backend": "sb3",
+        "command": run_command(),
         **provenance(),
     }
     (out_dir / RUN_JSON).write_text(json.dumps(record, indent=2))
+
+
+def run_command() -> str:
+    """The command line of this process as a shell line (``run.json``'s ``command``, issue 13)."""
+    return shlex.join([Path(sys.argv[0]).name, *sys.argv[1:]])
 
 
 def prepare_out_dir(
@@ -452,6 +481,7 @@ def train(
         wall_before=float(prior.get("wall_s", 0.0)),
         best=float(prior.get("best_val_cost", float("inf"))),
         avg_decay=config.policy_avg,
+        snapshots=config.snapshots,
     )
     best_step = int(prior.get("best_step", -1))
     remaining = config.total_steps - model.num_timesteps

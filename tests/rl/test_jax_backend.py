@@ -11,13 +11,13 @@ from stable_baselines3.common.logger import configure
 
 from sumo_acc.cli import main
 from sumo_acc.controllers import make_controller
-from sumo_acc.controllers.drl import DRLConfig, numpy_actor
+from sumo_acc.controllers.drl import DRLConfig, load_actor, numpy_actor
 from sumo_acc.envs.com_env import CarFollowingEnv
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import TRAINING_RANGE, ACCParams
 from sumo_acc.rl import jax_env
 from sumo_acc.rl.config import TrainConfig
-from sumo_acc.rl.evaluation import episode_costs, validation_states
+from sumo_acc.rl.evaluation import com_episode_costs, episode_costs, validation_states
 from sumo_acc.rl.jax_backend import (
     JAX_STATE,
     Batch,
@@ -30,7 +30,15 @@ from sumo_acc.rl.jax_backend import (
     train_burst,
 )
 from sumo_acc.rl.jax_policy import from_sb3, to_sb3
-from sumo_acc.rl.train import BEST, CHECKPOINT, EVAL_CSV, RUN_JSON, build_model, make_env
+from sumo_acc.rl.train import (
+    BEST,
+    CHECKPOINT,
+    EVAL_CSV,
+    RUN_JSON,
+    SNAPSHOTS,
+    build_model,
+    make_env,
+)
 
 P = ACCParams()
 
@@ -331,3 +339,30 @@ def test_ctrl_c_stops_after_the_chunk_with_a_resumable_checkpoint(tmp_path):
     run = json.loads((out / RUN_JSON).read_text())
     assert run["interrupted"] and run["steps"] == report["steps"]
     assert int(_state(out).t) == report["steps"]
+
+
+SHIPPED_RECIPE = ("--lr-decay", "--noise-std", "0.2", "--tau", "0.005", "--actor-lr", "3e-4")
+
+
+def test_shipped_recipe_same_seed_same_curve_and_snapshots_change_nothing(tmp_path):
+    """The README recipe's options (lr decay, white noise, averaging): a run is reproducible,
+    and keeping snapshots does not change it; every snapshot scores what eval.csv says."""
+    plain = _run(tmp_path, "plain", "--seed", "3", *SHIPPED_RECIPE)
+    snap = _run(tmp_path, "snap", "--seed", "3", *SHIPPED_RECIPE, "--snapshots")
+    a, b = (jax.tree.leaves(_state(o)) for o in (plain, snap))
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    rows = _rows(snap / EVAL_CSV)
+    plain_rows = _rows(plain / EVAL_CSV)
+    assert [(r["val_cost"], r["val_cost_avg"]) for r in rows] == [
+        (r["val_cost"], r["val_cost_avg"]) for r in plain_rows
+    ]
+    files = sorted(p.name for p in (snap / SNAPSHOTS).glob("*.zip"))
+    assert files == [f"{int(r['steps']):09d}_{k}.zip" for r in rows for k in ("avg", "live")]
+    val = validation_states(2)
+    for r in rows:
+        for kind, column in (("live", "val_cost"), ("avg", "val_cost_avg")):
+            actor = load_actor(snap / SNAPSHOTS / f"{int(r['steps']):09d}_{kind}.zip")
+            assert com_episode_costs(actor, val).mean() == pytest.approx(float(r[column]), 1e-6)
+    run = json.loads((snap / RUN_JSON).read_text())
+    assert run["config"]["snapshots"] and run["command"]
+    assert not list(plain.glob(SNAPSHOTS))
