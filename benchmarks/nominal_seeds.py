@@ -31,6 +31,8 @@ RECIPES: dict[str, list[str]] = {
     "avg9999": ["--policy-avg", "0.9999"],
     "g995avg9999": ["--gamma", "0.995", "--policy-avg", "0.9999"],
     "batch1024": ["--batch-size", "1024"],
+    # polish the shipped agent: its actor, critic and targets, then small actor steps
+    "ft": ["--init-agent", "agents/ddpg_com.zip", "--actor-lr", "5e-5"],
 }
 
 

@@ -581,7 +581,7 @@ class Run:
     def write_run(self, c: Carry, interrupted: bool, compile_s: float) -> None:
         """``run.json``: the SB3 backend's record plus the backend and the JAX versions."""
         from sumo_acc.provenance import provenance
-        from sumo_acc.rl.train import EVAL_CSV, RUN_JSON, run_command
+        from sumo_acc.rl.train import EVAL_CSV, RUN_JSON, machine, run_command
 
         path = self.out_dir / EVAL_CSV
         rows = path.read_text().splitlines()[1:] if path.exists() else []
@@ -602,6 +602,7 @@ class Run:
             "jax_versions": jax_versions(),
             "xla_flags": os.environ.get("XLA_FLAGS", ""),
             "command": run_command(),
+            "machine": machine(),
             **provenance(),
         }
         (self.out_dir / RUN_JSON).write_text(json.dumps(record, indent=2))

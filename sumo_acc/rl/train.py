@@ -22,6 +22,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import platform
 import shlex
 import sys
 import time
@@ -383,6 +384,7 @@ def _write_run(
         "torch_threads": th.get_num_threads(),
         "backend": "sb3",
         "command": run_command(),
+        "machine": machine(),
         **provenance(),
     }
     (out_dir / RUN_JSON).write_text(json.dumps(record, indent=2))
@@ -391,6 +393,20 @@ def _write_run(
 def run_command() -> str:
     """The command line of this process as a shell line (``run.json``'s ``command``, issue 13)."""
     return shlex.join([Path(sys.argv[0]).name, *sys.argv[1:]])
+
+
+def machine() -> dict[str, str]:
+    """The platform a run computed on (``run.json``'s ``machine``).
+
+    A seed reproduces a JAX run bit for bit on one machine and software stack only: another
+    CPU or XLA version rounds differently and DDPG amplifies it (docs/rl.md, "Reproducibility").
+    """
+    cpu = ""
+    cpuinfo = Path("/proc/cpuinfo")
+    if cpuinfo.is_file():
+        names = [ln for ln in cpuinfo.read_text().splitlines() if ln.startswith("model name")]
+        cpu = names[0].split(":", 1)[1].strip() if names else ""
+    return {"platform": platform.platform(), "cpu": cpu or platform.processor()}
 
 
 def prepare_out_dir(

@@ -364,5 +364,5 @@ def test_shipped_recipe_same_seed_same_curve_and_snapshots_change_nothing(tmp_pa
             actor = load_actor(snap / SNAPSHOTS / f"{int(r['steps']):09d}_{kind}.zip")
             assert com_episode_costs(actor, val).mean() == pytest.approx(float(r[column]), 1e-6)
     run = json.loads((snap / RUN_JSON).read_text())
-    assert run["config"]["snapshots"] and run["command"]
+    assert run["config"]["snapshots"] and run["command"] and run["machine"]["platform"]
     assert not list(plain.glob(SNAPSHOTS))
