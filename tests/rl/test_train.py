@@ -261,3 +261,25 @@ def test_averaged_actor_is_validated_and_can_be_the_best(tiny_config, tmp_path):
     train(tiny_config(total_steps=600, batch_norm=False), tmp_path / "off", progress_bar=False)
     assert all(r["val_cost_avg"] == "" for r in _rows(tmp_path / "off" / EVAL_CSV))
     assert not (tmp_path / "off" / AVG).exists()
+
+
+def test_snapshots_keep_every_validated_actor_and_change_nothing(tiny_config, tmp_path):
+    from sumo_acc.controllers.drl import load_actor
+    from sumo_acc.rl.train import SNAPSHOTS
+
+    cfg = dict(total_steps=900, learning_starts=300, eval_every=300, batch_norm=False, seed=4)
+    kw = dict(progress_bar=False, tensorboard=False)
+    train(tiny_config(policy_avg=0.99, snapshots=True, **cfg), tmp_path / "s", **kw)
+    train(tiny_config(policy_avg=0.99, **cfg), tmp_path / "p", **kw)
+    rows = _rows(tmp_path / "s" / EVAL_CSV)
+    cols = [(r["val_cost"], r["val_cost_avg"]) for r in rows]
+    assert cols == [(r["val_cost"], r["val_cost_avg"]) for r in _rows(tmp_path / "p" / EVAL_CSV)]
+    snaps = tmp_path / "s" / SNAPSHOTS
+    for r in rows:
+        for kind, column in (("live", "val_cost"), ("avg", "val_cost_avg")):
+            actor = load_actor(snaps / f"{int(r['steps']):09d}_{kind}.zip")
+            cost = episode_costs(actor, validation_states(2)).mean()
+            assert cost == pytest.approx(float(r[column]), rel=1e-6)
+    assert len(list(snaps.glob("*.zip"))) == 2 * len(rows)
+    assert not (tmp_path / "p" / SNAPSHOTS).exists()
+    assert json.loads((tmp_path / "s" / RUN_JSON).read_text())["machine"]["platform"]
