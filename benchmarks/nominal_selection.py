@@ -130,20 +130,29 @@ def main(argv: list[str] | None = None) -> None:
         "--selection-ipo-cache", type=Path, default=Path("agents/selection_ipo_reference.json")
     )
     ap.add_argument("--csv", type=Path, default=None, help="write every snapshot's row here")
+    ap.add_argument(
+        "--rows", type=Path, nargs="*", default=[], help="rows scored before (--csv files), added"
+    )
     args = ap.parse_args(argv)
     runs = [r for r in args.runs if (r / SNAPSHOTS).is_dir()]
     with single_threaded_blas():
         rows = score_snapshots(runs, args.ipo_cache, args.selection_ipo_cache)
         ipo_val = float(ipo_costs(validation_states(), args.ipo_cache).mean())
+    for path in args.rows:
+        with path.open() as fh:
+            rows += [
+                {k: (v if k in ("run", "kind", "path") else float(v)) for k, v in r.items()}
+                for r in csv.DictReader(fh)
+            ]
     if args.csv:
         with args.csv.open("w", newline="") as fh:
             writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
             writer.writeheader()
             writer.writerows(rows)
-    print(f"{len(rows)} snapshots of {len(runs)} runs; IPO on val20 {ipo_val:.4f}")
+    print(f"{len(rows)} snapshots; IPO on val20 {ipo_val:.4f}")
     correlations(rows, ipo_val)
     picks(rows)
-    print(json.dumps({"snapshots": len(rows), "runs": [r.name for r in runs]}))
+    print(json.dumps({"snapshots": len(rows), "runs": sorted({str(r["run"]) for r in rows})}))
 
 
 if __name__ == "__main__":
