@@ -124,7 +124,7 @@ def picks(rows: list[dict]) -> None:
 def main(argv: list[str] | None = None) -> None:
     """Score, correlate, pick; write every row to ``--csv``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", type=Path, nargs="+")
+    ap.add_argument("runs", type=Path, nargs="*")
     ap.add_argument("--ipo-cache", type=Path, default=Path("agents/ddpg_com_ipo_reference.json"))
     ap.add_argument(
         "--selection-ipo-cache", type=Path, default=Path("agents/selection_ipo_reference.json")
