@@ -32,7 +32,7 @@ AGENTS: tuple[AgentEntry, ...] = (
     AgentEntry("ddpg_g995", "shipped recipe, gamma 0.995"),
     AgentEntry("ddpg_paper", "paper recipe (batch norm, fixed)"),
     AgentEntry("ddpg_robust", "robust"),
-    AgentEntry("ddpg_ft", "shipped agent fine-tuned, grid-box selection"),
+    AgentEntry("ddpg_ft", "ddpg_com fine-tuned, grid-box selection"),
 )
 DEFAULT_AGENT = "ddpg_com"  # what ``--controller drl`` without ``--agent`` loads
 

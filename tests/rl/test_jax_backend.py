@@ -1,7 +1,9 @@
 """The JAX backend against the SB3 reference: env, losses and updates, seeds, files, resume."""
 
 import csv
+import importlib.util
 import json
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -15,9 +17,16 @@ from sumo_acc.controllers.drl import DRLConfig, load_actor, numpy_actor
 from sumo_acc.envs.com_env import CarFollowingEnv
 from sumo_acc.experiment import com_episode
 from sumo_acc.params import TRAINING_RANGE, ACCParams
+from sumo_acc.paths import data_dir
 from sumo_acc.rl import jax_env
 from sumo_acc.rl.config import TrainConfig
-from sumo_acc.rl.evaluation import com_episode_costs, episode_costs, validation_states
+from sumo_acc.rl.evaluation import (
+    com_episode_costs,
+    episode_costs,
+    selection_figures,
+    selection_states,
+    validation_states,
+)
 from sumo_acc.rl.jax_backend import (
     JAX_STATE,
     Batch,
@@ -30,6 +39,7 @@ from sumo_acc.rl.jax_backend import (
     train_burst,
 )
 from sumo_acc.rl.jax_policy import from_sb3, to_sb3
+from sumo_acc.rl.reference import ipo_costs
 from sumo_acc.rl.train import (
     BEST,
     CHECKPOINT,
@@ -41,6 +51,7 @@ from sumo_acc.rl.train import (
 )
 
 P = ACCParams()
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_jax_env_transitions_equal_the_gym_env():
@@ -366,3 +377,17 @@ def test_shipped_recipe_same_seed_same_curve_and_snapshots_change_nothing(tmp_pa
     run = json.loads((snap / RUN_JSON).read_text())
     assert run["config"]["snapshots"] and run["command"] and run["machine"]["platform"]
     assert not list(plain.glob(SNAPSHOTS))
+    # scripts/ship_agent.py --select grids takes the snapshot of the lowest selection score
+    spec = importlib.util.spec_from_file_location("ship_agent", ROOT / "scripts" / "ship_agent.py")
+    ship = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ship)
+    cache = data_dir("agents") / "selection_ipo_reference.json"
+    chosen = ship.select_snapshot([ship.summarise_run(snap)], cache)
+    states = selection_states()
+    ipo = {k: float(ipo_costs(x, cache).mean()) for k, x in states.items()}
+    scores = {
+        p.name: selection_figures(load_actor(p), states, ipo)["score"]
+        for p in (snap / SNAPSHOTS).glob("*.zip")
+    }
+    assert chosen["selection"]["snapshot"] == min(scores, key=scores.get)
+    assert chosen["agent_file"] == str(snap / SNAPSHOTS / min(scores, key=scores.get))
