@@ -10,7 +10,13 @@ whole plan (the first version) beside the default plan_trust (section 6.2, "Plan
 measured in the same run. Then SUMO's own ACC, CACC and Plexe CC models in SUMO's dynamics
 behind the same dip (section 6.4). Figures go to ``--out``.
 
-Usage: ``nice python benchmarks/platoon_string.py [--sizes 5 10] [--out /tmp/platoon_string]``.
+``--why-drl`` (section 6.5) measures instead the closed-loop frequency response |G(jw)| from
+predecessor to follower speed of one COM follower behind a sinusoidal lead (0.5 m/s, 20 m/s
+mean) for linear, mpc and drl with each shipped agent, the linear one beside its computed
+sup |G_d| curve (the check of the measurement), and each agent's largest ratio behind the dip.
+
+Usage: ``nice python benchmarks/platoon_string.py [--sizes 5 10] [--out /tmp/platoon_string]
+[--why-drl]``.
 """
 
 from __future__ import annotations
@@ -57,12 +63,59 @@ def _plan_trust_baseline(study: StringStudy) -> None:
         )
 
 
+WHY_W = (0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.5)  # [rad/s]
+
+
+def _why_drl(study: StringStudy) -> None:
+    """Measured |G(jw)| of every controller, the linear one against its transfer function."""
+    import numpy as np
+
+    from sumo_acc.controllers import controller_config, make_controller
+    from sumo_acc.params import ACCParams
+    from sumo_acc.string_stability import discrete_acc_transfer, measured_gain, simulate_platoon
+
+    p = ACCParams()
+    agents = project_root() / "agents"
+    cases = [("linear", {}), ("mpc", {"horizon": 5.0})] + [
+        ("drl", {"agent": agents / f"{a}.zip"})
+        for a in ("ddpg_com", "ddpg_g995", "ddpg_paper", "ddpg_robust")
+    ]
+    steps = round(study.duration / p.dt)
+    speeds = study.disturbance.speeds(study.v0, p.dt, steps)
+    lead_s = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * p.dt)])
+    print("w [rad/s]:            " + " ".join(f"{w:7.2f}" for w in WHY_W) + " | dip L2 ratio")
+    for kind, fields in cases:
+        t0 = time.perf_counter()
+        gains, sat = [], 0
+        for w in WHY_W:
+            g, s = measured_gain([make_controller(controller_config(kind, **fields), p)], w, p)
+            gains.append(float(g[0]))
+            sat += s
+        ctrls = [make_controller(controller_config(kind, **fields), p) for _ in range(study.n)]
+        dip = simulate_platoon(lead_s + 1000.0, speeds, study.n, p, controllers=ctrls)
+        e_l2 = np.sqrt(np.trapezoid(dip.e[1:] ** 2, dip.t, axis=1))
+        name = kind + (f" {fields['agent'].stem}" if "agent" in fields else "")
+        print(
+            f"{name:21s} " + " ".join(f"{g:7.4f}" for g in gains) + f" | "
+            f"{(e_l2[1:] / e_l2[:-1]).max():.3f} (saturated car-steps {sat + dip.saturated}, "
+            f"{time.perf_counter() - t0:.0f} s)"
+        )
+        if kind == "linear":
+            g_d = np.abs(discrete_acc_transfer(np.array(WHY_W), ctrls[0].config, p))
+            print(f"{'linear |G_d| computed':21s} " + " ".join(f"{g:7.4f}" for g in g_d))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[5, 10])
     ap.add_argument("--out", type=Path, default=Path("/tmp/platoon_string"))
+    ap.add_argument("--why-drl", action="store_true", help="the frequency responses (6.5)")
     args = ap.parse_args()
     print(f"load average at start: {os.getloadavg()}")
+    if args.why_drl:
+        _why_drl(replace(StringStudy(), n=args.sizes[0]))
+        print(f"load average at end: {os.getloadavg()}")
+        return
     for n in args.sizes:
         study = replace(StringStudy(), n=n)
         t0 = time.perf_counter()

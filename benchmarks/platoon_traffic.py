@@ -1,15 +1,16 @@
 """Leader changes per controlled car in mixed traffic, against the same platoon without traffic.
 
-Runs ``routes/mixed5.rou.xml`` (docs/traffic.md, "Mixed traffic": five controlled cars in the
-highway's left lane at 25 m/s, human drivers and trucks in the right lane changing into the
-platoon's gaps by SUMO's LC2013) for 10 minutes per seed (SUMO's seed is the episode seed),
-with the route file's controllers, and prints per car and seed the leader changes per 10 min
-against the target of 3, the collisions by fault, and the run's wall time. The baseline,
-measured in the same run, is the same file with the right lane's traffic removed: no leader
-changes. The right lane's density is computed from the file (vehicles per km at t = 0, the
-flow in veh/h).
+Runs ``routes/mixed5_onramps.rou.xml`` (docs/traffic.md, "Mixed traffic": five controlled cars
+in the right lane of a motorway with an on-ramp every 1.5 km, ramp traffic merging into the
+platoon's gaps by SUMO's LC2013) or another platoon route file (``--route``, e.g.
+``routes/mixed5.rou.xml``) for 10 minutes per seed (SUMO's seed is the episode seed), with the
+route file's controllers, and prints per car and seed the leader changes per 10 min against the
+target of 3, the collisions by fault, and the run's wall time; then per car the median and the
+minimum over the seeds. The baseline, measured in the same run, is the same file with its
+background traffic removed: no leader changes. The density is computed from the file
+(background vehicles per km at t = 0, the flows' total in veh/h).
 
-Usage: ``nice python benchmarks/platoon_traffic.py [--seeds 0 1 2 3] [--duration 600]``.
+Usage: ``nice python benchmarks/platoon_traffic.py [--seeds 0 1 2 3 4] [--duration 600]``.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import statistics
 import tempfile
 import time
 import xml.etree.ElementTree as ET
@@ -72,19 +74,24 @@ def run(route: Path, seed: int) -> tuple[dict[str, float], dict, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--route", type=Path, default=project_root() / "routes" / "mixed5.rou.xml")
-    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
+    default = project_root() / "routes" / "mixed5_onramps.rou.xml"
+    ap.add_argument("--route", type=Path, default=default)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     ap.add_argument("--duration", type=float, default=600.0)
     args = ap.parse_args()
     print(f"load average at start: {os.getloadavg()}")
     per_km, flow = density(args.route)
     print(f"{args.route.name}: background {per_km:.1f} veh/km at t = 0, flows {flow:.0f} veh/h")
+    per_car: dict[str, list[float]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         full = variant(args.route, Path(tmp), args.duration, True)
         empty = variant(args.route, Path(tmp), args.duration, False)
         for seed in args.seeds:
             for name, route in (("baseline (no traffic)", empty), ("mixed traffic", full)):
                 rates, s, wall = run(route, seed)
+                if route is full:
+                    for v, r in rates.items():
+                        per_car.setdefault(v, []).append(r)
                 cars = " ".join(f"{v} {r:4.1f}" for v, r in rates.items())
                 low = sum(r < TARGET for r in rates.values())
                 print(
@@ -94,7 +101,20 @@ def main() -> None:
                     f"background-fault {s['collisions_background_fault']}, background "
                     f"{s['background_collisions']} | {s['status']} | wall {wall:.1f} s"
                 )
+    _over_seeds(per_car)
     print(f"load average at end: {os.getloadavg()}")
+
+
+def _over_seeds(per_car: dict[str, list[float]]) -> None:
+    """Per car: the median and the minimum over the seeds of the leader changes per 10 min."""
+    print(f"mixed traffic over {len(next(iter(per_car.values())))} seeds, per 10 min:")
+    for v, rates in per_car.items():
+        med, low = statistics.median(rates), min(rates)
+        print(
+            f"  {v}: median {med:4.1f}, min {low:4.1f} (target {TARGET:g}: median "
+            f"{'met' if med >= TARGET else 'missed'}, every seed "
+            f"{'met' if low >= TARGET else 'missed'})"
+        )
 
 
 if __name__ == "__main__":

@@ -10,10 +10,12 @@ gains are in docs/platoons.md section 3 (:mod:`sumo_acc.controllers.linear`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from sumo_acc.controllers.base import Controller
 from sumo_acc.controllers.linear import LinearACC, LinearACCConfig
 from sumo_acc.errors import UserInputError
 from sumo_acc.model import affine_map, ego_step, gap_error
@@ -233,11 +235,14 @@ def simulate_platoon(
     config: LinearACCConfig | None = None,
     delay: float = 0.0,
     length: float = 5.0,
+    controllers: Sequence[Controller] | None = None,
 ) -> PlatoonRun:
     """``n_cars`` COM plants (:class:`~sumo_acc.plants.com.COMPlant`) each run by a LinearACC.
 
     The lead's samples are given; the followers start at equilibrium behind it (e = 0, lead's
-    speed, a = 0). ``length`` [m] is every car's length.
+    speed, a = 0). ``length`` [m] is every car's length. ``controllers`` (one per car, each
+    fed the exact state) replace the LinearACCs of ``config``; ``saturated`` then counts the
+    commands at u_min or u_max.
     """
     if len(lead_s) != len(lead_v) or len(lead_v) < 2:
         raise UserInputError(
@@ -247,7 +252,13 @@ def simulate_platoon(
         raise UserInputError(f"n_cars must be an integer >= 1, got {n_cars!r}")
     steps = len(lead_v)
     t = np.arange(steps) * params.dt
-    cars = [LinearACC(params, config) for _ in range(n_cars)]
+    cars = list(controllers) if controllers is not None else []
+    if controllers is None:
+        cars = [LinearACC(params, config) for _ in range(n_cars)]
+    if len(cars) != n_cars:
+        raise UserInputError(f"controllers has {len(cars)} entries, n_cars is {n_cars}")
+    for c in cars:
+        c.reset()
     plants = [COMPlant(params, delay) for _ in range(n_cars)]
     s = np.full((n_cars + 1, steps), np.nan)
     v, e, u = s.copy(), s.copy(), s.copy()
@@ -264,7 +275,10 @@ def simulate_platoon(
             x = np.array([e[i, k], v[i - 1, k] - v[i, k], ego[i - 1].a])
             u[i, k] = ctrl.act(Observation.exact(x))
             ego[i - 1] = plant.step(u[i, k])
-    return PlatoonRun(t, v, e, u, sum(c.saturated for c in cars))
+    if controllers is None:
+        return PlatoonRun(t, v, e, u, sum(c.saturated for c in cars))  # type: ignore[attr-defined]
+    at_bound = (u[1:] >= params.u_max - 1e-9) | (u[1:] <= params.u_min + 1e-9)
+    return PlatoonRun(t, v, e, u, int(at_bound.sum()))
 
 
 def sinusoid_amplitude(t: np.ndarray, x: np.ndarray, w: float) -> np.ndarray:
@@ -272,3 +286,29 @@ def sinusoid_amplitude(t: np.ndarray, x: np.ndarray, w: float) -> np.ndarray:
     basis = np.column_stack([np.ones_like(t), np.sin(w * t), np.cos(w * t)])
     coef, *_ = np.linalg.lstsq(basis, np.atleast_2d(x).T, rcond=None)
     return np.hypot(coef[1], coef[2])
+
+
+def measured_gain(
+    controllers: Sequence[Controller],
+    w: float,
+    params: ACCParams,
+    amplitude: float = 0.5,
+    v0: float = 20.0,
+    settle: int = 3,
+    periods: int = 3,
+) -> tuple[np.ndarray, int]:
+    """|V_i / V_{i-1}| at ``w`` [rad/s] measured in a COM platoon of ``controllers``.
+
+    The lead runs ``v0`` + ``amplitude`` sin(w t) [m/s] (:func:`sinusoid_lead`); after
+    ``settle`` periods the last ``periods`` are fitted (:func:`sinusoid_amplitude`) for every
+    car's speed, so entry i - 1 is car i's amplitude over car i - 1's (docs/platoons.md
+    section 6.5). Also returns the saturated car-steps (0: the measurement is linear in u).
+    """
+    period = 2 * math.pi / w
+    steps = round((settle + periods) * period / params.dt) + 1
+    t = np.arange(steps) * params.dt
+    lead_s, lead_v = sinusoid_lead(t, v0, amplitude, w)
+    run = simulate_platoon(lead_s, lead_v, len(controllers), params, controllers=controllers)
+    keep = t >= settle * period
+    amp = sinusoid_amplitude(t[keep], run.v[:, keep], w)
+    return amp[1:] / amp[:-1], run.saturated

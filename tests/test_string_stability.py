@@ -185,3 +185,32 @@ def test_unstable_gains_amplify_a_speed_dip_down_the_platoon():
         assert acc_string_stable(config, params.t_g, params.tau) is stable
         assert bool(speed_deviation_ratios(run.v).max() <= 1.0) is stable
         assert res.stable is stable
+
+
+@pytest.mark.parametrize("w", [0.1, 0.5])
+def test_measured_gain_of_the_linear_acc_is_its_transfer_function(w: float) -> None:
+    """The sinusoid fit of simulated speeds recovers |G_d(jw)| of the sampled loop."""
+    from sumo_acc.controllers.linear import LinearACC
+    from sumo_acc.string_stability import measured_gain
+
+    params = ACCParams()
+    config = LinearACCConfig(k_e=0.3, k_v=0.6, k_a=0.0)  # |G_d| > 1 at 0.1 rad/s, < 1 at 0.5
+    gains, saturated = measured_gain([LinearACC(params, config) for _ in range(2)], w, params)
+    expected = abs(discrete_acc_transfer(np.array([w]), config, params)[0])
+    assert saturated == 0
+    assert gains == pytest.approx([expected, expected], rel=1e-3)
+
+
+def test_simulate_platoon_with_given_controllers_is_the_default_run() -> None:
+    from sumo_acc.controllers.linear import LinearACC
+
+    params = ACCParams()
+    t = np.arange(200) * params.dt
+    s, v = sinusoid_lead(t, 20.0, 1.0, 0.5)
+    default = simulate_platoon(s, v, 3, params)
+    given = simulate_platoon(s, v, 3, params, controllers=[LinearACC(params) for _ in range(3)])
+    np.testing.assert_array_equal(default.v, given.v)
+    np.testing.assert_array_equal(default.u, given.u)
+    assert given.saturated == default.saturated
+    with pytest.raises(UserInputError, match="controllers has 2 entries, n_cars is 3"):
+        simulate_platoon(s, v, 3, params, controllers=[LinearACC(params)] * 2)

@@ -88,6 +88,46 @@ def test_platoon_over_several_edges(tmp_path, name, edges, lanes):
     assert res.columns["s_ego"][0, -1] > platoon.scenario.network.edges[edges[0]][0]
 
 
+def test_onramps_net_matches_a_fresh_netconvert_build(tmp_path):
+    import subprocess
+
+    from sumo_acc.traffic.session import sumo_binary, sumo_env
+
+    out = tmp_path / "rebuilt.net.xml"
+    cmd = [sumo_binary("netconvert"), "-c", NETWORKS / "onramps.netccfg", "--output-file", out]
+    subprocess.run([str(c) for c in cmd], env=sumo_env(), check=True, capture_output=True)
+    canonical = [
+        [(el.tag, sorted(el.attrib.items())) for el in ET.parse(f).getroot().iter()]
+        for f in (out, NETWORKS / "onramps.net.xml")
+    ]
+    assert canonical[0] == canonical[1]
+
+
+def test_ramp_traffic_merges_into_the_platoon_which_keeps_its_lane(tmp_path):
+    """mixed5_onramps: ramp cars leave the acceleration lane into the platoon's gaps (SUMO's own
+    decisions) and pass on the left; every controlled car stays in the motorway's right lane."""
+    text = route_text("mixed5_onramps").replace(
+        '<param key="duration" value="600"/>', '<param key="duration" value="30"/>'
+    )
+    net = NETWORKS / "onramps.net.xml"
+    route = write_route(
+        tmp_path, text.replace('value="../networks/onramps.net.xml"', f'value="{net}"')
+    )
+    platoon = load_platoon(route)
+    assert len(platoon.scenario.ego.edges) == 23  # m0, then eleven merge zones and main edges
+    fcd = tmp_path / "fcd.xml"
+    res = sumo_platoon_episode(
+        platoon, _linear(platoon), seed=0, sumo_options={"fcd-output": str(fcd)}
+    )
+    assert res.summary["status"] == "ok" and res.summary["collisions_controlled_fault"] == 0
+    ramp_cars = {c.new for c in res.leader_log if c.new.startswith("rf1.")}
+    assert ramp_cars, "no car from the first ramp became a controlled car's leader"
+    left = [c for c in res.leader_log if c.old in ramp_cars]  # it moved on: another change
+    assert left and all(c.new != c.old for c in left)
+    for lanes in _lanes(fcd, res.vehicles).values():
+        assert lanes <= {"m0_0", "z1_1", "m1_0"} and "m0_0" in lanes
+
+
 def test_one_edge_is_still_required_for_one_ego(tmp_path):
     from sumo_acc.traffic.scenario import load_scenario
 

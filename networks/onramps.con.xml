@@ -1,0 +1,60 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Lane-to-lane connections: each ramp feeds its merge zone's lane 0, which ends; the motorway's
+     lanes 0 and 1 run through each merge zone as its lanes 1 and 2. -->
+<connections xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/connections_file.xsd">
+    <connection from="ramp1" to="z1" fromLane="0" toLane="0"/>
+    <connection from="m0" to="z1" fromLane="0" toLane="1"/>
+    <connection from="m0" to="z1" fromLane="1" toLane="2"/>
+    <connection from="z1" to="m1" fromLane="1" toLane="0"/>
+    <connection from="z1" to="m1" fromLane="2" toLane="1"/>
+    <connection from="ramp2" to="z2" fromLane="0" toLane="0"/>
+    <connection from="m1" to="z2" fromLane="0" toLane="1"/>
+    <connection from="m1" to="z2" fromLane="1" toLane="2"/>
+    <connection from="z2" to="m2" fromLane="1" toLane="0"/>
+    <connection from="z2" to="m2" fromLane="2" toLane="1"/>
+    <connection from="ramp3" to="z3" fromLane="0" toLane="0"/>
+    <connection from="m2" to="z3" fromLane="0" toLane="1"/>
+    <connection from="m2" to="z3" fromLane="1" toLane="2"/>
+    <connection from="z3" to="m3" fromLane="1" toLane="0"/>
+    <connection from="z3" to="m3" fromLane="2" toLane="1"/>
+    <connection from="ramp4" to="z4" fromLane="0" toLane="0"/>
+    <connection from="m3" to="z4" fromLane="0" toLane="1"/>
+    <connection from="m3" to="z4" fromLane="1" toLane="2"/>
+    <connection from="z4" to="m4" fromLane="1" toLane="0"/>
+    <connection from="z4" to="m4" fromLane="2" toLane="1"/>
+    <connection from="ramp5" to="z5" fromLane="0" toLane="0"/>
+    <connection from="m4" to="z5" fromLane="0" toLane="1"/>
+    <connection from="m4" to="z5" fromLane="1" toLane="2"/>
+    <connection from="z5" to="m5" fromLane="1" toLane="0"/>
+    <connection from="z5" to="m5" fromLane="2" toLane="1"/>
+    <connection from="ramp6" to="z6" fromLane="0" toLane="0"/>
+    <connection from="m5" to="z6" fromLane="0" toLane="1"/>
+    <connection from="m5" to="z6" fromLane="1" toLane="2"/>
+    <connection from="z6" to="m6" fromLane="1" toLane="0"/>
+    <connection from="z6" to="m6" fromLane="2" toLane="1"/>
+    <connection from="ramp7" to="z7" fromLane="0" toLane="0"/>
+    <connection from="m6" to="z7" fromLane="0" toLane="1"/>
+    <connection from="m6" to="z7" fromLane="1" toLane="2"/>
+    <connection from="z7" to="m7" fromLane="1" toLane="0"/>
+    <connection from="z7" to="m7" fromLane="2" toLane="1"/>
+    <connection from="ramp8" to="z8" fromLane="0" toLane="0"/>
+    <connection from="m7" to="z8" fromLane="0" toLane="1"/>
+    <connection from="m7" to="z8" fromLane="1" toLane="2"/>
+    <connection from="z8" to="m8" fromLane="1" toLane="0"/>
+    <connection from="z8" to="m8" fromLane="2" toLane="1"/>
+    <connection from="ramp9" to="z9" fromLane="0" toLane="0"/>
+    <connection from="m8" to="z9" fromLane="0" toLane="1"/>
+    <connection from="m8" to="z9" fromLane="1" toLane="2"/>
+    <connection from="z9" to="m9" fromLane="1" toLane="0"/>
+    <connection from="z9" to="m9" fromLane="2" toLane="1"/>
+    <connection from="ramp10" to="z10" fromLane="0" toLane="0"/>
+    <connection from="m9" to="z10" fromLane="0" toLane="1"/>
+    <connection from="m9" to="z10" fromLane="1" toLane="2"/>
+    <connection from="z10" to="m10" fromLane="1" toLane="0"/>
+    <connection from="z10" to="m10" fromLane="2" toLane="1"/>
+    <connection from="ramp11" to="z11" fromLane="0" toLane="0"/>
+    <connection from="m10" to="z11" fromLane="0" toLane="1"/>
+    <connection from="m10" to="z11" fromLane="1" toLane="2"/>
+    <connection from="z11" to="m11" fromLane="1" toLane="0"/>
+    <connection from="z11" to="m11" fromLane="2" toLane="1"/>
+</connections>
