@@ -22,10 +22,12 @@ Usage: ``nice python benchmarks/platoon_string.py [--sizes 5 10] [--out /tmp/pla
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from sumo_acc.paths import project_root
 from sumo_acc.studies.platoon import (
@@ -64,45 +66,69 @@ def _plan_trust_baseline(study: StringStudy) -> None:
 
 
 WHY_W = (0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.5)  # [rad/s]
+WHY_AMPLITUDES = (0.5, 0.02)  # lead sinusoid [m/s]: a large signal and a small one
+
+
+def _gain_row(name: str, gains: Any) -> str:
+    return f"{name:34s} " + " ".join(f"{g:7.4f}" for g in gains)
 
 
 def _why_drl(study: StringStudy) -> None:
-    """Measured |G(jw)| of every controller, the linear one against its transfer function."""
+    """Measured |G(jw)| of every controller at two amplitudes; each static law's local one."""
     import numpy as np
 
     from sumo_acc.controllers import controller_config, make_controller
     from sumo_acc.params import ACCParams
-    from sumo_acc.string_stability import discrete_acc_transfer, measured_gain, simulate_platoon
+    from sumo_acc.string_stability import (
+        discrete_acc_transfer,
+        frequency_grid,
+        local_gains,
+        measured_gain,
+        peak_gain,
+        simulate_platoon,
+    )
 
     p = ACCParams()
     agents = project_root() / "agents"
-    cases = [("linear", {}), ("mpc", {"horizon": 5.0})] + [
+    cases: list[tuple[str, dict[str, Any]]] = [("linear", {}), ("mpc", {"horizon": 5.0})] + [
         ("drl", {"agent": agents / f"{a}.zip"})
         for a in ("ddpg_com", "ddpg_g995", "ddpg_paper", "ddpg_robust")
     ]
-    steps = round(study.duration / p.dt)
-    speeds = study.disturbance.speeds(study.v0, p.dt, steps)
+    speeds = study.disturbance.speeds(study.v0, p.dt, round(study.duration / p.dt))
     lead_s = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * p.dt)])
-    print("w [rad/s]:            " + " ".join(f"{w:7.2f}" for w in WHY_W) + " | dip L2 ratio")
+    print(_gain_row("|G(jw)| at w [rad/s] =", WHY_W))
     for kind, fields in cases:
         t0 = time.perf_counter()
-        gains, sat = [], 0
-        for w in WHY_W:
-            g, s = measured_gain([make_controller(controller_config(kind, **fields), p)], w, p)
-            gains.append(float(g[0]))
-            sat += s
-        ctrls = [make_controller(controller_config(kind, **fields), p) for _ in range(study.n)]
-        dip = simulate_platoon(lead_s + 1000.0, speeds, study.n, p, controllers=ctrls)
-        e_l2 = np.sqrt(np.trapezoid(dip.e[1:] ** 2, dip.t, axis=1))
         name = kind + (f" {fields['agent'].stem}" if "agent" in fields else "")
-        print(
-            f"{name:21s} " + " ".join(f"{g:7.4f}" for g in gains) + f" | "
-            f"{(e_l2[1:] / e_l2[:-1]).max():.3f} (saturated car-steps {sat + dip.saturated}, "
-            f"{time.perf_counter() - t0:.0f} s)"
+        make = functools.partial(make_controller, controller_config(kind, **fields), p)
+        sat = 0
+        for amp in WHY_AMPLITUDES if kind != "mpc" else WHY_AMPLITUDES[:1]:  # MPC: linear
+            rows = [measured_gain([make()], w, p, amplitude=amp) for w in WHY_W]
+            sat += sum(s for _, s in rows)
+            print(_gain_row(f"{name} measured, {amp:g} m/s", [float(g[0]) for g, _ in rows]))
+        if kind != "mpc":  # a static law: its linear piece around the equilibrium
+            u0, law = local_gains(make())
+            g_d = np.abs(discrete_acc_transfer(np.array(WHY_W), law, p))
+            peak, w_peak = peak_gain(
+                frequency_grid(np.pi / p.dt),
+                discrete_acc_transfer(frequency_grid(np.pi / p.dt), law, p),
+            )
+            print(
+                _gain_row(f"{name} local law |G_d|", g_d)
+                + (
+                    f" | k_e {law.k_e:.4f} k_v {law.k_v:.4f} k_a {law.k_a:.4f} u0 {u0:.1e}, "
+                    f"sup|G_d| {peak:.4f} at {w_peak:.3f} rad/s"
+                )
+            )
+        dip = simulate_platoon(
+            lead_s + 1000.0, speeds, study.n, p, controllers=[make() for _ in range(study.n)]
         )
-        if kind == "linear":
-            g_d = np.abs(discrete_acc_transfer(np.array(WHY_W), ctrls[0].config, p))
-            print(f"{'linear |G_d| computed':21s} " + " ".join(f"{g:7.4f}" for g in g_d))
+        e_l2 = np.sqrt(np.trapezoid(dip.e[1:] ** 2, dip.t, axis=1))
+        print(
+            f"{name}: dip (N = {study.n}) L2 ratios {np.round(e_l2[1:] / e_l2[:-1], 3).tolist()}, "
+            f"peak |e| {np.round(np.abs(dip.e[1:]).max(axis=1), 3).tolist()} m; saturated "
+            f"car-steps {sat + dip.saturated}; {time.perf_counter() - t0:.0f} s"
+        )
 
 
 def main() -> None:

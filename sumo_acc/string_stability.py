@@ -205,6 +205,27 @@ def acc_string_stable(config: LinearACCConfig, t_g: float, tau: float) -> bool:
     return c1 >= 0 and c2 + 2 * tau * math.sqrt(c1) >= 0
 
 
+def local_gains(
+    controller: Controller, x: Sequence[float] = (0.0, 0.0, 0.0), h: float = 1e-4
+) -> tuple[float, LinearACCConfig]:
+    """A static law u(x) linearised at the ACC state ``x`` ([m, m/s, m/s^2]).
+
+    Returns u(x) [m/s^2] and the gains of u(x + dx) ~ u(x) + k_e de + k_v de_v + k_a da as a
+    :class:`LinearACCConfig` (central differences, step ``h`` in each coordinate), whose
+    transfer functions are then the linearisation's (docs/platoons.md section 6.5). Every
+    evaluation starts from ``reset()``; for a piecewise-linear actor (ReLU) the result is the
+    law of the linear piece around ``x``, valid for signals small enough to stay on it.
+    """
+    x0 = np.asarray(x, dtype=float)
+
+    def act(state: np.ndarray) -> float:
+        controller.reset()
+        return float(controller.act(Observation.exact(state)))
+
+    k_e, k_v, k_a = ((act(x0 + h * d) - act(x0 - h * d)) / (2 * h) for d in np.eye(3))
+    return act(x0), LinearACCConfig(k_e=k_e, k_v=k_v, k_a=k_a)
+
+
 # --- a platoon of COM cars (the check of the transfer functions) ----------------------------
 
 

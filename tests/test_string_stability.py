@@ -214,3 +214,28 @@ def test_simulate_platoon_with_given_controllers_is_the_default_run() -> None:
     assert given.saturated == default.saturated
     with pytest.raises(UserInputError, match="controllers has 2 entries, n_cars is 3"):
         simulate_platoon(s, v, 3, params, controllers=[LinearACC(params)] * 2)
+
+
+def test_local_gains_of_the_linear_acc_are_its_gains() -> None:
+    from sumo_acc.controllers.linear import LinearACC
+    from sumo_acc.string_stability import local_gains
+
+    config = LinearACCConfig(k_e=0.3, k_v=0.6, k_a=-0.2)
+    u0, gains = local_gains(LinearACC(ACCParams(), config), (1.0, 0.5, 0.2))
+    assert u0 == pytest.approx(0.3 * 1.0 + 0.6 * 0.5 - 0.2 * 0.2, abs=1e-12)
+    assert gains.gains == pytest.approx(config.gains, abs=1e-9)
+
+
+def test_drl_small_signal_response_is_its_local_linear_law() -> None:
+    """The shipped actor's measured |G| at a 2 cm/s lead sinusoid is that of its Jacobian law."""
+    from sumo_acc.controllers import controller_config, make_controller
+    from sumo_acc.string_stability import local_gains, measured_gain
+
+    params = ACCParams()
+    drl = make_controller(controller_config("drl"), params)
+    u0, law = local_gains(drl)
+    assert abs(u0) < 1e-6  # the actor's equilibrium command is 0
+    for w in (0.1, 0.5):
+        gains, saturated = measured_gain([drl], w, params, amplitude=0.02)
+        expected = abs(discrete_acc_transfer(np.array([w]), law, params)[0])
+        assert saturated == 0 and gains[0] == pytest.approx(expected, rel=2e-3)
