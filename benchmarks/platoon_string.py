@@ -73,7 +73,11 @@ def _gain_row(name: str, gains: Any) -> str:
     return f"{name:34s} " + " ".join(f"{g:7.4f}" for g in gains)
 
 
-def _why_drl(study: StringStudy) -> None:
+def _case_name(kind: str, fields: dict[str, Any]) -> str:
+    return kind + (f" {fields['agent'].stem}" if "agent" in fields else "")
+
+
+def _why_drl(study: StringStudy, only: list[str]) -> None:
     """Measured |G(jw)| of every controller at two amplitudes; each static law's local one."""
     import numpy as np
 
@@ -94,19 +98,21 @@ def _why_drl(study: StringStudy) -> None:
         ("drl", {"agent": agents / f"{a}.zip"})
         for a in ("ddpg_com", "ddpg_g995", "ddpg_paper", "ddpg_robust")
     ]
+    cases.append(("drl-safe", {}))  # the shipped agent behind mpc-safe's constraint
+    cases = [c for c in cases if not only or _case_name(*c) in only]
     speeds = study.disturbance.speeds(study.v0, p.dt, round(study.duration / p.dt))
     lead_s = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * p.dt)])
     print(_gain_row("|G(jw)| at w [rad/s] =", WHY_W))
     for kind, fields in cases:
         t0 = time.perf_counter()
-        name = kind + (f" {fields['agent'].stem}" if "agent" in fields else "")
+        name = _case_name(kind, fields)
         make = functools.partial(make_controller, controller_config(kind, **fields), p)
         sat = 0
         for amp in WHY_AMPLITUDES if kind != "mpc" else WHY_AMPLITUDES[:1]:  # MPC: linear
             rows = [measured_gain([make()], w, p, amplitude=amp) for w in WHY_W]
             sat += sum(s for _, s in rows)
             print(_gain_row(f"{name} measured, {amp:g} m/s", [float(g[0]) for g, _ in rows]))
-        if kind != "mpc":  # a static law: its linear piece around the equilibrium
+        if kind in ("linear", "drl"):  # a static law of the state: its piece at equilibrium
             u0, law = local_gains(make())
             g_d = np.abs(discrete_acc_transfer(np.array(WHY_W), law, p))
             peak, w_peak = peak_gain(
@@ -136,10 +142,11 @@ def main() -> None:
     ap.add_argument("--sizes", type=int, nargs="+", default=[5, 10])
     ap.add_argument("--out", type=Path, default=Path("/tmp/platoon_string"))
     ap.add_argument("--why-drl", action="store_true", help="the frequency responses (6.5)")
+    ap.add_argument("--only", nargs="+", default=[], help="--why-drl: these rows, e.g. drl-safe")
     args = ap.parse_args()
     print(f"load average at start: {os.getloadavg()}")
     if args.why_drl:
-        _why_drl(replace(StringStudy(), n=args.sizes[0]))
+        _why_drl(replace(StringStudy(), n=args.sizes[0]), args.only)
         print(f"load average at end: {os.getloadavg()}")
         return
     for n in args.sizes:

@@ -262,7 +262,7 @@ def simulate_platoon(
 
     The lead's samples are given; the followers start at equilibrium behind it (e = 0, lead's
     speed, a = 0). ``length`` [m] is every car's length. ``controllers`` (one per car, each
-    fed the exact state) replace the LinearACCs of ``config``; ``saturated`` then counts the
+    fed the exact state and both speeds) replace the LinearACCs of ``config``; ``saturated`` then counts the
     commands at u_min or u_max.
     """
     if len(lead_s) != len(lead_v) or len(lead_v) < 2:
@@ -294,7 +294,8 @@ def simulate_platoon(
             s[i, k], v[i, k] = ego[i - 1].s, ego[i - 1].v
             e[i, k] = gap_error(s[i - 1, k] - s[i, k] - length, v[i, k], params)
             x = np.array([e[i, k], v[i - 1, k] - v[i, k], ego[i - 1].a])
-            u[i, k] = ctrl.act(Observation.exact(x))
+            obs = Observation(x, x, t[k], v_ego=v[i, k], v_lead=v[i - 1, k])
+            u[i, k] = ctrl.act(obs)
             ego[i - 1] = plant.step(u[i, k])
     if controllers is None:
         return PlatoonRun(t, v, e, u, sum(c.saturated for c in cars))  # type: ignore[attr-defined]
