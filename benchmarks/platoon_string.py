@@ -29,6 +29,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from sumo_acc.errors import UserInputError
 from sumo_acc.paths import project_root
 from sumo_acc.studies.platoon import (
     StringStudy,
@@ -107,13 +108,18 @@ def _why_drl(study: StringStudy, only: list[str]) -> None:
         t0 = time.perf_counter()
         name = _case_name(kind, fields)
         make = functools.partial(make_controller, controller_config(kind, **fields), p)
-        sat = 0
+        sat, law = 0, None
         for amp in WHY_AMPLITUDES if kind != "mpc" else WHY_AMPLITUDES[:1]:  # MPC: linear
             rows = [measured_gain([make()], w, p, amplitude=amp) for w in WHY_W]
             sat += sum(s for _, s in rows)
             print(_gain_row(f"{name} measured, {amp:g} m/s", [float(g[0]) for g, _ in rows]))
         if kind in ("linear", "drl"):  # a static law of the state: its piece at equilibrium
-            u0, law = local_gains(make())
+            try:
+                u0, law = local_gains(make())
+            except UserInputError as exc:  # a piece that is no ACC law (k_e <= 0: a dead zone)
+                print(f"{name} local law: {exc}")
+                law = None
+        if law is not None:
             g_d = np.abs(discrete_acc_transfer(np.array(WHY_W), law, p))
             peak, w_peak = peak_gain(
                 frequency_grid(np.pi / p.dt),
