@@ -262,8 +262,8 @@ def simulate_platoon(
 
     The lead's samples are given; the followers start at equilibrium behind it (e = 0, lead's
     speed, a = 0). ``length`` [m] is every car's length. ``controllers`` (one per car, each
-    fed the exact state and both speeds) replace the LinearACCs of ``config``; ``saturated`` then counts the
-    commands at u_min or u_max.
+    fed the exact state and both speeds) replace the LinearACCs of ``config``; ``saturated``
+    then counts the commands at u_min or u_max.
     """
     if len(lead_s) != len(lead_v) or len(lead_v) < 2:
         raise UserInputError(
