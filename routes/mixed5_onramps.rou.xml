@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Mixed traffic with a leader change for every controlled car (docs/traffic.md "Mixed traffic"): five
+<!-- Mixed traffic with leader changes for every controlled car (docs/traffic.md "Mixed traffic"): five
      controlled cars (linear ACC) in the right lane of networks/onramps.net.xml (a two-lane motorway with an
      on-ramp every 1.5 km) behind a lead at 25 m/s that yields, for 10 minutes over 15 km, so the platoon
      passes ten merges. Each ramp carries 900 veh/h of human drivers (Krauss, sigma 0.2, decel 3 m/s^2 as
