@@ -60,12 +60,21 @@ def n_parts(parts: Path) -> int:
     return sum(1 for p in parts.glob("*.parquet") if not p.name.startswith("."))
 
 
+# ``sumo-acc`` as a terminal starts it: SIGINT raises KeyboardInterrupt. A shell without job
+# control starts background jobs (``cmd &``) with SIGINT ignored, and Python keeps an inherited
+# SIG_IGN, so the Ctrl-C tests would otherwise depend on how the test run itself was started.
+TERMINAL_CLI = [
+    sys.executable,
+    "-c",
+    "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+    "from sumo_acc.cli import main; sys.exit(main())",
+]
+
+
 def batch_cmd(path: Path, out: Path) -> list[str]:
     """A ``sumo-acc batch`` command line (the file's [quick] version on 2 workers)."""
     return [
-        sys.executable,
-        "-m",
-        "sumo_acc.cli",
+        *TERMINAL_CLI,
         "batch",
         str(path),
         "--quick",

@@ -158,8 +158,10 @@ def test_ctrl_c_leaves_a_usable_checkpoint(tmp_path):
     out = tmp_path / "run"
     cmd = [
         sys.executable,
-        "-m",
-        "sumo_acc.cli",
+        "-c",
+        # SIGINT as in a terminal, however this test run was started (tests/batch/conftest.py)
+        "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+        "from sumo_acc.cli import main; sys.exit(main())",
         "train",
         "--out",
         str(out),
