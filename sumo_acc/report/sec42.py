@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 import matplotlib.pyplot as plt
@@ -16,26 +17,32 @@ from sumo_acc.report.results import IPO, Method, pct, pick
 STATE = ["scenario", "e0", "ev0", "a0"]
 
 
-def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
-    """Mean cost per grid and method against IPO, the paper's figure beside it."""
-    rows = []
+def grid_costs(df: pd.DataFrame) -> Iterator[tuple[str, Method, int, float, float]]:
+    """Per grid with an IPO run and method: episodes, mean cost and its excess over IPO [%]."""
     for scen, g in df.groupby("scenario", sort=False):
         ipo = pick(g, IPO)
         if ipo.empty:
             continue
         ref = float(ipo["cost"].mean())
         for method, gm in g.groupby("method", sort=False):
-            ours = pct(float(gm["cost"].mean()), ref)
-            row = {
-                "scenario": scen,
-                "method": method.label,
-                "episodes": len(gm),
-                "mean cost": float(gm["cost"].mean()),
-                "ours vs IPO [%]": ours,
-            }
-            ctx.paper_columns(row, ours, paper.COM_GRID.get(str(scen), {}).get(method.paper_key))
-            rows.append(row)
-            ctx.facts.grid_vs_ipo[(str(scen), method)] = ours
+            cost = float(gm["cost"].mean())
+            yield str(scen), method, len(gm), cost, pct(cost, ref)
+
+
+def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
+    """Mean cost per grid and method against IPO, the paper's figure beside it."""
+    rows = []
+    for scen, method, n, cost, ours in grid_costs(df):
+        row = {
+            "scenario": scen,
+            "method": method.label,
+            "episodes": n,
+            "mean cost": cost,
+            "ours vs IPO [%]": ours,
+        }
+        ctx.paper_columns(row, ours, paper.COM_GRID.get(scen, {}).get(method.paper_key))
+        rows.append(row)
+        ctx.facts.grid_vs_ipo[(scen, method)] = ours
     if not ctx.quick:
         have = {(r["scenario"], r["method"]) for r in rows}
         for scen, methods in paper.COM_GRID.items():

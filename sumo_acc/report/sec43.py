@@ -7,6 +7,7 @@ and with the delayed optimum (the IPO planned for the plant's delay, docs/mpc.md
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -117,16 +118,23 @@ def section(ctx: Context) -> str:
         return "_not run_\n"
     rows = table(ctx, episodes(ctx))
     ctx.write_table([{k: v for k, v in r.items() if k != "_method"} for r in rows], "sec4_3")
-    series: dict[str, tuple[list[float], list[float]]] = {}
-    for r in rows:
-        x, y = series.setdefault(r["method"], ([], []))
-        x.append(r["delay [s]"])
-        y.append(r["mean cost"])
-    labels = (
-        "actuation delay tau_d [s]",
-        "mean episode cost over the grid [-]",
-        ctx.title("Section 4.3: cost vs control delay (normal grid)"),
-    )
-    fig = figures.line_plot(series, labels, ctx.out, "sec4_3_cost_vs_delay")
+    fig = delay_figure(ctx, rows, "Section 4.3: cost vs control delay (normal grid)", "sec4_3")
     paper = "" if ctx.quick else f"Paper (qualitative): {PAPER_SAYS}.\n\n"
     return paper + md_table(rows, COLUMNS, 3) + links([("Cost vs delay", fig)])
+
+
+def delay_figure(
+    ctx: Context,
+    rows: list[dict[str, Any]],
+    title: str,
+    name: str,
+    label: Callable[[dict[str, Any]], str] = lambda r: str(r["method"]),
+) -> str:
+    """Mean grid cost vs actuation delay, a line per ``label`` of :func:`table`'s rows."""
+    series: dict[str, tuple[list[float], list[float]]] = {}
+    for r in rows:
+        x, y = series.setdefault(label(r), ([], []))
+        x.append(r["delay [s]"])
+        y.append(r["mean cost"])
+    labels = ("actuation delay tau_d [s]", "mean episode cost over the grid [-]", ctx.title(title))
+    return figures.line_plot(series, labels, ctx.out, f"{name}_cost_vs_delay")

@@ -17,17 +17,14 @@ from typing import Any
 
 import pandas as pd
 
-from sumo_acc.report import claims, figures, sec43, sec44, sec45
+from sumo_acc.report import claims, sec42, sec43, sec44, sec45
 from sumo_acc.report.context import Context, Facts
 from sumo_acc.report.markdown import links, md_table
 from sumo_acc.report.results import (
     AGENT_BATCHES,
     AGENTS_KEY,
-    IPO,
     Method,
     agents_section,
-    pct,
-    pick,
     with_methods,
 )
 from sumo_acc.rl import agents
@@ -69,24 +66,10 @@ def agents_table() -> list[dict[str, Any]]:
 
 def grid_table(df: pd.DataFrame) -> list[dict[str, Any]]:
     """Mean cost per grid and method against the same grid's IPO [%]."""
-    rows = []
-    for scen, g in df.groupby("scenario", sort=False):
-        ref = pick(g, IPO)
-        if ref.empty:
-            continue
-        ipo = float(ref["cost"].mean())
-        for method, gm in g.groupby("method", sort=False):
-            cost = float(gm["cost"].mean())
-            rows.append(
-                {
-                    "scenario": scen,
-                    "method": method.label,
-                    "episodes": len(gm),
-                    "mean cost": cost,
-                    "vs IPO [%]": pct(cost, ipo),
-                }
-            )
-    return rows
+    return [
+        {"scenario": s, "method": m.label, "episodes": n, "mean cost": c, "vs IPO [%]": p}
+        for s, m, n, c, p in sec42.grid_costs(df)
+    ]
 
 
 def delay_table(ctx: Context) -> tuple[list[dict[str, Any]], Facts]:
@@ -165,17 +148,8 @@ C3_NOTE = (
 
 
 def _delay_figure(ctx: Context, rows: list[dict[str, Any]]) -> str:
-    series: dict[str, tuple[list[float], list[float]]] = {}
-    for r in rows:
-        x, y = series.setdefault(r["method"], ([], []))
-        x.append(r["delay [s]"])
-        y.append(r["mean cost"])
-    labels = (
-        "actuation delay tau_d [s]",
-        "mean episode cost over the grid [-]",
-        ctx.title("The agents compared: cost vs control delay (normal grid)"),
-    )
-    return figures.line_plot(series, labels, ctx.out, "agents_cost_vs_delay")
+    title = "The agents compared: cost vs control delay (normal grid)"
+    return sec43.delay_figure(ctx, rows, title, "agents")
 
 
 def section(ctx: Context) -> str:

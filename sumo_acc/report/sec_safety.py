@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from sumo_acc.batch.scenarios import brake_key
+from sumo_acc.batch.case import brake_key
 from sumo_acc.batch.store import EPISODES, MANIFEST, load_episodes
-from sumo_acc.report import figures
+from sumo_acc.report import figures, sec43
 from sumo_acc.report.context import Context
 from sumo_acc.report.markdown import links, md_table
 from sumo_acc.report.results import pct
@@ -229,19 +229,13 @@ def cycles_table(df: pd.DataFrame) -> list[dict[str, Any]]:
 
 
 def _delay_figure(ctx: Context, rows: list[dict[str, Any]]) -> str:
-    series: dict[str, tuple[list[float], list[float]]] = {}
     full = max(r["states"] for r in rows)
-    for r in rows:  # a method run on fewer states says so: its mean is over other states
-        name = r["method"] if r["states"] == full else f"{r['method']} ({r['states']} states)"
-        x, y = series.setdefault(name, ([], []))
-        x.append(r["delay [s]"])
-        y.append(r["mean cost"])
-    labels = (
-        "actuation delay tau_d [s]",
-        "mean episode cost over the grid [-]",
-        ctx.title("Cost vs actuation delay, every method (normal grid)"),
-    )
-    return figures.line_plot(series, labels, ctx.out, "safety_cost_vs_delay")
+
+    def label(r: dict[str, Any]) -> str:  # a method run on fewer states: its mean is over others
+        return r["method"] if r["states"] == full else f"{r['method']} ({r['states']} states)"
+
+    title = "Cost vs actuation delay, every method (normal grid)"
+    return sec43.delay_figure(ctx, rows, title, "safety", label)
 
 
 def _trace_figure(ctx: Context, df: pd.DataFrame) -> str | None:
