@@ -51,8 +51,8 @@ def validate(args: argparse.Namespace) -> TrainConfig:
         check_config(config)
     elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
         raise UserInputError(
-            "--rand-*, --init-e, --init-agent, --obs-commands, --delay-curriculum and "
-            "--val-nominal-weight need --backend jax"
+            "--rand-*, --init-e, --init-agent, --obs-commands, --delay-curriculum, "
+            "--val-nominal-weight and --val-lead-weight need --backend jax"
         )
     check_output_dir(args.out, "--out")
     return config

@@ -134,10 +134,20 @@ def _check_robust_options(c: TrainConfig) -> None:
         raise UserInputError(
             f"TrainConfig.obs_commands must be an integer in [0, {MAX_OBS_COMMANDS}], got {k!r}"
         )
-    for name in ("delay_curriculum", "val_nominal_weight"):
+    for name in ("delay_curriculum", "val_nominal_weight", "val_lead_weight"):
         value = getattr(c, name)
         if not (math.isfinite(value) and 0 <= value <= 1):
             raise UserInputError(f"TrainConfig.{name} must be in [0, 1], got {value!r}")
+    if c.val_nominal_weight + c.val_lead_weight > 1:
+        raise UserInputError(
+            "TrainConfig.val_nominal_weight + val_lead_weight must be at most 1, got "
+            f"{c.val_nominal_weight!r} + {c.val_lead_weight!r}"
+        )
+    if c.val_lead_weight > 0 and c.rand_lead_std <= 0:
+        raise UserInputError(
+            "TrainConfig.val_lead_weight needs a moving lead (--rand-lead-std > 0), got "
+            f"rand_lead_std {c.rand_lead_std!r}"
+        )
     if c.delay_curriculum > 0 and c.rand_delay[1] <= c.rand_delay[0]:
         raise UserInputError(
             "TrainConfig.delay_curriculum needs a delay range to widen (--rand-delay LOW HIGH "
@@ -226,6 +236,9 @@ class TrainConfig:
     )
     val_nominal_weight: float = _f(
         0.0, "weight of the nominal validation (no delay) in the robust one", "-"
+    )
+    val_lead_weight: float = _f(
+        0.0, "weight of the moving-lead validation (OU lead, 0.2 s delay) in the robust one", "-"
     )
 
     def __post_init__(self) -> None:
@@ -321,6 +334,7 @@ class TrainConfig:
             or self.obs_commands > 0
             or self.delay_curriculum > 0
             or self.val_nominal_weight > 0
+            or self.val_lead_weight > 0
             or max(self.rand_tau) > 0
             or self.rand_lead_std > 0
             or max(self.rand_noise) > 0

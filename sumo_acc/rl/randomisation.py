@@ -35,6 +35,26 @@ from sumo_acc.params import TRAINING_RANGE, ACCParams, StateRange
 VALIDATION_DELAYS = (0.0, 0.2, 0.4)
 
 
+class LeadValidation(NamedTuple):
+    """The moving-lead validation: a drive cycle's situation on the COM (docs/rl.md).
+
+    Episodes start at the equilibrium behind OU leads (correlation time ``rand_lead_tau``,
+    starting at zero acceleration) with the HFM's default delay: on a drive cycle the COM at
+    that delay costs what the HFM does (docs/rl.md, "The robust agent"). Each level is a lead
+    std as a fraction of ``rand_lead_std`` (the drive cycles' accelerations spread over 0.3 to
+    1 m/s^2, docs/rl.md).
+    """
+
+    episodes: int  # per level [-]
+    steps: int  # control steps per episode [-]
+    delay: float  # actuation delay [s] (capped at rand_delay's top)
+    seed: int  # of the lead paths [-]
+    levels: tuple[float, ...]  # lead stds as fractions of rand_lead_std [-]
+
+
+LEAD_VALIDATION = LeadValidation(8, 600, 0.2, 0x1EAD, (1.0 / 3.0, 2.0 / 3.0, 1.0))
+
+
 class Lag(NamedTuple):
     """What :func:`sumo_acc.model.com_rhs` reads of the params, with a per-episode ``tau``."""
 
@@ -237,14 +257,21 @@ def _widen_inputs(tree: Any, template: Any, agent: str) -> Any:
 
 
 def delayed_costs(
-    policy: Any, states: np.ndarray, params: ACCParams, delay: float = 0.0, n_commands: int = 0
+    policy: Any,
+    states: np.ndarray,
+    params: ACCParams,
+    delay: float = 0.0,
+    n_commands: int = 0,
+    a_lead: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Episode costs (n,) of a batch policy behind a constant-speed lead with ``delay`` [s].
+    """Episode costs (n,) of a batch policy behind a lead with ``delay`` [s].
 
     As :func:`sumo_acc.rl.evaluation.com_episode_costs` (float32 observations, actions clipped
     to [-1, 1], cost of docs/formulation.md section 2 summed over ``n_steps``), on the delayed
     COM of :func:`delayed_step`; with ``delay = 0`` the same episodes. The policy sees the
     last ``n_commands`` commands after the state, oldest first, as in the training env.
+    The lead keeps its speed, or, with ``a_lead`` (steps, n) [m/s^2], accelerates by step k's
+    row over step k (the episodes then last its ``steps``; no standstill rule).
     """
     from sumo_acc.rl.evaluation import policy_commands
 
@@ -253,13 +280,46 @@ def delayed_costs(
     m, r = delay_split(delay, p.dt)
     hist = np.repeat(x[2][None], max(m + 2, n_commands), axis=0)
     costs = np.zeros(x.shape[1])
-    for _ in range(p.n_steps):
+    lead = np.zeros((p.n_steps, x.shape[1])) if a_lead is None else np.asarray(a_lead, float)
+    for a_k in lead:
         obs = np.vstack([x, hist[:n_commands][::-1]]) if n_commands else x
         u = policy_commands(policy, obs, p)
         c_e, c_u, c_j = cost_terms(x[0], u, x[2], p)
         costs += c_e + c_u + c_j
-        x, hist = delayed_step(x, u, hist, m, r, p, 0.0, p.dt, np)
+        x, hist = delayed_step(x, u, hist, m, r, p, a_k, p.dt, np)
     return costs
+
+
+def lead_paths(config: Any, dt: float, level: float, spec: LeadValidation) -> np.ndarray:
+    """Lead accelerations (steps, episodes) [m/s^2] of one level of the moving-lead validation.
+
+    OU paths (:mod:`sumo_acc.disturbance`) of std ``level * rand_lead_std`` and correlation
+    time ``rand_lead_tau``, each from 0 (the episode's start is an equilibrium), fixed seed.
+    """
+    from sumo_acc.disturbance import OUConfig, ou_paths
+
+    ou = OUConfig(level * float(config.rand_lead_std), float(config.rand_lead_tau))
+    rng = np.random.default_rng(spec.seed)
+    return ou_paths(ou, spec.steps, dt, rng, np.zeros(spec.episodes)).T
+
+
+def lead_validation_cost(
+    policy: Any, config: Any, params: ACCParams, spec: LeadValidation = LEAD_VALIDATION
+) -> float:
+    """The moving-lead validation (:class:`LeadValidation`) [-].
+
+    Each level's mean episode cost divided by its level, averaged: from the equilibrium a
+    linear policy's episode scales with the lead's path, and the cost's terms are absolute
+    values (docs/formulation.md section 2), so every level weighs alike.
+    """
+    delay = min(spec.delay, float(config.rand_delay[1]))
+    states = np.zeros((spec.episodes, 3))
+    k = config.obs_commands
+    out = []
+    for level in spec.levels:
+        lead = lead_paths(config, params.dt, level, spec)
+        out.append(float(np.mean(delayed_costs(policy, states, params, delay, k, lead))) / level)
+    return float(np.mean(out))
 
 
 def validation_sets(config: Any) -> list[tuple[np.ndarray, float]]:
@@ -280,16 +340,21 @@ def robust_validation_cost(policy: Any, config: Any, params: ACCParams) -> float
     """The randomised run's model selection (docs/rl.md, "The robust agent").
 
     The mean episode cost over :func:`validation_sets`, blended with weight
-    ``val_nominal_weight`` with the mean over the fixed validation states of the training
-    ranges at no delay: ``(1 - w) robust + w nominal``.
+    ``val_nominal_weight`` (w) with the mean over the fixed validation states of the training
+    ranges at no delay and with weight ``val_lead_weight`` (v) with
+    :func:`lead_validation_cost`: ``(1 - w - v) robust + w nominal + v lead``.
     """
     from sumo_acc.rl.evaluation import validation_states
 
     k = config.obs_commands
     costs = [delayed_costs(policy, s, params, d, k) for s, d in validation_sets(config)]
     robust = float(np.mean(np.concatenate(costs)))
-    w = config.val_nominal_weight
-    if w == 0:
+    w, v = config.val_nominal_weight, config.val_lead_weight
+    if w == 0 and v == 0:
         return robust
-    nominal = float(np.mean(delayed_costs(policy, validation_states(config.n_val), params, 0.0, k)))
-    return (1.0 - w) * robust + w * nominal
+    nominal = 0.0
+    if w > 0:
+        states = validation_states(config.n_val)
+        nominal = float(np.mean(delayed_costs(policy, states, params, 0.0, k)))
+    lead = lead_validation_cost(policy, config, params) if v > 0 else 0.0
+    return (1.0 - w - v) * robust + w * nominal + v * lead
