@@ -7,7 +7,8 @@ Prints, all measured in this run:
 2. per agent and drive cycle, the episode cost on the HFM beside the COM at 0 s and at the
    HFM's 0.2 s delay, split into its gap, input and jerk terms (docs/formulation.md
    section 2), with the delay and lag fitted to the agent's own commands on the HFM;
-3. on HWFET, the cost terms by phase of the lead (accelerating, cruising, braking).
+3. on HWFET, the cost terms by phase of the lead (accelerating, cruising, braking);
+4. each actor's small-signal gains at the equilibrium (central differences of the command).
 
     python benchmarks/robust_hfm_diagnosis.py [--agents A.zip B.zip ...] [--cycles hwfet ...]
 """
@@ -24,11 +25,13 @@ import numpy as np
 
 from sumo_acc.batch.parsing import parse_batch
 from sumo_acc.batch.runner import run_in_memory
+from sumo_acc.controllers.drl import load_actor
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
 from sumo_acc.plants.base import EgoState
 from sumo_acc.plants.prius.plant import PriusPlant
 from sumo_acc.plants.prius.validation import Trace, fit_lag_and_delay
+from sumo_acc.rl.evaluation import policy_commands
 
 SPEEDS = (5.0, 15.0, 25.0)  # cruise speeds of the step responses [m/s]
 STEPS = (0.5, 1.0, 2.0, -1.0, -3.0)  # command steps [m/s^2]
@@ -108,6 +111,25 @@ def phases(hfm: dict[str, Any]) -> None:
             )
 
 
+def _command(actor: Any, k: int, x: np.ndarray, p: ACCParams) -> float:
+    """The actor's command [m/s^2] at x = [e, e_v, a], the k commands in flight equal to a."""
+    obs = np.concatenate([x, np.full(k, x[2])])[:, None]
+    return float(policy_commands(actor, obs, p)[0])
+
+
+def gains(agents: dict[str, Path], p: ACCParams, h: float = 1e-3) -> None:
+    """du/de, du/de_v and du/da with the commands in the observation equal to a (steady)."""
+    print("small-signal gains at the equilibrium: du/de [1/s^2], du/de_v [1/s], du/da [-]")
+    for name, path in agents.items():
+        actor = load_actor(path)
+        k = actor.weights[0].shape[1] - 3
+        g = [
+            (_command(actor, k, dx, p) - _command(actor, k, -dx, p)) / (2 * h)
+            for dx in np.eye(3) * h
+        ]
+        print(f"  {name:12s} {g[0]:.3f} {g[1]:.3f} {g[2]:.3f}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     agents_dir = data_dir("agents")
@@ -120,6 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"load average {os.getloadavg()[0]:.2f}")
     step_responses(p)
     agents = {a.stem: a for a in args.agents}
+    gains(agents, p)
     for cycle in args.cycles:
         hfm = cycle_costs(agents, cycle, p)
         if cycle == "hwfet":
