@@ -138,6 +138,11 @@ def _check_robust_options(c: TrainConfig) -> None:
         value = getattr(c, name)
         if not (math.isfinite(value) and 0 <= value <= 1):
             raise UserInputError(f"TrainConfig.{name} must be in [0, 1], got {value!r}")
+    w = c.actor_warmup
+    if not (isinstance(w, int) and not isinstance(w, bool) and 0 <= w < c.total_steps):
+        raise UserInputError(
+            f"TrainConfig.actor_warmup must be an integer in [0, total_steps), got {w!r}"
+        )
     if c.val_nominal_weight + c.val_lead_weight > 1:
         raise UserInputError(
             "TrainConfig.val_nominal_weight + val_lead_weight must be at most 1, got "
@@ -240,6 +245,9 @@ class TrainConfig:
     val_lead_weight: float = _f(
         0.0, "weight of the moving-lead validation (OU lead, 0.2 s delay) in the robust one", "-"
     )
+    # A warm-started critic first learns the randomised domain with the actor held (its
+    # learning rate 0); the default leaves the training as it was.
+    actor_warmup: int = _f(0, "transitions after learning_starts with the actor held", "-")
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -335,6 +343,7 @@ class TrainConfig:
             or self.delay_curriculum > 0
             or self.val_nominal_weight > 0
             or self.val_lead_weight > 0
+            or self.actor_warmup > 0
             or max(self.rand_tau) > 0
             or self.rand_lead_std > 0
             or max(self.rand_noise) > 0

@@ -110,6 +110,7 @@ class Schedule:
     domain: Domain | None = None  # what the episodes are drawn from (None: the nominal env)
     batch_norm: bool = False  # sumo_acc.rl.jax_bn's nets and update
     soft_stats: bool = False  # batch norm: targets' running statistics soft-updated with tau
+    actor_from: int = 0  # transitions before which the actor's learning rate is 0 (0: none)
 
     @classmethod
     def of(cls, config: TrainConfig, params: ACCParams) -> Schedule:
@@ -143,6 +144,7 @@ class Schedule:
             config.policy_avg,
             Domain.of(config, params),
             config.use_batch_norm,
+            actor_from=config.learning_starts + config.actor_warmup if config.actor_warmup else 0,
         )
 
 
@@ -287,8 +289,11 @@ def gradient_step(c: Carry, sched: Schedule, key: jax.Array) -> Carry:
 def train_burst(c: Carry, sched: Schedule) -> Carry:
     """``gradient_steps`` updates at SB3's learning rates for the current progress."""
     progress = 1.0 - c.t.astype(jnp.float32) / sched.total if sched.lr_decay else jnp.float32(1.0)
+    actor_lr = sched.actor_lr * progress
+    if sched.actor_from > 0:  # the critic learns first (docs/rl.md, "The robust agent")
+        actor_lr = jnp.where(c.t < sched.actor_from, 0.0, actor_lr)
     c = c._replace(
-        actor=set_learning_rate(c.actor, sched.actor_lr * progress),
+        actor=set_learning_rate(c.actor, actor_lr),
         critic=set_learning_rate(c.critic, sched.critic_lr * progress),
     )
     key, sub = jax.random.split(c.key)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
 import pytest
@@ -109,3 +110,35 @@ def test_bad_lead_weights_are_user_input_errors(kw: dict[str, object], field: st
     base = {**ROBUST, **kw}
     with pytest.raises(UserInputError, match=field):
         TrainConfig(**base)  # type: ignore[arg-type]
+
+
+def test_the_actor_is_held_while_the_critic_warms_up(tiny_config) -> None:
+    """actor_warmup: the actor's parameters stay the warm start's until learning_starts + it."""
+    import jax
+
+    from sumo_acc.rl.jax_backend import Schedule, build_policy, initial_carry, run_chunk
+
+    config = tiny_config(
+        batch_norm=False, learning_starts=16, actor_warmup=16, train_freq=4, **ROBUST
+    )
+    sched = Schedule.of(config, P)
+    assert sched.actor_from == 32
+    policy, key = build_policy(config, P)
+    carry = initial_carry(policy, key, sched)
+    leaves = jax.tree_util.tree_leaves
+
+    def same(before: list, after: Any) -> bool:
+        return all(np.array_equal(a, b) for a, b in zip(before, leaves(after), strict=True))
+
+    actor0, critic0 = leaves(carry.actor.params), leaves(carry.critic.params)
+    chunk = jax.jit(lambda c: run_chunk(c, sched, P, 8)[0])
+    for _ in range(4):  # the bursts up to actor_from run with the actor's rate 0
+        carry = chunk(carry)
+    assert same(actor0, carry.actor.params) and not same(critic0, carry.critic.params)
+    carry = chunk(carry)
+    assert not same(actor0, carry.actor.params)
+
+
+def test_a_negative_warmup_is_a_user_input_error() -> None:
+    with pytest.raises(UserInputError, match="actor_warmup"):
+        TrainConfig(**ROBUST, actor_warmup=-5)  # type: ignore[arg-type]
