@@ -138,10 +138,10 @@ def _check_robust_options(c: TrainConfig) -> None:
         value = getattr(c, name)
         if not (math.isfinite(value) and 0 <= value <= 1):
             raise UserInputError(f"TrainConfig.{name} must be in [0, 1], got {value!r}")
-    w = c.actor_warmup
+    w = c.hold_actor
     if not (isinstance(w, int) and not isinstance(w, bool) and 0 <= w < c.total_steps):
         raise UserInputError(
-            f"TrainConfig.actor_warmup must be an integer in [0, total_steps), got {w!r}"
+            f"TrainConfig.hold_actor must be an integer in [0, total_steps), got {w!r}"
         )
     if c.val_nominal_weight + c.val_lead_weight > 1:
         raise UserInputError(
@@ -247,7 +247,7 @@ class TrainConfig:
     )
     # A warm-started critic first learns the randomised domain with the actor held (its
     # learning rate 0); the default leaves the training as it was.
-    actor_warmup: int = _f(0, "transitions after learning_starts with the actor held", "-")
+    hold_actor: int = _f(0, "transitions after learning_starts with the actor held", "-")
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -343,7 +343,7 @@ class TrainConfig:
             or self.delay_curriculum > 0
             or self.val_nominal_weight > 0
             or self.val_lead_weight > 0
-            or self.actor_warmup > 0
+            or self.hold_actor > 0
             or max(self.rand_tau) > 0
             or self.rand_lead_std > 0
             or max(self.rand_noise) > 0

@@ -144,7 +144,7 @@ class Schedule:
             config.policy_avg,
             Domain.of(config, params),
             config.use_batch_norm,
-            actor_from=config.learning_starts + config.actor_warmup if config.actor_warmup else 0,
+            actor_from=config.learning_starts + config.hold_actor if config.hold_actor else 0,
         )
 
 

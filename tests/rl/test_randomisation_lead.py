@@ -113,13 +113,13 @@ def test_bad_lead_weights_are_user_input_errors(kw: dict[str, object], field: st
 
 
 def test_the_actor_is_held_while_the_critic_warms_up(tiny_config) -> None:
-    """actor_warmup: the actor's parameters stay the warm start's until learning_starts + it."""
+    """hold_actor: the actor's parameters stay the warm start's until learning_starts + it."""
     import jax
 
     from sumo_acc.rl.jax_backend import Schedule, build_policy, initial_carry, run_chunk
 
     config = tiny_config(
-        batch_norm=False, learning_starts=16, actor_warmup=16, train_freq=4, **ROBUST
+        batch_norm=False, learning_starts=16, hold_actor=16, train_freq=4, **ROBUST
     )
     sched = Schedule.of(config, P)
     assert sched.actor_from == 32
@@ -140,5 +140,5 @@ def test_the_actor_is_held_while_the_critic_warms_up(tiny_config) -> None:
 
 
 def test_a_negative_warmup_is_a_user_input_error() -> None:
-    with pytest.raises(UserInputError, match="actor_warmup"):
-        TrainConfig(**ROBUST, actor_warmup=-5)  # type: ignore[arg-type]
+    with pytest.raises(UserInputError, match="hold_actor"):
+        TrainConfig(**ROBUST, hold_actor=-5)  # type: ignore[arg-type]
