@@ -31,7 +31,9 @@ from sumo_acc.controllers._condensed import (
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 
-METHODS = ("riccati", "dense")
+METHODS = ("riccati", "dense", "dense-riccati")
+# the methods that run the dense iteration (its kernels; "dense-riccati" with the Riccati step)
+CONDENSED = ("dense", "dense-riccati")
 
 _NO_DUALS = np.zeros(0)
 # what __getstate__ leaves out: the kernels and this process's BLAS addresses (loaded again)
@@ -63,34 +65,47 @@ class NewtonSolver:
         self._w = np.concatenate([np.full(n, p.alpha), np.full(n, p.beta), np.full(n, p.gamma)])
         self._lb = np.full(n, p.u_min)
         self._ub = np.full(n, p.u_max)
-        if method == "dense":
+        if method == "dense-riccati" and self.delay:
+            raise UserInputError(
+                "Newton method 'dense-riccati' needs a delay-free model (model_delay none); "
+                "use 'dense' or 'riccati' with a delay"
+            )
+        if method in CONDENSED:
             self.problem = CondensedProblem(n, params, self.delay)
-        else:
+        if method != "dense":
             a, b = delayed_matrices(params, self.delay) if delay else discrete_matrices(params)
             self._a = np.ascontiguousarray(a)
             self._b = np.ascontiguousarray(b)
             self._sc = np.array([1.0 / p.e_nmax, 1.0 / p.u_min, 1.0 / (p.tau * p.j_max)])
+        # the dense kernels' Newton step: empty, the Cholesky; (A, B, scales), the Riccati one
+        self._ric = (
+            (self._a, self._b, self._sc)
+            if method == "dense-riccati"
+            else (np.zeros((0, 0)), np.zeros(0), np.zeros(0))
+        )
         self._load_kernel()
 
     def _load_kernel(self) -> None:
-        if not (self.compiled or self.method == "riccati"):
-            return
+        if not self.compiled and self.method == "dense":
+            return  # the numpy code
         from sumo_acc.controllers import _newton_kernels as kernels
 
         kernel: Any
-        if self.method == "dense":
+        if self.method in CONDENSED:
             kernel = kernels.dense_solve
         else:  # the buffered state of a delay has more than 3 states
             kernel = kernels.riccati_nd_solve if self.delay else kernels.riccati_solve
         self._kernel: Callable[..., Any] = kernel if self.compiled else kernel.py_func
         self._status = kernels.STATUS
         self._lib = kernels.BLAS_LAPACK
-        if self.compiled and self.method == "dense":
-            self._step_kernel: Callable[..., Any] = kernels.dense_step
+        if self.method in CONDENSED:
+            self._step_kernel: Callable[..., Any] = (
+                kernels.dense_step if self.compiled else kernels.dense_step.py_func
+            )
         if self.compiled:
             # Load (or compile) the machine code now, not inside the first control steps.
             self.solve(np.zeros(self.nx), max_iter=0)
-            if self.method == "dense":
+            if self.method in CONDENSED:
                 self.step(np.zeros(self.nx), self._zeros, None, 1e-9, 0)
 
     @property
@@ -142,8 +157,8 @@ class NewtonSolver:
         """
         eps = float(self.params.eps if eps is None else eps)
         x0 = np.ascontiguousarray(x0, dtype=float)
-        if offset is not None and self.method != "dense":
-            raise ValueError("a disturbance offset needs the dense Newton method")
+        if offset is not None and self.method not in CONDENSED:
+            raise ValueError("a disturbance offset needs a condensed Newton method")
         if self.method == "dense" and not self.compiled:
             return self.problem.solve(x0, u0, y0, tol, max_iter, eps, offset)
         u0 = self._zeros if u0 is None else np.ascontiguousarray(u0, dtype=float)
@@ -160,7 +175,7 @@ class NewtonSolver:
             if offset is not None:
                 c = c + offset
             dense = (pr._m_dense, pr._dense_rows, pr._u_scale2)
-            out = self._kernel(pr.M, c, *args[:3], *dense, *args[3:], self._lib)
+            out = self._kernel(pr.M, c, *args[:3], *dense, *args[3:], self._lib, self._ric)
         u, y, code, iterations, f = out
         status, ok = self._status[code]
         return u, y, SolveInfo(ok, int(iterations), status, float(f))
@@ -176,7 +191,7 @@ class NewtonSolver:
     ) -> tuple[np.ndarray, np.ndarray, SolveInfo, np.ndarray, np.ndarray, bool]:
         """:meth:`solve` from (``u0``, ``y0``) at the problem's eps, and the next warm start.
 
-        The compiled dense method only, in one kernel call (``_newton_kernels.dense_step``,
+        The condensed methods only, in one kernel call (``_newton_kernels.dense_step``,
         the same iterations as :meth:`solve`; docs/mpc.md section "Implementations"). Returns
         (U, y, info, next U, next y, whether U is finite): the next warm start is U and each
         block of y shifted one step on, as NewtonShooting.shifted makes it.
@@ -199,6 +214,7 @@ class NewtonSolver:
             np.ascontiguousarray(u0, dtype=float),
             _NO_DUALS if y0 is None else np.ascontiguousarray(y0, dtype=float),
             self._lib,
+            self._ric,
         )
         u, y, code, iterations, f, u_next, y_next, finite = out
         status, ok = self._status[code]

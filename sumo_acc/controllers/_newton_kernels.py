@@ -353,11 +353,15 @@ def _arc_search(lib, sc, M, c, w, lb, ub, eps, u, d, grad, f, u_new, z_new, r_ne
 
 
 @register_jitable
-def _dense_iterate(M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y0, lib):
+def _dense_iterate(
+    M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y0, lib, ric
+):
     """The iterations of CondensedProblem.solve; (U, y, status code, iterations, f).
 
     Every floating-point operation is the numpy version's, in its order, on preallocated
-    buffers; ``y0`` of size 0 means no dual warm start.
+    buffers; ``y0`` of size 0 means no dual warm start. ``ric`` = (A, B, scales) computes the
+    Newton step by the refined Riccati recursion (:func:`_refined_riccati_into`) instead of the
+    Cholesky; empty arrays: the Cholesky (the numpy version, bitwise).
     """
     n = u0.size
     sc = _scalars()
@@ -388,7 +392,9 @@ def _dense_iterate(M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max
             return u, q, _CONVERGED, it, f
         for i in range(3 * n):
             dmat[i] = (w[i] - y[i] * z[i] / r[i]) / r[i]
-        if k > 0:
+        if k > 0 and ric[0].size > 0:
+            _refined_riccati_into(lib[0], sc, M, ric, dmat, idx, k, grad, d)
+        elif k > 0:
             _dense_direction_into(lib, sc, m_dense, dense_rows, u_scale2, dmat, idx, k, grad, d, ws)
         f_new, found = _arc_search(
             lib, sc, M, c, w, lb, ub, eps, u, d, grad, f, u_new, z_new, r_new, du
@@ -408,28 +414,30 @@ def _dense_iterate(M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max
 
 @njit(cache=True)
 def dense_solve(
-    M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y0, have_y, lib
+    M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y0, have_y, lib, ric
 ):
     """CondensedProblem.solve on the dense matrices; returns (U, y, status code, iterations, f).
 
-    ``c`` = C x0; ``y0`` is used only if ``have_y``; ``lib`` = :data:`BLAS_LAPACK`. Every
+    ``c`` = C x0; ``y0`` is used only if ``have_y``; ``lib`` = :data:`BLAS_LAPACK`; ``ric``:
+    see :func:`_dense_iterate` (empty: the Cholesky step). With the Cholesky step every
     operation is the numpy version's, in its order, so the iterates are bitwise the same.
     """
     y = y0 if have_y else y0[:0]
     return _dense_iterate(
-        M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y, lib
+        M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, max_iter, u0, y, lib, ric
     )
 
 
 @njit(cache=True)
-def dense_step(M, C, m_dense, dense_rows, consts, x0, offset, u0, y0, lib):
+def dense_step(M, C, m_dense, dense_rows, consts, x0, offset, u0, y0, lib, ric):
     """One receding-horizon step of the dense method: the whole MPC solve in one call.
 
     c = C x0 (+ ``offset`` unless it is empty) as numpy computes it, the iterations of
     :func:`dense_solve` from the warm start (``u0``, ``y0``; an empty ``y0``: none), then the
     warm start of the next step (the plan and each block of duals shifted by one step, as
     NewtonShooting.shifted). ``consts`` = [w (3n), lb (n), ub (n), u_scale2, eps, tol,
-    max_iter]. Returns (U, y, status code, iterations, f, next U, next y, U finite).
+    max_iter]; ``ric``: the Newton step (:func:`_dense_iterate`). Returns (U, y, status code,
+    iterations, f, next U, next y, U finite).
     """
     n = u0.size
     w, lb, ub = consts[: 3 * n], consts[3 * n : 4 * n], consts[4 * n : 5 * n]
@@ -445,7 +453,7 @@ def dense_step(M, C, m_dense, dense_rows, consts, x0, offset, u0, y0, lib):
         for i in range(3 * n):
             c[i] = c[i] + offset[i]
     u, y, code, it, f = _dense_iterate(
-        M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, int(max_iter), u0, y0, lib
+        M, c, w, lb, ub, m_dense, dense_rows, u_scale2, eps, tol, int(max_iter), u0, y0, lib, ric
     )
     u_next, y_next = np.empty(n), np.empty(3 * n)
     finite = True
@@ -569,8 +577,19 @@ def _riccati_direction(
     Backward Riccati sweep on the stage quadratics of docs/mpc.md, with the active inputs held
     at zero, then a forward sweep for the step; equal to the dense reduced Newton system.
     """
+    return _riccati_sweeps(a, b, sc, dmat, q, q[:0], _ridge(a, b, sc, dmat, free), free, d)
+
+
+@register_jitable
+def _riccati_sweeps(a, b, sc, dmat, q, g, ridge, free, d) -> bool:
+    """:func:`_riccati_direction` for the linear terms of ``q``, or of ``g`` if ``q`` is empty.
+
+    With ``q`` (3n) the stage linear terms are those of docs/mpc.md; with ``g`` (n) they are
+    g_k on the inputs and none on the states, so the step solves (H_FF + ridge I) d_F = -g_F for
+    any right-hand side (the refined step of :func:`_refined_riccati_into`).
+    """
     n = free.size
-    ridge = _ridge(a, b, sc, dmat, free)
+    use_q = q.size > 0
     ce2, cu2, cj2 = sc[0] ** 2, sc[1] ** 2, sc[2] ** 2
     b0, b1, b2 = b[0], b[1], b[2]
     p00, p01, p02, p11, p12, p22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
@@ -578,7 +597,7 @@ def _riccati_direction(
     gain = np.zeros((n, 3))
     ff = np.zeros(n)
     for k in range(n - 1, -1, -1):
-        dj, qj = dmat[2 * n + k], q[2 * n + k]
+        dj, qj = dmat[2 * n + k], (q[2 * n + k] if use_q else 0.0)
         s00, s01, s02, s11, s12, s22 = _congruence(a, p00, p01, p02, p11, p12, p22)
         t0 = a[0, 0] * v0 + a[1, 0] * v1 + a[2, 0] * v2
         t1 = a[0, 1] * v0 + a[1, 1] * v1 + a[2, 1] * v2
@@ -590,7 +609,10 @@ def _riccati_direction(
             ruu = cu2 * dmat[n + k] + cj2 * dj + ridge + b0 * pb0 + b1 * pb1 + b2 * pb2
             if not ruu > 0.0:  # also catches NaN
                 return False
-            ru = sc[1] * q[n + k] + sc[2] * qj + b0 * v0 + b1 * v1 + b2 * v2
+            if use_q:
+                ru = sc[1] * q[n + k] + sc[2] * qj + b0 * v0 + b1 * v1 + b2 * v2
+            else:
+                ru = g[k] + b0 * v0 + b1 * v1 + b2 * v2
             h0 = a[0, 0] * pb0 + a[1, 0] * pb1 + a[2, 0] * pb2
             h1 = a[0, 1] * pb0 + a[1, 1] * pb1 + a[2, 1] * pb2
             h2 = a[0, 2] * pb0 + a[1, 2] * pb1 + a[2, 2] * pb2 - cj2 * dj
@@ -600,7 +622,10 @@ def _riccati_direction(
             s11, s12, s22 = s11 + g1 * h1, s12 + g1 * h2, s22 + g2 * h2
             t0, t1, t2 = t0 + h0 * fk, t1 + h1 * fk, t2 + h2 * fk
         p00, p01, p02, p11, p12, p22 = s00 + ce2 * dmat[k], s01, s02, s11, s12, s22 + cj2 * dj
-        v0, v1, v2 = t0 + sc[0] * q[k], t1, t2 - sc[2] * qj
+        if use_q:
+            v0, v1, v2 = t0 + sc[0] * q[k], t1, t2 - sc[2] * qj
+        else:
+            v0, v1, v2 = t0, t1, t2
     x0, x1, x2 = 0.0, 0.0, 0.0
     for k in range(n):
         du = 0.0
@@ -613,6 +638,38 @@ def _riccati_direction(
             a[2, 0] * x0 + a[2, 1] * x1 + a[2, 2] * x2 + b2 * du,
         )
     return True
+
+
+@register_jitable
+def _refined_riccati_into(gemv, sc, M, ric, dmat, idx, k, grad, d) -> None:
+    """Write -(H_FF + ridge I)^-1 grad_F into d_F by the Riccati recursion (unchanged if it fails).
+
+    The step of the ``"dense-riccati"`` method (docs/mpc.md section "The refined Riccati
+    step"): the recursion on the dense iteration's own gradient, then one step of iterative
+    refinement whose residual is formed with the condensed matrix M (two dgemv), since the
+    recursion alone is less accurate than the Cholesky (its Riccati matrices grow along the
+    horizon). ``ric`` = (A, B, (1/e_nmax, 1/u_min, 1/(tau j_max))).
+    """
+    a, b, scr = ric
+    n = grad.size
+    free = np.zeros(n, dtype=np.bool_)
+    for j in range(k):
+        free[idx[j]] = True
+    ridge = _ridge(a, b, scr, dmat, free)
+    step, corr, hs, mz = np.zeros(n), np.zeros(n), np.empty(n), np.empty(3 * n)
+    if not _riccati_sweeps(a, b, scr, dmat, dmat[:0], grad, ridge, free, step):
+        return
+    _matvec(gemv, sc, M, step, mz, True)  # M s (s = 0 on the active inputs)
+    for i in range(3 * n):
+        mz[i] *= dmat[i]
+    _matvec(gemv, sc, M, mz, hs, False)  # M^T D M s
+    for j in range(n):  # grad + (H + ridge I) s: the correction solves H e = -(that)
+        hs[j] = grad[j] + hs[j] + ridge * step[j] if free[j] else 0.0
+    if _riccati_sweeps(a, b, scr, dmat, dmat[:0], hs, ridge, free, corr):
+        for j in range(n):
+            step[j] += corr[j]
+    for j in range(k):
+        d[idx[j]] = step[idx[j]]
 
 
 @register_jitable

@@ -23,7 +23,7 @@ import casadi as ca
 import numpy as np
 
 from sumo_acc.controllers._condensed import CondensedProblem, buffer_length
-from sumo_acc.controllers._newton import NewtonSolver
+from sumo_acc.controllers._newton import CONDENSED, NewtonSolver
 from sumo_acc.model import com_step, delay_split, stage_cost
 from sumo_acc.params import ACCParams
 
@@ -215,7 +215,7 @@ class NewtonShooting:
         self.method = method
         self.delay = float(delay)  # [s]: x0 is then the buffered state (docs/mpc.md)
         self.auto = compiled is None
-        self.compiled = method == "riccati" if compiled is None else compiled
+        self.compiled = method != "dense" if compiled is None else compiled
         self.newton = NewtonSolver(n, params, method, self.compiled, self.delay)
         self._solving_s = 0.0  # time spent in uncompiled solves (auto mode)
         self._shift_u = np.minimum(np.arange(1, n + 1), n - 1)
@@ -293,7 +293,7 @@ class NewtonShooting:
         does both in one kernel call (NewtonSolver.step: the same iterations, so the same
         results; docs/mpc.md section "Implementations"); the others call the two methods.
         """
-        if warm is None or not self.compiled or self.method != "dense":
+        if warm is None or not self.compiled or self.method not in CONDENSED:
             sol = self.solve(x0, warm, offset)
             return sol, self.shifted(sol) if usable(sol) else None
         t0 = time.perf_counter()

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from sumo_acc.controllers._condensed import CondensedProblem, buffer_length, buffered_state
+from sumo_acc.controllers._newton import CONDENSED
 from sumo_acc.controllers._shooting import (
     SOLVERS,
     IpoptShooting,
@@ -82,9 +83,10 @@ class MPC:
                 f"unknown MPC solver {solver!r}; choose one of {', '.join(SOLVERS)}"
             )
         check_preview(preview, preview_decay)
-        if preview != "none" and (solver != "newton" or newton_method != "dense"):
+        if preview != "none" and (solver != "newton" or newton_method not in CONDENSED):
             raise UserInputError(
-                f"MPC preview {preview!r} needs solver newton with the dense method, "
+                f"MPC preview {preview!r} needs solver newton with a condensed method "
+                f"({', '.join(CONDENSED)}), "
                 f"got solver {solver!r}, method {newton_method!r}"
             )
         self.preview = preview

@@ -23,6 +23,9 @@ Delay = float | Literal["auto"] | None
 # Where the prediction's lead acceleration comes from (docs/mpc.md "Lead-acceleration preview")
 Preview = Literal["none", "measured", "v2v"]
 PREVIEWS = ("none", "measured", "v2v")
+# How the Newton iterations are computed (docs/mpc.md "Choosing a method"): dense reproduces the
+# paper's numbers bitwise; the Riccati methods are faster and move them at rounding level
+NewtonMethod = Literal["dense", "dense-riccati", "riccati"]
 
 
 def check_horizon(horizon: float, params: ACCParams, what: str = "MPC horizon") -> int:
@@ -103,6 +106,14 @@ class MPCConfig:
         },
     )
 
+    newton_method: NewtonMethod = field(
+        default="dense",
+        metadata={
+            "help": "Newton method: dense (the reference), dense-riccati (its iteration with a "
+            "refined Riccati step) or riccati (all in state space, O(n)); docs/mpc.md"
+        },
+    )
+
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):
             raise UserInputError(
@@ -115,6 +126,11 @@ class MPCConfig:
         if self.preview != "none" and self.solver != "newton":
             raise UserInputError(
                 f"preview {self.preview!r} needs solver newton, got {self.solver!r}"
+            )
+        if self.preview != "none" and self.newton_method == "riccati":
+            raise UserInputError(
+                f"preview {self.preview!r} needs newton_method dense or dense-riccati, "
+                f"got {self.newton_method!r}"
             )
 
     def check(self, params: ACCParams) -> None:
@@ -134,6 +150,7 @@ def build(params: ACCParams, config: MPCConfig) -> Controller:
         tau=config.model_tau,
         preview=config.preview,
         preview_decay=config.preview_decay,
+        newton_method=config.newton_method,
     )
 
 
