@@ -52,6 +52,7 @@ from sumo_acc.threads import single_threaded_blas
 METHODS = {  # label: (newton_method, compiled)
     "numpy dense": ("dense", False),
     "numba dense": ("dense", True),
+    "numba dense-riccati": ("dense-riccati", True),
     "numba riccati": ("riccati", True),
 }
 HORIZONS = (2.5, 5.0, 10.0, 20.0)

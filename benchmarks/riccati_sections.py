@@ -9,10 +9,13 @@ dense method's auto mode runs its compiled port from the first solve). It prints
 plant and method: the episodes, the largest relative difference of the closed-loop cost from
 the dense method's and the episode it belongs to, how many episodes differ by more than 1e-9
 (the issue's criterion for a Riccati method), and each method's CPU time, summed and of the
-longest single episode (same process, same machine load).
+longest single episode (same process, same machine load). With ``--lockstep`` it explains
+each worst episode above 1e-10: along its dense closed loop every solve is repeated by the
+other method from the same state and warm start, and the step whose first inputs differ most
+is printed with both solves' iterations and status.
 
 Usage: ``nice python benchmarks/riccati_sections.py [--files sec4_2_grids.toml ...]
-[--methods dense-riccati riccati] [--quick] [--json out.json]``
+[--methods dense-riccati riccati] [--quick] [--lockstep] [--json out.json]``
 """
 
 from __future__ import annotations
@@ -25,11 +28,16 @@ import time
 from collections import defaultdict
 from typing import Any
 
+import numpy as np
+
 from sumo_acc.batch import _warm
 from sumo_acc.batch.cache import cached_controller
 from sumo_acc.batch.model import Episode
 from sumo_acc.batch.parsing import load_batch
 from sumo_acc.batch.runner import execute
+from sumo_acc.batch.scenarios import SCENARIO_KINDS
+from sumo_acc.controllers import make_controller
+from sumo_acc.controllers._shooting import NewtonShooting, Solution
 from sumo_acc.paths import data_dir
 
 FILES = (
@@ -77,6 +85,7 @@ def measure(file: str, quick: bool, methods: list[str]) -> list[dict[str, Any]]:
         if ep.controller.kind != "mpc":
             continue
         row: dict[str, Any] = {"file": file, "plant": ep.plant.label, "where": where(ep)}
+        row["episode"] = ep
         for method in ("dense", *methods):
             row[method], row[f"cpu {method}"] = run(ep, method)
             row[f"rel {method}"] = abs(row[method] - row["dense"]) / abs(row["dense"])
@@ -84,7 +93,7 @@ def measure(file: str, quick: bool, methods: list[str]) -> list[dict[str, Any]]:
     return rows
 
 
-def report(rows: list[dict[str, Any]], methods: list[str]) -> None:
+def report(rows: list[dict[str, Any]], methods: list[str], explain: bool) -> None:
     """Print one line per file, plant and method, with its worst episode."""
     groups: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
     for row in rows:
@@ -101,6 +110,37 @@ def report(rows: list[dict[str, Any]], methods: list[str]) -> None:
                 f"{worst[f'rel {method}']:8.1e} {above:6d} {sum(cpu):8.2f} {max(cpu):11.2f}  "
                 + (worst["where"] if method != "dense" else "")
             )
+            if explain and method != "dense" and worst[f"rel {method}"] > CRITERION / 10:
+                print(f"    lockstep: {lockstep(worst['episode'], method)}")
+
+
+def lockstep(ep: Episode, method: str) -> str:
+    """Along the dense closed loop of ``ep``, each solve repeated by ``method``; the worst step.
+
+    Same state, same warm start: the step whose first inputs differ most, with both solves'
+    iterations and status (what makes the closed loops part).
+    """
+    ctrl = make_controller(with_method(ep, "dense").controller.config, ep.params)
+    other = NewtonShooting(ctrl.n, ctrl.model, 1e-7, method=method, compiled=True)
+    solve, log = ctrl._solve, []
+
+    def both(x0: np.ndarray, offset: np.ndarray | None) -> tuple[Solution, Solution | None]:
+        warm = ctrl._warm
+        sol, nxt = solve(x0, offset)
+        alt = other.solve(x0, warm)
+        log.append((abs(sol.u[0] - alt.u[0]), len(log), sol, alt))
+        return sol, nxt
+
+    ctrl._solve = both  # type: ignore[method-assign]
+    kind = SCENARIO_KINDS[ep.case.kind]
+    assert kind.episode is not None
+    kind.episode(ep.case, ctrl, ep.plant.spec, ep.params, ep.seed)
+    du, step, sol, alt = max(log, key=lambda t: t[0])
+    return (
+        f"step {step}: first inputs {du:.1e} apart; dense {sol.iterations} it {sol.status}, "
+        f"{method} {alt.iterations} it {alt.status}; steps whose iterations or status differ: "
+        f"{sum(a.iterations != b.iterations or a.status != b.status for _, _, a, b in log)}"
+    )
 
 
 def main() -> None:
@@ -110,14 +150,17 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="the files' [quick] reduction")
     ap.add_argument("--methods", nargs="+", default=list(METHODS), help="against dense")
     ap.add_argument("--json", help="also write every episode's record to this file")
+    ap.add_argument(
+        "--lockstep", action="store_true", help="explain each worst episode above 1e-10"
+    )
     args = ap.parse_args()
     _warm.warm({"mpc", "ipo", "hfm", "sumo"})
     print(f"load (1 min) {os.getloadavg()[0]:.1f}")
     rows = [row for file in args.files for row in measure(file, args.quick, args.methods)]
-    report(rows, args.methods)
+    report(rows, args.methods, args.lockstep)
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump(rows, fh, indent=1)
+            json.dump([{k: v for k, v in r.items() if k != "episode"} for r in rows], fh, indent=1)
     print(f"load (1 min) {os.getloadavg()[0]:.1f}")
 
 

@@ -110,7 +110,8 @@ class MPCConfig:
         default="dense",
         metadata={
             "help": "Newton method: dense (the reference), dense-riccati (its iteration with a "
-            "refined Riccati step) or riccati (all in state space, O(n)); docs/mpc.md"
+            "refined Riccati step) or riccati (all in state space, O(n)); docs/mpc.md",
+            "abbrev": "newton",
         },
     )
 

@@ -55,11 +55,11 @@ def test_grid_sections_hold_the_papers_rows() -> None:
     assert {p.spec.delay for p in delay.plants} == {0.1, 0.2, 0.4}
     single = load_batch(data_dir("experiments") / "sec4_1_single.toml")
     assert {c.label for c in single.controllers} >= {
-        "mpc h=2.5",
-        "mpc h=2.7",
-        "mpc h=2.8",
-        "mpc h=3",
-        "mpc h=5",
+        "mpc h=2.5 newton=dense-riccati",
+        "mpc h=2.7 newton=dense-riccati",
+        "mpc h=2.8 newton=dense-riccati",
+        "mpc h=3 newton=dense-riccati",
+        "mpc h=5 newton=dense-riccati",
         "ipo",
     }
 
