@@ -12,7 +12,9 @@ the dense method's and the episode it belongs to, how many episodes differ by mo
 longest single episode (same process, same machine load). With ``--lockstep`` it explains
 each worst episode above 1e-10: along its dense closed loop every solve is repeated by the
 other method from the same state and warm start, and the step whose first inputs differ most
-is printed with both solves' iterations and status.
+is printed with both solves' iterations and status. Last, the floor: each file's MPC episode
+CPU with the method its own file sets against all dense, the longest single episode (the
+critical path) and the CPU sum over 2 cores.
 
 Usage: ``nice python benchmarks/riccati_sections.py [--files sec4_2_grids.toml ...]
 [--methods dense-riccati riccati] [--quick] [--lockstep] [--json out.json]``
@@ -86,6 +88,7 @@ def measure(file: str, quick: bool, methods: list[str]) -> list[dict[str, Any]]:
             continue
         row: dict[str, Any] = {"file": file, "plant": ep.plant.label, "where": where(ep)}
         row["episode"] = ep
+        row["configured"] = ep.controller.config.newton_method  # the file's own method
         for method in ("dense", *methods):
             row[method], row[f"cpu {method}"] = run(ep, method)
             row[f"rel {method}"] = abs(row[method] - row["dense"]) / abs(row["dense"])
@@ -143,6 +146,35 @@ def lockstep(ep: Episode, method: str) -> str:
     )
 
 
+def floor(rows: list[dict[str, Any]]) -> None:
+    """MPC episode CPU per file with each file's own method against all dense, and the totals.
+
+    The longest single episode is the critical path of a run on many cores; the CPU sum over
+    2 cores the least wall time on this machine.
+    """
+    print(
+        f"{'file':24s} {'method':14s} {'CPU [s]':>8s} {'dense':>8s} {'longest':>8s} {'dense':>8s}"
+    )
+    total = {"own": 0.0, "dense": 0.0}
+    longest = {"own": 0.0, "dense": 0.0}
+    for file in dict.fromkeys(r["file"] for r in rows):
+        group = [r for r in rows if r["file"] == file]
+        own = [r[f"cpu {r['configured']}"] for r in group]
+        dense = [r["cpu dense"] for r in group]
+        print(
+            f"{file:24s} {group[0]['configured']:14s} {sum(own):8.2f} {sum(dense):8.2f} "
+            f"{max(own):8.2f} {max(dense):8.2f}"
+        )
+        for key, cpu in (("own", own), ("dense", dense)):
+            total[key] += sum(cpu)
+            longest[key] = max(longest[key], max(cpu))
+    print(
+        f"{'all':24s} {'':14s} {total['own']:8.2f} {total['dense']:8.2f} "
+        f"{longest['own']:8.2f} {longest['dense']:8.2f}   CPU / 2 cores: "
+        f"{total['own'] / 2:.2f} s (all dense {total['dense'] / 2:.2f} s)"
+    )
+
+
 def main() -> None:
     """Measure the files given (default: sections 4.1-4.5) and print the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -156,8 +188,12 @@ def main() -> None:
     args = ap.parse_args()
     _warm.warm({"mpc", "ipo", "hfm", "sumo"})
     print(f"load (1 min) {os.getloadavg()[0]:.1f}")
+    # the first episode of the process pays the imports of the episode code: run one untimed
+    first = next(e for e in load_batch(data_dir("experiments") / args.files[0]).episodes())
+    run(first, "dense") if first.controller.kind == "mpc" else execute(first, keep_result=True)
     rows = [row for file in args.files for row in measure(file, args.quick, args.methods)]
     report(rows, args.methods, args.lockstep)
+    floor(rows)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump([{k: v for k, v in r.items() if k != "episode"} for r in rows], fh, indent=1)

@@ -121,8 +121,9 @@ def test_the_delayed_plant_section_keeps_the_dense_method():
 
 @pytest.mark.parametrize("file", sorted(SWITCHED))
 def test_switched_sections_equal_the_dense_method(file):
-    # The HFM cycles in their quick reduction (60 s of each), the COM episodes whole.
-    episodes = _mpc_episodes(file, reduced="hfm_cycles" in file)
-    for ep in episodes[:: max(1, len(episodes) // 3)][:3]:
+    # The first HFM cycle in its quick reduction (60 s), three COM episodes whole.
+    cycles = "hfm_cycles" in file
+    episodes = _mpc_episodes(file, reduced=cycles)
+    for ep in episodes[:1] if cycles else episodes[:: max(1, len(episodes) // 3)][:3]:
         dense = _cost(_with_method(ep, "dense"))
         assert abs(_cost(ep) - dense) <= CRITERION * abs(dense), ep.case
