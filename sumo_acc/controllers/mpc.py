@@ -35,7 +35,9 @@ class MPC:
     (:class:`sumo_acc.controllers._shooting.NewtonShooting`, docs/mpc.md section "Choosing a
     method"): the default, the dense method in auto mode, runs the reference numpy code and
     moves to its compiled port (bitwise the same iterates) once that pays for loading numba;
-    ``"riccati"`` is several times faster and grows linearly with the horizon, but its
+    ``"dense-riccati"`` keeps the dense iteration's products and solves its Newton step by a
+    refined Riccati recursion (delay-free models only), ``"riccati"`` runs everything in state
+    space and grows linearly with the horizon; both are several times faster, and their
     rounding differs, which moves closed-loop costs where a solve is path-sensitive. If the
     Newton solve fails, IPOPT retries it from the same warm start; if IPOPT fails or stops at
     its iteration limit, the controller applies the next input of the previous plan (0 if
@@ -53,8 +55,9 @@ class MPC:
     acceleration as a known disturbance (docs/mpc.md section "Lead-acceleration preview"):
     ``"measured"`` the observation's ``a_lead``, ``"v2v"`` the one the predecessor's last V2V
     message reports (none received: 0), held over the horizon, or decaying as
-    exp(-t / ``preview_decay``) when that [s] is set. It needs the dense Newton method; the
-    IPOPT retry of a failed Newton solve predicts without it.
+    exp(-t / ``preview_decay``) when that [s] is set. It needs a condensed Newton method
+    (``"dense"`` or ``"dense-riccati"``); the IPOPT retry of a failed Newton solve predicts
+    without it.
 
     With a set speed in the observation the MPC runs the ACC modes (docs/observation.md
     section 4, :meth:`_act_modes`): a second solve of the same problem gives the cruise command,

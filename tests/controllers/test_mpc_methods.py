@@ -127,3 +127,16 @@ def test_switched_sections_equal_the_dense_method(file):
     for ep in episodes[:1] if cycles else episodes[:: max(1, len(episodes) // 3)][:3]:
         dense = _cost(_with_method(ep, "dense"))
         assert abs(_cost(ep) - dense) <= CRITERION * abs(dense), ep.case
+
+
+def test_dense_riccati_takes_a_preview_offset(params):
+    # a known lead acceleration enters as the offset E W (docs/mpc.md "Lead-acceleration preview")
+    x0 = np.array([0.5, 0.2, 0.0])
+    dense = NewtonSolver(30, params, "dense", compiled=True)
+    offset = dense.problem.lead_matrix @ np.full(30, -1.5)
+    u_d, _, info_d = dense.solve(x0, offset=offset)
+    refined = NewtonSolver(30, params, "dense-riccati", compiled=True)
+    u_r, _, info_r = refined.solve(x0, offset=offset)
+    assert info_d.success and info_r.success
+    np.testing.assert_allclose(u_r, u_d, rtol=0, atol=1e-9)
+    assert np.abs(u_d - dense.solve(x0)[0]).max() > 1e-3  # the offset matters
