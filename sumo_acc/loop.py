@@ -388,13 +388,33 @@ def run_vehicles(
 class EpisodeResult:
     """A finished one-ego episode: per-step log and summary.
 
-    The log is kept as its rows and becomes a DataFrame on the first read of ``trajectory``, so
-    a run that reports only its summary never imports pandas (the CLI's start-up time).
+    The log is kept as its columns (``log``: name -> values per step, in the log's order,
+    :func:`~sumo_acc.runlog.log_order`); ``rows`` (one dict per step) and ``trajectory`` (a
+    DataFrame, so a run that reports only its summary never imports pandas: the CLI's start-up
+    time) are built on first read. Once built, the rows are the log: a scene's runner may add
+    its own columns to them (SUMO's vehicle ids, highway-env's leader), and
+    :meth:`log_columns` then reads them.
     """
 
-    rows: list[dict[str, float]]
+    log: dict[str, Any]
     summary: dict[str, Any]
     diagnostics: dict[str, Any] = field(default_factory=dict)
+
+    @functools.cached_property
+    def rows(self) -> list[dict[str, Any]]:
+        """The per-step log, one dict per control step (column -> float)."""
+        values = (self.log[c].tolist() for c in self.log)
+        return [dict(zip(self.log, r, strict=True)) for r in zip(*values, strict=True)]
+
+    def log_columns(self) -> dict[str, Any]:
+        """The per-step log by column: ``log``, or the rows' columns once they were built.
+
+        A column some rows lack is None there (as in a DataFrame of the rows).
+        """
+        if "rows" not in self.__dict__:  # never read, so never added to
+            return self.log
+        names = dict.fromkeys(k for row in self.rows for k in row)
+        return {k: [row.get(k) for row in self.rows] for k in names}
 
     @functools.cached_property
     def trajectory(self) -> pd.DataFrame:
@@ -423,9 +443,6 @@ def run_episode(
     controller.reset()
     loop.bind([controller])
     run = run_vehicles(loop, x0, v0, n_steps, seed)
-    cols = run.columns
-    order = log_order(cols)
-    columns = (cols[c][0].tolist() for c in order)
-    rows = [dict(zip(order, r, strict=True)) for r in zip(*columns, strict=True)]
+    log = {c: run.columns[c][0] for c in log_order(run.columns)}
     summary = vehicle_summary(loop, run, 0)
-    return EpisodeResult(rows, summary, controller.diagnostics())
+    return EpisodeResult(log, summary, controller.diagnostics())

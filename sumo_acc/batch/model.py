@@ -148,9 +148,13 @@ class Episode:
     params: ACCParams
     trajectory: bool  # keep the per-step log
 
-    @property
+    @functools.cached_property
     def id(self) -> str:
-        """A stable id from the episode's configuration (not its position): resume key."""
+        """A stable id from the episode's configuration (not its position): resume key.
+
+        Computed once per instance (a run asks for it several times per episode; the fields are
+        frozen) and pickled with the episode, so a worker does not compute it again.
+        """
         case = dataclasses.asdict(self.case)
         case["route"] = portable(case["route"])
         cfg = {

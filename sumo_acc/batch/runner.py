@@ -135,6 +135,16 @@ def _vehicle_rows(episode: Episode, result: Any) -> list[dict[str, Any]] | None:
     return rows
 
 
+def _log_table(result: Any) -> pa.Table:
+    """An episode's per-step log as Arrow: by column where the result keeps it so, else rows."""
+    from sumo_acc.batch.store import columns_table, trajectory_table
+    from sumo_acc.loop import EpisodeResult
+
+    if isinstance(result, EpisodeResult):
+        return columns_table(result.log_columns())
+    return trajectory_table(result.rows)  # a platoon's rows, one per (vehicle, step)
+
+
 def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome:
     t0 = time.perf_counter()
     started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
@@ -158,9 +168,7 @@ def _execute(episode: Episode, keep_result: bool, raise_errors: bool) -> Outcome
         record["error"] = ""
         vehicles = _vehicle_rows(episode, result)
         if episode.trajectory:  # Arrow, not a DataFrame: the store writes it as it comes
-            from sumo_acc.batch.store import trajectory_table
-
-            traj = trajectory_table(result.rows)
+            traj = _log_table(result)
     record["attempt"] = 1  # the local pool counts runs after a worker death
     record["build_s"] = build
     record["wall_s"] = time.perf_counter() - t0
@@ -303,6 +311,10 @@ class WorkerPool:
                 running[pid] = episode.id
         return running
 
+    def _busy(self) -> int:
+        """How many workers are running an episode."""
+        return sum(w.episode is not None for w in self._pool)
+
     def pids(self) -> list[int]:
         """The pids of the worker processes started so far and not yet stopped."""
         return [w.process.pid for w in self._pool if w.process.pid is not None]
@@ -330,7 +342,7 @@ class WorkerPool:
         pending = collections.deque(episodes)
         finished = False
         try:
-            while pending or self.running():
+            while pending or self._busy():
                 self._refill(pending)
                 for worker in self._ready():
                     yield from self._collect(worker, pending, attempts, deaths)
@@ -341,7 +353,7 @@ class WorkerPool:
 
     def _refill(self, pending: collections.deque[Episode]) -> None:
         """Give every idle worker (starting them as needed) the next pending episode."""
-        while pending and len(self.running()) < self.workers:
+        while pending and self._busy() < self.workers:
             worker = self._idle_worker()
             worker.episode = pending.popleft()
             with contextlib.suppress(OSError):  # a worker already dead: found by _ready

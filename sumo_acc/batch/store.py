@@ -32,9 +32,9 @@ a DataFrame (docs/runner.md, "Results").
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import os
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -44,7 +44,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.fileio import TMP_PREFIX, _umask, atomic_write, atomic_write_text
+from sumo_acc.fileio import TMP_PREFIX, atomic_write, atomic_write_text
 
 # Bump whenever the columns of a result row or of a trajectory change meaning or name.
 # 4: the vehicle table of platoon batches and their trajectories keyed by vehicle
@@ -68,13 +68,32 @@ def write_parquet(df: pd.DataFrame, path: Path) -> None:
     atomic_write(path, lambda tmp: pq.write_table(table, tmp))
 
 
+# A per-episode file holds a few hundred values: Parquet's dictionary pages, statistics and
+# compression cost more CPU than they save there (the data read back is the same).
+_PART_OPTIONS = {"use_dictionary": False, "write_statistics": False, "compression": "none"}
+_part_names = itertools.count()
+
+
 def _write_part(table: pa.Table, path: Path) -> None:
-    """Write a per-episode file atomically, without fsync (see the module docstring)."""
-    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, suffix=path.suffix, dir=path.parent)
-    os.close(fd)
+    """Write a per-episode file atomically, without fsync (see the module docstring).
+
+    Encoded in memory, then written by one system call to a temporary file created with the
+    mode the umask allows (as :func:`sumo_acc.fileio.atomic_write`'s), and moved into place:
+    pyarrow's own file handling (a file system look-up, a second open) cost as much as the
+    encoding (docs/runner.md, "Where reproduce's time goes").
+    """
+    buf = pa.BufferOutputStream()
+    pq.write_table(table, buf, **_PART_OPTIONS)
+    tmp = path.parent / f"{_TMP_PREFIX}{os.getpid()}-{next(_part_names)}{path.suffix}"
     try:
-        pq.write_table(table, tmp)
-        os.chmod(tmp, 0o666 & ~_umask())  # as fileio.atomic_write: shared results
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o666)
+        try:
+            with memoryview(buf.getvalue()) as data:
+                written = 0
+                while written < len(data):
+                    written += os.write(fd, data[written:])
+        finally:
+            os.close(fd)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):
@@ -89,7 +108,16 @@ def trajectory_table(rows: Sequence[Mapping[str, Any]]) -> pa.Table:
     DataFrame of the rows.
     """
     columns = dict.fromkeys(k for row in rows for k in row)
-    return pa.table({k: [row.get(k) for row in rows] for k in columns})
+    return columns_table({k: [row.get(k) for row in rows] for k in columns})
+
+
+def columns_table(columns: Mapping[str, Any]) -> pa.Table:
+    """A per-step log kept by column (name -> a list or a float array per step) as Arrow.
+
+    A float array goes to Arrow as it is (no Python float per value); the table equals
+    :func:`trajectory_table` of the same log as rows.
+    """
+    return pa.table({k: pa.array(v) for k, v in columns.items()})
 
 
 def _whole(path: Path) -> bool:
