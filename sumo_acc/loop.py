@@ -401,7 +401,7 @@ class EpisodeResult:
     diagnostics: dict[str, Any] = field(default_factory=dict)
 
     @functools.cached_property
-    def rows(self) -> list[dict[str, Any]]:
+    def rows(self) -> list[dict[str, float]]:
         """The per-step log, one dict per control step (column -> float)."""
         values = (self.log[c].tolist() for c in self.log)
         return [dict(zip(self.log, r, strict=True)) for r in zip(*values, strict=True)]

@@ -136,3 +136,16 @@ def test_collision_ends_the_episode_when_detected(params):
     assert res.summary["status"] == "collision" and res.summary["collision"]
     assert res.summary["collision_time"] <= 0.2 + 1e-9
     assert res.summary["steps"] < params.n_steps
+
+
+def test_the_log_is_kept_by_column_until_its_rows_gain_one(params):
+    """The rows are the log's columns step by step; a column added to them joins the log."""
+    with ControlLoop(PointLeadScene(), make_plant(COMConfig(delay=0.2), params), params) as loop:
+        res = run_episode(IPO(params), loop, [5.0, 5.0, 0.0])
+    assert res.log_columns() is res.log
+    for name, values in res.log.items():
+        assert [row[name] for row in res.rows] == values.tolist(), name
+    res.rows[3]["leader"] = "lead"  # as a scene's runner adds its ids
+    cols = res.log_columns()
+    assert cols["leader"] == [None] * 3 + ["lead"] + [None] * (params.n_steps - 4)
+    assert all(cols[name] == values.tolist() for name, values in res.log.items())

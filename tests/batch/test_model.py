@@ -130,3 +130,17 @@ def test_a_linear_gain_sweep_runs_end_to_end(write, tmp_path: Path) -> None:
         direct = com_episode(ctrl, [1.0, 0.5, 0.0], COMConfig(), params=params)
         assert row.cost == pytest.approx(direct.summary["cost"], rel=1e-12)
     assert table["cost"].nunique() == 4  # the gains reach the controller
+
+
+def test_an_episode_id_is_kept_once_computed_and_travels_with_it(write) -> None:
+    import dataclasses
+    import pickle
+
+    eps = load_batch(write(MIXED)).episodes()
+    ids = [ep.id for ep in eps]
+    assert len(set(ids)) == len(eps)  # each episode its own, not one cached for the class
+    for ep, eid in zip(eps, ids, strict=True):
+        fresh = dataclasses.replace(ep)  # the same fields, nothing computed yet
+        assert "id" not in vars(fresh) and fresh.id == eid
+        sent = pickle.loads(pickle.dumps(ep))  # as a worker receives it
+        assert vars(sent)["id"] == eid and sent == ep
