@@ -168,11 +168,12 @@ def _results(folder: Path) -> dict[str, pd.DataFrame]:
     return out
 
 
-def same_numbers(a: Path, b: Path) -> str:
+def same_numbers(a: Path, b: Path, exact: bool = False) -> str:
     """Whether ``b``'s results equal ``a``'s (1e-12 relative) for every episode ``b`` ran.
 
     ``a`` may hold more episodes (matched by episode id, their position in the batch aside); the
-    line counts them.
+    line counts them. ``exact``: to the bit instead (a change that claims to compute the same
+    floats in the same order).
     """
     ra, rb = _results(a), _results(b)
     if not set(rb) <= set(ra):
@@ -190,12 +191,15 @@ def same_numbers(a: Path, b: Path) -> str:
         if set(other.columns) != set(df.columns):
             return f"DIFFERENT columns in {name}: {sorted(set(other.columns) ^ set(df.columns))}"
         try:
-            pd.testing.assert_frame_equal(df, other[df.columns], check_exact=False, rtol=1e-12)
+            pd.testing.assert_frame_equal(
+                df, other[df.columns], check_exact=exact, rtol=0.0 if exact else 1e-12
+            )
         except AssertionError as exc:
             return f"DIFFERENT in {name}: {str(exc).splitlines()[0]}"
+    how = "to the bit" if exact else "to 1e-12 relative"
     return (
-        f"same numbers: {len(rb)} tables and trajectories equal (timings aside); the baseline "
-        f"has {more} episode rows and trajectories more"
+        f"same numbers: {len(rb)} tables and trajectories equal {how} (timings aside); the "
+        f"baseline has {more} episode rows and trajectories more"
     )
 
 
@@ -263,6 +267,7 @@ def main() -> None:
         print(f"target {TARGET_S:g} s wall; cold = numba compiles, warm = loads its cache")
         _print(rows)
         print(same_numbers(*outs.values()))
+        print(same_numbers(*outs.values(), exact=True))
         print(same_tables(*outs.values()))
 
 

@@ -105,9 +105,11 @@ class RunLog:
         out["jerk"] = (out["u"] - out["a"]) / params.tau
         terms = np.empty((3, n, k))
         for i in range(n):
-            rows = zip(out["e"][i], out["u"][i].tolist(), out["a"][i], strict=True)
-            for j, (ej, uj, aj) in enumerate(rows):
-                terms[:, i, j] = cost_terms(ej, uj, aj, params)
+            # Python floats: the same libm operations as on numpy scalars, element by element
+            # (the bits of a one-step cost), at half the cost
+            e, u_i, a = (out[c][i].tolist() for c in ("e", "u", "a"))
+            steps = [cost_terms(*x, params) for x in zip(e, u_i, a, strict=True)]
+            terms[:, i] = np.array(steps, dtype=float).reshape(k, 3).T
         out["c_e"], out["c_u"], out["c_j"] = terms
         out["cost"] = terms[0] + terms[1] + terms[2]
         if self._modes:  # docs/observation.md section 4

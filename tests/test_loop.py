@@ -149,3 +149,15 @@ def test_the_log_is_kept_by_column_until_its_rows_gain_one(params):
     cols = res.log_columns()
     assert cols["leader"] == [None] * 3 + ["lead"] + [None] * (params.n_steps - 4)
     assert all(cols[name] == values.tolist() for name, values in res.log.items())
+
+
+def test_logged_stage_costs_are_the_formula_on_numpy_scalars(params):
+    """The log's costs, computed on Python floats, carry the bits numpy's scalars give."""
+    from sumo_acc.model import cost_terms
+
+    with ControlLoop(PointLeadScene(), make_plant(COMConfig(delay=0.1), params), params) as loop:
+        res = run_episode(IPO(params), loop, [5.0, -3.0, 0.5])
+    log = res.log
+    for j in range(params.n_steps):
+        e, u, a = log["e"][j], float(log["u"][j]), log["a"][j]  # np.float64, float, np.float64
+        assert cost_terms(e, u, a, params) == (log["c_e"][j], log["c_u"][j], log["c_j"][j]), j
