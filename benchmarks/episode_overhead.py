@@ -1,0 +1,120 @@
+"""The per-episode overhead of ``reproduce`` outside the controllers, beside a baseline revision.
+
+Issue 16, item 5: what a COM episode costs a worker besides its controller's solves (the loop,
+the log, the row and the log's Arrow table) and what it costs the main process (receiving the
+outcome, writing its part and log files, reading its episode id as a run does), in CPU time
+(``process_time``) per episode. The baseline revision is exported with ``git archive`` and both
+revisions run in fresh processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba
+cache folder; medians of the repeats, the ratios in the same run.
+
+    nice python benchmarks/episode_overhead.py [--baseline e0234d0] [--episodes 40] [--repeat 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# Times the parts on section 4.3's batch (the delayed COM: IPO, DRL and their logs).
+CHILD = r"""
+import json, pickle, sys, tempfile, time
+import sumo_acc
+assert sumo_acc.__file__.startswith(sys.argv[2]), sumo_acc.__file__
+from sumo_acc.batch import runner
+from sumo_acc.batch.parsing import load_batch
+from sumo_acc.batch.store import ResultStore
+from sumo_acc.paths import data_dir
+
+n = int(sys.argv[1])
+path = data_dir("experiments") / "sec4_3_delay.toml"
+by_kind = {}
+for ep in load_batch(path).episodes():
+    by_kind.setdefault(ep.controller.kind, []).append(ep)
+
+
+def cpu(f):
+    t = time.process_time()
+    f()
+    return (time.process_time() - t) / n * 1e3
+
+
+out = {}
+for kind in ("ipo", "drl"):
+    sample = by_kind[kind][1 : n + 1]
+    runner.execute(by_kind[kind][0])  # builds the controller, loads its kernels
+    out[f"worker: {kind} episode"] = cpu(lambda: [runner.execute(ep) for ep in sample])
+blobs = [pickle.dumps(runner.execute(ep)) for ep in by_kind["ipo"][1 : n + 1]]
+with tempfile.TemporaryDirectory() as folder:
+    store = ResultStore(folder, "b")
+    store.prepare()
+
+    def receive_and_store():
+        for blob in blobs:
+            outcome = pickle.loads(blob)
+            store.save(outcome.record, outcome.trajectory)
+
+    out["main: receive + store"] = cpu(receive_and_store)
+fresh = load_batch(path).episodes()[:n]  # a run reads an episode's id about ten times
+out["main: 10 id reads"] = cpu(lambda: [[ep.id for _ in range(10)] for ep in fresh])
+print(json.dumps(out))
+"""
+
+
+def export(revision: str, into: Path) -> Path:
+    """``git archive`` of ``revision`` unpacked into ``into``."""
+    into.mkdir(parents=True)
+    archive = subprocess.run(
+        ["git", "-C", str(ROOT), "archive", revision], capture_output=True, check=True
+    ).stdout
+    subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
+    return into
+
+
+def measure(root: Path, cache: Path, episodes: int) -> dict[str, float]:
+    """One child run from ``root``: CPU [ms] per episode of each part."""
+    env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
+    done = subprocess.run(
+        [sys.executable, "-c", CHILD, str(episodes), str(root)],
+        env=env,
+        cwd=root,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    result: dict[str, float] = json.loads(done.stdout.strip().splitlines()[-1])
+    return result
+
+
+def main() -> None:
+    """Run both revisions alternately; print the medians and the ratios."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", default="e0234d0", help="git revision to compare with")
+    ap.add_argument("--episodes", type=int, default=40, help="episodes per part")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each revision")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="episode-overhead-") as tmp:
+        roots = {"baseline": export(args.baseline, Path(tmp) / "baseline"), "tree": ROOT}
+        runs: dict[str, list[dict[str, float]]] = {name: [] for name in roots}
+        for _ in range(args.repeat):
+            for name, root in roots.items():
+                runs[name].append(measure(root, Path(tmp) / f"numba-{name}", args.episodes))
+    median = {
+        name: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for name, rs in runs.items()
+    }
+    print(f"CPU per episode [ms], median of {args.repeat}; load {os.getloadavg()[0]:.1f}")
+    print(f"{'part':26s}{'baseline ' + args.baseline:>18s}{'tree':>10s}{'ratio':>8s}")
+    for key, base in median["baseline"].items():
+        tree = median["tree"][key]
+        print(f"{key:26s}{base:18.3f}{tree:10.3f}{base / tree:8.2f}")
+
+
+if __name__ == "__main__":
+    main()
