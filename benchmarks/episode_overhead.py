@@ -3,7 +3,9 @@
 Issue 16, item 5: what a COM episode costs a worker besides its controller's solves (the loop,
 the log, the row and the log's Arrow table) and what it costs the main process (receiving the
 outcome, writing its part and log files, reading its episode id as a run does), in CPU time
-(``process_time``) per episode. The baseline revision is exported with ``git archive`` and both
+(``process_time``) per episode; "not controller" is an episode's wall time outside its
+controller's calls (``wall_s - solve_s_total - build_s`` of its row), which the controller's
+own time does not blur. The baseline revision is exported with ``git archive`` and both
 revisions run in fresh processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba
 cache folder; medians of the repeats, the ratios in the same run.
 
@@ -46,11 +48,18 @@ def cpu(f):
     return (time.process_time() - t) / n * 1e3
 
 
+def outside(outcomes):  # wall time [ms] of the episodes outside their controller calls
+    rows = [o.record for o in outcomes]
+    return sum(r["wall_s"] - r["solve_s_total"] - r["build_s"] for r in rows) / n * 1e3
+
+
 out = {}
 for kind in ("ipo", "drl"):
     sample = by_kind[kind][1 : n + 1]
     runner.execute(by_kind[kind][0])  # builds the controller, loads its kernels
-    out[f"worker: {kind} episode"] = cpu(lambda: [runner.execute(ep) for ep in sample])
+    outcomes = []
+    out[f"worker: {kind} episode"] = cpu(lambda: outcomes.extend(map(runner.execute, sample)))
+    out[f"worker: {kind} not controller"] = outside(outcomes)
 blobs = [pickle.dumps(runner.execute(ep)) for ep in by_kind["ipo"][1 : n + 1]]
 with tempfile.TemporaryDirectory() as folder:
     store = ResultStore(folder, "b")
@@ -99,13 +108,17 @@ def main() -> None:
     ap.add_argument("--baseline", default="e0234d0", help="git revision to compare with")
     ap.add_argument("--episodes", type=int, default=40, help="episodes per part")
     ap.add_argument("--repeat", type=int, default=3, help="runs of each revision")
+    ap.add_argument(
+        "--numba-cache", type=Path, default=None, help="keep the numba caches here (default: temp)"
+    )
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="episode-overhead-") as tmp:
         roots = {"baseline": export(args.baseline, Path(tmp) / "baseline"), "tree": ROOT}
+        caches = args.numba_cache or Path(tmp)
         runs: dict[str, list[dict[str, float]]] = {name: [] for name in roots}
         for _ in range(args.repeat):
             for name, root in roots.items():
-                runs[name].append(measure(root, Path(tmp) / f"numba-{name}", args.episodes))
+                runs[name].append(measure(root, caches / f"numba-{name}", args.episodes))
     median = {
         name: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for name, rs in runs.items()
     }
