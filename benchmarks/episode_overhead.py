@@ -1,11 +1,11 @@
 """The per-episode overhead of ``reproduce`` outside the controllers, beside a baseline revision.
 
-Issue 16, item 5: what a COM episode costs a worker besides its controller's solves (the loop,
-the log, the row and the log's Arrow table) and what it costs the main process (receiving the
-outcome, writing its part and log files, reading its episode id as a run does), in CPU time
-(``process_time``) per episode; "not controller" is an episode's wall time outside its
-controller's calls (``wall_s - solve_s_total - build_s`` of its row), which the controller's
-own time does not blur. The baseline revision is exported with ``git archive`` and both
+Issue 16, item 5: what a COM episode costs a worker (its controller's solves included: the
+loop, the log, the row and the log's Arrow table are what changed) and what it costs the main
+process (receiving the outcome, writing its part and log files, reading its episode id as a
+run does), in CPU time (``process_time``) per episode. An episode's wall time outside its
+controller's calls is no measure of it: on a loaded machine its noise exceeds the parts, and
+IPO plans in ``reset``. The baseline revision is exported with ``git archive`` and both
 revisions run in fresh processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba
 cache folder; medians of the repeats, the ratios in the same run.
 
@@ -48,18 +48,11 @@ def cpu(f):
     return (time.process_time() - t) / n * 1e3
 
 
-def outside(outcomes):  # wall time [ms] of the episodes outside their controller calls
-    rows = [o.record for o in outcomes]
-    return sum(r["wall_s"] - r["solve_s_total"] - r["build_s"] for r in rows) / n * 1e3
-
-
 out = {}
 for kind in ("ipo", "drl"):
     sample = by_kind[kind][1 : n + 1]
     runner.execute(by_kind[kind][0])  # builds the controller, loads its kernels
-    outcomes = []
-    out[f"worker: {kind} episode"] = cpu(lambda: outcomes.extend(map(runner.execute, sample)))
-    out[f"worker: {kind} not controller"] = outside(outcomes)
+    out[f"worker: {kind} episode"] = cpu(lambda: [runner.execute(ep) for ep in sample])
 blobs = [pickle.dumps(runner.execute(ep)) for ep in by_kind["ipo"][1 : n + 1]]
 with tempfile.TemporaryDirectory() as folder:
     store = ResultStore(folder, "b")
