@@ -18,8 +18,13 @@ from sumo_acc.params import MAX_SEED, TRAINING_RANGE
 
 Algo = Literal["ddpg", "td3", "sac"]
 NoiseType = Literal["normal", "ou"]
+# Where batch norm goes (docs/rl.md, "The batch-norm layout"): "all" after every hidden Linear
+# of actor and critic; "ddpg" Lillicrap et al.'s, the critic's BN on the state path only, the
+# action joining at the second layer.
+BNLayout = Literal["all", "ddpg"]
 ALGOS: tuple[str, ...] = typing.get_args(Algo)
 NOISE_TYPES: tuple[str, ...] = typing.get_args(NoiseType)
+BN_LAYOUTS: tuple[str, ...] = typing.get_args(BNLayout)
 DEFAULT_OBS_SCALE = (15.0, 5.0, 3.0)  # [m, m/s, m/s^2]: e_nmax, training e_v range, |u_min|
 
 
@@ -187,6 +192,9 @@ class TrainConfig:
     n_step: int = _f(1, "n-step returns in the critic target", "-")
     hidden: tuple[int, ...] = _f((64, 64), "ReLU units per hidden layer, actor and critic")
     batch_norm: bool | None = _f(None, "batch norm between hidden layers; none = on for ddpg/td3")
+    bn_layout: BNLayout = _f(
+        "all", "batch-norm layout: all hidden layers, or ddpg's (no BN at or after the action)"
+    )
     obs_scale: tuple[float, float, float] = _f(
         DEFAULT_OBS_SCALE, "observation scales E EV A", "m, m/s, m/s^2"
     )
@@ -244,6 +252,11 @@ class TrainConfig:
         if self.noise_type not in NOISE_TYPES:
             raise UserInputError(
                 f"noise_type must be one of {', '.join(NOISE_TYPES)}, got {self.noise_type!r}"
+            )
+        if self.bn_layout not in BN_LAYOUTS:
+            raise UserInputError(
+                f"TrainConfig.bn_layout must be one of {', '.join(BN_LAYOUTS)}, "
+                f"got {self.bn_layout!r}"
             )
 
     def _check_counts(self) -> None:
@@ -352,6 +365,8 @@ class TrainConfig:
     def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
         """Inverse of :meth:`to_dict` (unknown keys are an error)."""
         data = dict(data)
+        # files written before the field existed had batch norm after every hidden layer
+        data.setdefault("bn_layout", "all")
         for key in ("hidden", "obs_scale", *RANGE_FIELDS):
             if key in data:
                 data[key] = tuple(data[key])

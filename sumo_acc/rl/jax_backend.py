@@ -160,6 +160,7 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
         dead_zone=config.dead_zone,
         reward_params=params if config.reward_critic else None,
         batch_norm=config.use_batch_norm,
+        bn_layout=config.bn_layout,
     )
     key = policy.build(jax.random.PRNGKey(config.seed), lambda _: config.actor_lr, config.critic_lr)
     if config.init_agent:

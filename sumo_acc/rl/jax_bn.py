@@ -83,6 +83,28 @@ class BNMLP(fnn.Module):
         return x
 
 
+class LateActionBNMLP(fnn.Module):
+    """Lillicrap et al.'s critic net: ``relu(BN(l0(s)))``, the action joined, then a ReLU MLP.
+
+    The layers are named as :class:`BNMLP`'s (``l0``, ``bn0``, ``l1``, ...), only ``bn0`` exists;
+    torch's twin is :class:`sumo_acc.rl.policies.LateActionQ`.
+    """
+
+    widths: Sequence[int]  # hidden widths, then the output width
+
+    @fnn.compact
+    def __call__(  # noqa: D102
+        self, x: jax.Array, action: jax.Array, train: bool = False
+    ) -> jax.Array:
+        x = fnn.relu(TorchBatchNorm(name="bn0")(TorchDense(self.widths[0], name="l0")(x), train))
+        x = jnp.concatenate([x, action], axis=-1)
+        for i, width in enumerate(self.widths[1:], start=1):
+            x = TorchDense(width, name=f"l{i}")(x)
+            if i < len(self.widths) - 1:
+                x = fnn.relu(x)
+        return x
+
+
 class BNActor(fnn.Module):
     """The batch-norm actor on raw observations [e, e_v, a]; output in (-1, 1)."""
 
@@ -96,19 +118,32 @@ class BNActor(fnn.Module):
 
 
 class BNCritic(fnn.Module):
-    """``n_critics`` batch-norm Q heads on [obs / scale, action], shape (n_critics, batch, 1)."""
+    """``n_critics`` batch-norm Q heads on [obs / scale, action], shape (n_critics, batch, 1).
+
+    ``layout`` is the ``bn_layout`` of :class:`sumo_acc.rl.config.TrainConfig` (docs/rl.md,
+    "The batch-norm layout").
+    """
 
     hidden: Sequence[int]
     inv_scale: Sequence[float]
     n_critics: int = 1
     reward_params: ACCParams | None = None  # set: the reward critic
+    layout: str = "all"  # "ddpg": :class:`LateActionBNMLP` heads
 
     @fnn.compact
     def __call__(  # noqa: D102
         self, obs: jax.Array, action: jax.Array, train: bool = False
     ) -> jax.Array:
-        x = jnp.concatenate([obs * jnp.asarray(self.inv_scale, jnp.float32), action], axis=-1)
-        heads = [BNMLP((*self.hidden, 1), name=f"qf{i}")(x, train) for i in range(self.n_critics)]
+        x = obs * jnp.asarray(self.inv_scale, jnp.float32)
+        widths = (*self.hidden, 1)
+        if self.layout == "ddpg":
+            heads = [
+                LateActionBNMLP(widths, name=f"qf{i}")(x, action, train)
+                for i in range(self.n_critics)
+            ]
+        else:
+            xa = jnp.concatenate([x, action], axis=-1)
+            heads = [BNMLP(widths, name=f"qf{i}")(xa, train) for i in range(self.n_critics)]
         q = jnp.stack(heads)
         if self.reward_params is not None:
             q = q + reward(obs, action, self.reward_params)[None, :, None]

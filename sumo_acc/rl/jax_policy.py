@@ -139,6 +139,7 @@ class ACCJaxPolicy(TD3Policy):
         dead_zone: Soft-threshold half-width of a pinned actor (pre-tanh units).
         reward_params: If set, the critic is the reward critic for this cost.
         batch_norm: Batch norm after each hidden layer (:mod:`sumo_acc.rl.jax_bn`).
+        bn_layout: Where the critic's batch norm goes, ``"all"`` or ``"ddpg"`` (:class:`BNCritic`).
         **kwargs: As for ``TD3Policy``.
     """
 
@@ -150,10 +151,12 @@ class ACCJaxPolicy(TD3Policy):
         dead_zone: float = 0.0,
         reward_params: ACCParams | None = None,
         batch_norm: bool = False,
+        bn_layout: str = "all",
         **kwargs: Any,
     ) -> None:
         super().__init__(*args, **kwargs)
         self.batch_norm = bool(batch_norm)
+        self.bn_layout = str(bn_layout)
         self.inv_scale = tuple(float(1.0 / np.float32(s)) for s in obs_scale)
         self.pin_offset = None if pin_action is None else float(np.arctanh(pin_action))
         self.dead_zone = float(dead_zone)
@@ -190,7 +193,9 @@ class ACCJaxPolicy(TD3Policy):
             from sumo_acc.rl.jax_bn import BNActor, BNCritic
 
             self.actor = BNActor(self.net_arch_pi, self.inv_scale)  # type: ignore[assignment]
-            self.qf = BNCritic(self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params)  # type: ignore[assignment]
+            self.qf = BNCritic(  # type: ignore[assignment]
+                self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params, self.bn_layout
+            )
             return
         self.actor = ACCActor(self.net_arch_pi, self.inv_scale, self.pin_offset, self.dead_zone)  # type: ignore[assignment]
         self.qf = ACCCritic(self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params)  # type: ignore[assignment]

@@ -9,9 +9,11 @@ Everything here plugs into stable-baselines3 through its documented extension po
   saved with the agent and the shipped agent takes raw ACC states.
 * :class:`BNTD3Policy` is SB3's ``TD3Policy`` (also used by DDPG) with two options the paper needs:
   ``batch_norm`` (default on) inserts ``BatchNorm1d`` after each hidden ``Linear`` of actor and
-  critic (Linear -> BN -> ReLU), and ``actor_lr_scale`` gives the actor its own learning rate,
-  ``actor_lr_scale * learning_rate`` (SB3 has one ``learning_rate``, which it writes into every
-  optimizer before each update; :class:`ScaledAdam` applies the factor at step time).
+  critic (Linear -> BN -> ReLU; ``bn_layout="ddpg"``: in the critic only on the state path
+  before the action joins, :class:`LateActionQ`), and ``actor_lr_scale`` gives the actor its
+  own learning rate, ``actor_lr_scale * learning_rate`` (SB3 has one ``learning_rate``, which it
+  writes into every optimizer before each update; :class:`ScaledAdam` applies the factor at
+  step time).
   SB3 already copies BN running statistics into the target networks (TD3.train) and switches the
   policy between train mode (updates) and eval mode (rollouts, prediction), and ``save``/``load``
   keep the running statistics, which live in the modules' state dicts. The critic is an
@@ -45,7 +47,7 @@ from torch import nn
 
 from sumo_acc.model import cost_terms
 from sumo_acc.params import ACCParams
-from sumo_acc.rl.config import DEFAULT_OBS_SCALE
+from sumo_acc.rl.config import BN_LAYOUTS, DEFAULT_OBS_SCALE
 
 
 class ScaledObs(BaseFeaturesExtractor):
@@ -107,6 +109,29 @@ def mlp(
     if squash:
         layers.append(nn.Tanh())
     return nn.Sequential(*layers)
+
+
+class LateActionQ(nn.Module):
+    """Lillicrap et al.'s batch-norm critic on ``[s, a]``: BN on the state path only.
+
+    ``relu(BN(W_0 s))`` for the first hidden layer, the action concatenated into the second
+    layer's input, then Linear -> ReLU without batch norm (docs/rl.md, "The batch-norm layout").
+    With one hidden layer the action joins at the output layer. The input is ``[s, a]`` as SB3's
+    ``ContinuousCritic`` builds it, split at ``n_obs``.
+    """
+
+    def __init__(self, n_obs: int, n_act: int, hidden: Sequence[int]) -> None:
+        super().__init__()
+        self.n_obs = int(n_obs)
+        self.state = nn.Sequential(
+            nn.Linear(n_obs, hidden[0]), nn.BatchNorm1d(hidden[0]), nn.ReLU()
+        )
+        self.head = mlp(hidden[0] + n_act, 1, hidden[1:], batch_norm=False, squash=False)
+
+    def forward(self, x: th.Tensor) -> th.Tensor:
+        """Q-values of a batch of ``[scaled observation, action]`` rows, shape (batch, 1)."""
+        s, a = x[:, : self.n_obs], x[:, self.n_obs :]
+        return self.head(th.cat([self.state(s), a], dim=1))
 
 
 class PinnedMLP(nn.Module):
@@ -220,6 +245,8 @@ class BNTD3Policy(TD3Policy):
     Args:
         *args: As for ``TD3Policy``.
         batch_norm: Insert ``BatchNorm1d`` after each hidden layer of actor and critic.
+        bn_layout: ``"all"`` (the above) or ``"ddpg"``: the critic is a :class:`LateActionQ`
+            (the actor is the same in both).
         actor_lr_scale: Actor learning rate = ``actor_lr_scale * learning_rate``.
         pin_action: If set, the actor's action at observation 0 (see :class:`PinnedMLP`).
         dead_zone: Soft-threshold half-width of a pinned actor (pre-activation units).
@@ -233,6 +260,7 @@ class BNTD3Policy(TD3Policy):
         self,
         *args: Any,
         batch_norm: bool = True,
+        bn_layout: str = "all",
         actor_lr_scale: float = 1.0,
         pin_action: float | None = None,
         dead_zone: float = 0.0,
@@ -243,6 +271,9 @@ class BNTD3Policy(TD3Policy):
         self.reward_params = reward_params
         self.objective_bn_eval = bool(objective_bn_eval)
         self.batch_norm = bool(batch_norm)
+        if bn_layout not in BN_LAYOUTS:
+            raise ValueError(f"bn_layout must be one of {BN_LAYOUTS}, got {bn_layout!r}")
+        self.bn_layout = str(bn_layout)
         self.actor_lr_scale = float(actor_lr_scale)
         self.pin_action = None if pin_action is None else float(pin_action)
         self.dead_zone = float(dead_zone)
@@ -277,10 +308,15 @@ class BNTD3Policy(TD3Policy):
         first = critic.q_networks[0]
         assert isinstance(first, nn.Sequential) and isinstance(first[0], nn.Linear)
         n_in = first[0].in_features  # features + action
+        assert self.action_space.shape is not None  # a Box
+        n_act = int(np.prod(self.action_space.shape))
+        arch = cast(list[int], self.critic_kwargs["net_arch"])
         critic.q_networks = []
         for idx in range(critic.n_critics):
-            arch = cast(list[int], self.critic_kwargs["net_arch"])
-            q_net = mlp(n_in, 1, arch, self.batch_norm, squash=False)
+            if self.batch_norm and self.bn_layout == "ddpg":
+                q_net: nn.Module = LateActionQ(n_in - n_act, n_act, arch)
+            else:
+                q_net = mlp(n_in, 1, arch, self.batch_norm, squash=False)
             q_net = q_net.to(self.device)
             critic.add_module(f"qf{idx}", q_net)  # replaces SB3's module of the same name
             critic.q_networks.append(q_net)
@@ -298,6 +334,7 @@ class BNTD3Policy(TD3Policy):
         data = super()._get_constructor_parameters()
         data.update(
             batch_norm=self.batch_norm,
+            bn_layout=self.bn_layout,
             actor_lr_scale=self.actor_lr_scale,
             pin_action=self.pin_action,
             dead_zone=self.dead_zone,

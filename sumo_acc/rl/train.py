@@ -130,7 +130,9 @@ def build_model(
     n_act = int(np.prod(env.action_space.shape))
     sigma = config.noise_std * 2.0 / (params.u_max - params.u_min)  # m/s^2 -> action units
     policy_kwargs.update(
-        batch_norm=config.use_batch_norm, actor_lr_scale=config.actor_lr / config.critic_lr
+        batch_norm=config.use_batch_norm,
+        bn_layout=config.bn_layout,
+        actor_lr_scale=config.actor_lr / config.critic_lr,
     )
     if config.pin_equilibrium:
         policy_kwargs["pin_action"] = params.u_to_action(0.0)

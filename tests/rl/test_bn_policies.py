@@ -6,8 +6,10 @@ import torch as th
 from stable_baselines3 import DDPG
 from torch import nn
 
+from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
-from sumo_acc.rl.policies import ObjectiveCritic, RewardCritic, batch_norm_eval
+from sumo_acc.rl.config import TrainConfig
+from sumo_acc.rl.policies import LateActionQ, ObjectiveCritic, RewardCritic, batch_norm_eval
 from sumo_acc.rl.train import build_model, make_env
 
 
@@ -116,3 +118,49 @@ def test_paper_recipe_tiny_budget_has_no_divergence_markers(tiny_config):
     assert float((act.abs() > 0.99).float().mean()) < 0.5
     cost = episode_costs(sb3_batch_policy(model), validation_states(2))
     assert np.all(np.isfinite(cost))
+
+
+def test_bn_layout_is_checked_recorded_and_defaults_to_all_for_old_files():
+    with pytest.raises(UserInputError, match="bn_layout.*all, ddpg.*'late'"):
+        TrainConfig(bn_layout="late")  # type: ignore[arg-type]
+    data = TrainConfig(bn_layout="ddpg").to_dict()
+    assert data["bn_layout"] == "ddpg" and TrainConfig.from_dict(data).bn_layout == "ddpg"
+    del data["bn_layout"]  # a config.json written before the field: BN after every layer
+    assert TrainConfig.from_dict(data).bn_layout == "all"
+
+
+def test_ddpg_layout_never_normalises_the_action(tiny_config):
+    """Lillicrap's critic: its BN statistics and its action gradient do not see the batch's actions.
+
+    With BN on the state path only, a train-mode forward moves the running statistics the same
+    whatever the actions, and SB3's own train-mode objective (``objective_bn_eval=False``) keeps
+    a non-zero gradient of the action level (the "all" layout's is 0, see above).
+    """
+    model, _ = _model(tiny_config, {"objective_bn_eval": False}, bn_layout="ddpg")
+    critic = model.critic
+    assert isinstance(critic.q_networks[0], LateActionQ)
+    assert len([m for m in critic.modules() if isinstance(m, nn.BatchNorm1d)]) == 1
+    model.policy.set_training_mode(True)
+    obs, act = _batch()
+    start = critic.state_dict()
+    stats = []
+    for actions in (act, -act.flip(0)):
+        critic.load_state_dict(start)
+        critic(obs, actions)
+        stats.append(_bn_buffers(critic))
+    assert stats[0].keys() and all(th.equal(stats[0][k], stats[1][k]) for k in stats[0])
+    assert not th.equal(stats[0]["qf0.state.1.running_mean"], start["qf0.state.1.running_mean"])
+    assert abs(_shift_gradient(critic, obs, act)) > 1e-4
+
+
+def test_save_load_keeps_the_bn_layout(tiny_config, tmp_path):
+    model, _ = _model(tiny_config, bn_layout="ddpg")
+    obs, act = _batch()
+    model.policy.set_training_mode(False)
+    model.save(tmp_path / "m.zip")
+    loaded = DDPG.load(tmp_path / "m.zip", device="cpu")
+    loaded.policy.set_training_mode(False)
+    for critic in (loaded.critic, loaded.critic_target):
+        assert isinstance(critic.q_networks[0], LateActionQ)
+    with th.no_grad():
+        assert th.equal(loaded.critic.q1_forward(obs, act), model.critic.q1_forward(obs, act))

@@ -10,7 +10,7 @@ import torch as th
 from stable_baselines3.common.logger import configure
 
 from sumo_acc.cli import main
-from sumo_acc.controllers.drl import numpy_actor
+from sumo_acc.controllers.drl import load_actor, numpy_actor
 from sumo_acc.params import ACCParams
 from sumo_acc.rl.config import TrainConfig
 from sumo_acc.rl.jax_backend import (
@@ -26,6 +26,7 @@ from sumo_acc.rl.jax_bn import (
     TORCH_BN_MOMENTUM,
     TorchBatchNorm,
     actor_update,
+    bn_names,
     bn_update,
     critic_update,
     soft_update,
@@ -42,6 +43,11 @@ BN_UPDATE = jax.jit(bn_update, static_argnums=(3, 4, 5))
 VARIANTS = {
     "paper": dict(batch_size=64, learning_starts=0),
     "reward-critic": dict(batch_size=32, learning_starts=0, reward_critic=True, tau=0.05),
+    # Lillicrap's layout (docs/rl.md, "The batch-norm layout"): no BN at or after the action
+    "ddpg-layout": dict(batch_size=64, learning_starts=0, bn_layout="ddpg"),
+    "ddpg-layout-reward-critic": dict(
+        batch_size=32, learning_starts=0, reward_critic=True, tau=0.05, bn_layout="ddpg"
+    ),
 }
 
 
@@ -143,7 +149,8 @@ def test_bn_update_equals_sb3_on_the_same_batch(tiny_config, variant):
     config = tiny_config(batch_norm=True, **VARIANTS[variant])
     env, model, template, actor, critic = _pair(config)
     buf = _fill_replay(model, env)
-    bn_layers = {"bn0", "bn1"}
+    actor_bn, critic_bn = set(bn_names(actor.params, "mu")), set(bn_names(critic.params, "qf0"))
+    assert len(actor_bn) == 2 and len(critic_bn) == (1 if config.bn_layout == "ddpg" else 2)
     for k in range(3):
         np.random.seed(100 + k)
         idx = np.random.randint(0, buf.pos, size=config.batch_size)
@@ -158,11 +165,11 @@ def test_bn_update_equals_sb3_on_the_same_batch(tiny_config, variant):
         critic, critic_loss = CRITIC_UPDATE(actor, critic, batch, config.gamma)
         # SBX's critic loss is 0.5 * MSE, SB3's the MSE
         assert 2 * float(critic_loss) == pytest.approx(logged["train/critic_loss"], rel=1e-5)
-        _assert_same(critic.params, after["qf"], config.critic_lr, bn_layers)
+        _assert_same(critic.params, after["qf"], config.critic_lr, critic_bn)
         critic = critic.replace(params=after["qf"])
         actor, actor_loss = ACTOR_UPDATE(actor, critic, batch)
         assert float(actor_loss) == pytest.approx(logged["train/actor_loss"], rel=1e-5)
-        _assert_same(actor.params, after["actor"], config.actor_lr, bn_layers)
+        _assert_same(actor.params, after["actor"], config.actor_lr, actor_bn)
         actor = actor.replace(params=after["actor"])
         for state, name in ((critic, "qf_target"), (actor, "actor_target")):
             target = SOFT_UPDATE(state, config.tau, False).target_params
@@ -192,9 +199,10 @@ def test_targets_copy_the_statistics_or_soft_update_them(tiny_config):
     env.close()
 
 
-def test_exported_actor_is_the_jax_actor_in_eval_mode(tiny_config):
+@pytest.mark.parametrize("layout", ["all", "ddpg"])
+def test_exported_actor_is_the_jax_actor_in_eval_mode(tiny_config, layout, tmp_path):
     """After updates (statistics away from 0 and 1) the numpy actor equals the JAX forward."""
-    config = tiny_config(batch_norm=True, learning_starts=0)
+    config = tiny_config(batch_norm=True, learning_starts=0, bn_layout=layout)
     env, model, _, actor, critic = _pair(config)
     buf = _fill_replay(model, env)
     rng = np.random.default_rng(3)
@@ -210,6 +218,13 @@ def test_exported_actor_is_the_jax_actor_in_eval_mode(tiny_config):
     np.testing.assert_allclose(numpy_actor(model.policy)(obs), ours, rtol=1e-5, atol=1e-6)
     sb3_action, _ = model.predict(obs, deterministic=True)  # SB3's eval-mode rollout action
     np.testing.assert_allclose(sb3_action, ours, rtol=1e-5, atol=1e-6)
+    act = rng.uniform(-1, 1, size=(50, 1)).astype(np.float32)
+    q_jax = np.asarray(critic.apply_fn(critic.params, jnp.asarray(obs), jnp.asarray(act))[0])
+    with th.no_grad():
+        q_sb3 = model.critic.q1_forward(th.as_tensor(obs), th.as_tensor(act)).numpy()
+    np.testing.assert_allclose(q_sb3, q_jax, rtol=1e-5, atol=1e-5)
+    model.save(tmp_path / "agent.zip")  # the agent file: it loads and folds into the numpy actor
+    np.testing.assert_allclose(load_actor(tmp_path / "agent.zip")(obs), ours, rtol=1e-5, atol=1e-6)
     env.close()
 
 
