@@ -20,11 +20,16 @@ state's replay only (the other rows print nan). Usage::
 
     nice python benchmarks/bn_recipe.py --steps 40000 --seeds 0 1 --jobs 2 [--out runs/bn]
     nice python benchmarks/bn_recipe.py --backend jax --variants fixed no-bn --out runs/bnj
+    python benchmarks/bn_recipe.py --grids runs/bnlayout/ddpg-s0 runs/bnlayout/ddpg-s1
+
+``--grids RUN ...`` scores training runs' best models on the grids against IPO (each run, then
+the mean, min and max over them; docs/rl.md, "The batch-norm layout").
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import sys
 import time
@@ -203,6 +208,42 @@ def run(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[
     return {"variant": variant, "seed": seed, "curve": curve, "wall": time.perf_counter() - t0}
 
 
+def score_runs(runs: list[Path], ipo_cache: Path) -> None:
+    """Each run's best model on x0 = [5, 5, 0] and both grids against IPO; mean, spread, best.
+
+    The figures are ``scripts/ship_agent.py``'s (the DRL controller's COM episodes against the
+    IPO costs of ``ipo_cache``), so a run can be compared before it is shipped.
+    """
+    from sumo_acc.controllers.drl import DRLController
+    from sumo_acc.experiment import com_episode
+    from sumo_acc.params import GRIDS, SINGLE_X0
+    from sumo_acc.rl.reference import increase_pct, ipo_costs
+    from sumo_acc.rl.train import row_cost
+
+    sets = {"normal": GRIDS["normal"].states(), "cutin": GRIDS["cutin"].states()}
+    sets["x0"] = np.array([SINGLE_X0])
+    ipo = {k: ipo_costs(x, ipo_cache) for k, x in sets.items()}
+    print("run                              best_at   val  normal%   cutin%      x0%")
+    table = []
+    for run_dir in runs:
+        with (run_dir / "eval.csv").open() as fh:
+            rows = list(csv.DictReader(fh))
+        best = min(rows, key=row_cost)
+        ctrl = DRLController(run_dir / "best_model.zip")
+        pct = []
+        for key, states in sets.items():
+            drl = np.array([com_episode(ctrl, x0).summary["cost"] for x0 in states])
+            pct.append(increase_pct(drl, ipo[key]))
+        table.append(pct)
+        print(
+            f"{str(run_dir)[-32:]:<32} {int(best['steps']):>7} {row_cost(best):5.1f}"
+            + "".join(f" {v:+8.0f}" for v in pct)
+        )
+    arr = np.array(table)
+    for name, fn in (("mean", np.mean), ("min", np.min), ("max", np.max)):
+        print(f"{name:<46}" + "".join(f" {v:+8.0f}" for v in fn(arr, axis=0)))
+
+
 def main() -> None:
     """Run the variants and seeds, print each curve and the per-step mean over the seeds."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -215,7 +256,14 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (one thread each)")
     ap.add_argument("--out", default="", help="folder for each run's best model and curve")
     ap.add_argument("--backend", choices=("sb3", "jax"), default="sb3")
+    ap.add_argument(
+        "--grids", type=Path, nargs="+", help="score these training runs on the grids instead"
+    )
+    ap.add_argument("--ipo-cache", type=Path, default=Path("agents/ddpg_com_ipo_reference.json"))
     a = ap.parse_args()
+    if a.grids:
+        score_runs(a.grids, a.ipo_cache)
+        return
     a.variants = a.variants or (["fixed", "no-bn"] if a.backend == "jax" else ["sb3", "fixed"])
     if a.backend == "jax" and not set(a.variants) <= set(JAX_VARIANTS):
         ap.error(f"--backend jax: --variants from {', '.join(JAX_VARIANTS)} (got {a.variants})")

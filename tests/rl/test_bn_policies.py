@@ -142,7 +142,7 @@ def test_ddpg_layout_never_normalises_the_action(tiny_config):
     assert len([m for m in critic.modules() if isinstance(m, nn.BatchNorm1d)]) == 1
     model.policy.set_training_mode(True)
     obs, act = _batch()
-    start = critic.state_dict()
+    start = {k: v.clone() for k, v in critic.state_dict().items()}  # not views of the live ones
     stats = []
     for actions in (act, -act.flip(0)):
         critic.load_state_dict(start)
