@@ -57,4 +57,29 @@
     <connection from="m10" to="z11" fromLane="1" toLane="2"/>
     <connection from="z11" to="m11" fromLane="1" toLane="0"/>
     <connection from="z11" to="m11" fromLane="2" toLane="1"/>
+    <connection from="ramp12" to="z12" fromLane="0" toLane="0"/>
+    <connection from="m11" to="z12" fromLane="0" toLane="1"/>
+    <connection from="m11" to="z12" fromLane="1" toLane="2"/>
+    <connection from="z12" to="m12" fromLane="1" toLane="0"/>
+    <connection from="z12" to="m12" fromLane="2" toLane="1"/>
+    <connection from="ramp13" to="z13" fromLane="0" toLane="0"/>
+    <connection from="m12" to="z13" fromLane="0" toLane="1"/>
+    <connection from="m12" to="z13" fromLane="1" toLane="2"/>
+    <connection from="z13" to="m13" fromLane="1" toLane="0"/>
+    <connection from="z13" to="m13" fromLane="2" toLane="1"/>
+    <connection from="ramp14" to="z14" fromLane="0" toLane="0"/>
+    <connection from="m13" to="z14" fromLane="0" toLane="1"/>
+    <connection from="m13" to="z14" fromLane="1" toLane="2"/>
+    <connection from="z14" to="m14" fromLane="1" toLane="0"/>
+    <connection from="z14" to="m14" fromLane="2" toLane="1"/>
+    <connection from="ramp15" to="z15" fromLane="0" toLane="0"/>
+    <connection from="m14" to="z15" fromLane="0" toLane="1"/>
+    <connection from="m14" to="z15" fromLane="1" toLane="2"/>
+    <connection from="z15" to="m15" fromLane="1" toLane="0"/>
+    <connection from="z15" to="m15" fromLane="2" toLane="1"/>
+    <connection from="ramp16" to="z16" fromLane="0" toLane="0"/>
+    <connection from="m15" to="z16" fromLane="0" toLane="1"/>
+    <connection from="m15" to="z16" fromLane="1" toLane="2"/>
+    <connection from="z16" to="m16" fromLane="1" toLane="0"/>
+    <connection from="z16" to="m16" fromLane="2" toLane="1"/>
 </connections>

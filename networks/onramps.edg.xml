@@ -37,4 +37,19 @@
     <edge id="ramp11" from="r11" to="a11" priority="1" numLanes="1" speed="25.0"/>
     <edge id="z11" from="a11" to="b11" priority="3" numLanes="3" speed="33.33"/>
     <edge id="m11" from="b11" to="a12" priority="3" numLanes="2" speed="33.33"/>
+    <edge id="ramp12" from="r12" to="a12" priority="1" numLanes="1" speed="25.0"/>
+    <edge id="z12" from="a12" to="b12" priority="3" numLanes="3" speed="33.33"/>
+    <edge id="m12" from="b12" to="a13" priority="3" numLanes="2" speed="33.33"/>
+    <edge id="ramp13" from="r13" to="a13" priority="1" numLanes="1" speed="25.0"/>
+    <edge id="z13" from="a13" to="b13" priority="3" numLanes="3" speed="33.33"/>
+    <edge id="m13" from="b13" to="a14" priority="3" numLanes="2" speed="33.33"/>
+    <edge id="ramp14" from="r14" to="a14" priority="1" numLanes="1" speed="25.0"/>
+    <edge id="z14" from="a14" to="b14" priority="3" numLanes="3" speed="33.33"/>
+    <edge id="m14" from="b14" to="a15" priority="3" numLanes="2" speed="33.33"/>
+    <edge id="ramp15" from="r15" to="a15" priority="1" numLanes="1" speed="25.0"/>
+    <edge id="z15" from="a15" to="b15" priority="3" numLanes="3" speed="33.33"/>
+    <edge id="m15" from="b15" to="a16" priority="3" numLanes="2" speed="33.33"/>
+    <edge id="ramp16" from="r16" to="a16" priority="1" numLanes="1" speed="25.0"/>
+    <edge id="z16" from="a16" to="b16" priority="3" numLanes="3" speed="33.33"/>
+    <edge id="m16" from="b16" to="a17" priority="3" numLanes="2" speed="33.33"/>
 </edges>

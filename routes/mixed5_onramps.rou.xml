@@ -1,15 +1,18 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Mixed traffic with leader changes for every controlled car (docs/traffic.md "Mixed traffic"): five
-     controlled cars (linear ACC) in the right lane of networks/onramps.net.xml (a two-lane motorway with an
-     on-ramp every 1.5 km) behind a lead at 25 m/s that yields, for 10 minutes over 15 km, so the platoon
-     passes ten merges. Each ramp carries 900 veh/h of human drivers (Krauss, sigma 0.2, decel 3 m/s^2 as
-     the controlled cars' u_min, LC2013 with lcAssertive 5, desired speed 33.33 m/s x normc(1, 0.1) within
-     [0.85, 1.2]) that must leave the 300 m acceleration lane: a merge is where the ramp car is, so the
-     gap between lead and ego is cut into as often as any other. Merged humans later pass on the left
-     (another leader change). Behind and beside the platoon at t = 0: 39 humans every 80 m over the
-     first 1.7 km (17 in the right lane behind car5, 22 in the left lane), and a flow of 900 veh/h from
-     the road's start. Nothing is scripted; the controlled cars keep their lane (m<k> lane 0, z<k> lane 1).
-     Leader changes per car: benchmarks/platoon_traffic.py. -->
+<!-- Mixed traffic with at least 3 leader changes for every controlled car in every seed (docs/traffic.md
+     "Mixed traffic"): five controlled cars (linear ACC) in the right lane of networks/onramps.net.xml (a
+     two-lane motorway with an on-ramp every 1 km) behind a lead at 25 m/s that yields, for 10 minutes over
+     15 km, so the platoon passes fifteen merges. Each ramp releases human drivers (Krauss, sigma 0.2, decel
+     3 m/s^2 as the controlled cars' u_min, LC2013 with lcAssertive 5, desired speed 33.33 m/s x normc(1,
+     0.1) within [0.85, 1.2]) at random (Poisson, 1200 veh/h) who must leave the 300 m acceleration lane
+     into the platoon's lane: where a ramp car is when the platoon comes by is random, so every gap, the
+     one between lead and ego included, is cut into as often as any other. Merged humans then pass on the
+     left (another leader change). Ramp k's flow runs from 40 s before the platoon's front reaches its merge
+     zone (at 25 m/s) to 60 s after the rear has left it: cars released earlier drive ahead, faster than the
+     platoon, and never meet it. Behind and beside the platoon at t = 0: 39 humans every 80 m over the first
+     1.7 km (17 in the right lane behind car5, 22 in the left lane), and a flow of 900 veh/h from the road's
+     start. Nothing is scripted; the controlled cars keep their lane (m<k> lane 0, z<k> lane 1). Leader
+     changes per car: benchmarks/platoon_traffic.py. -->
 <routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">
     <vType id="egoCar" carFollowModel="ACC" tau="1.0" minGap="2.5" length="4.5" accel="2.0" decel="3.0"
            emergencyDecel="9.0" maxSpeed="40.0" speedDev="0" color="1,0,0"/>
@@ -18,18 +21,23 @@
     <vType id="human" carFollowModel="Krauss" sigma="0.2" tau="1.0" length="5.0" minGap="2.5"
            accel="2.6" decel="3.0" emergencyDecel="9.0" maxSpeed="40.0" speedFactor="normc(1.0,0.1,0.85,1.2)"
            laneChangeModel="LC2013" lcAssertive="5" color="1,1,0"/>
-    <route id="main" edges="m0 z1 m1 z2 m2 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp1" edges="ramp1 z1 m1 z2 m2 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp2" edges="ramp2 z2 m2 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp3" edges="ramp3 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp4" edges="ramp4 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp5" edges="ramp5 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp6" edges="ramp6 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp7" edges="ramp7 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp8" edges="ramp8 z8 m8 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp9" edges="ramp9 z9 m9 z10 m10 z11 m11"/>
-    <route id="ramp10" edges="ramp10 z10 m10 z11 m11"/>
-    <route id="ramp11" edges="ramp11 z11 m11"/>
+    <route id="main" edges="m0 z1 m1 z2 m2 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp1" edges="ramp1 z1 m1 z2 m2 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp2" edges="ramp2 z2 m2 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp3" edges="ramp3 z3 m3 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp4" edges="ramp4 z4 m4 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp5" edges="ramp5 z5 m5 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp6" edges="ramp6 z6 m6 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp7" edges="ramp7 z7 m7 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp8" edges="ramp8 z8 m8 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp9" edges="ramp9 z9 m9 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp10" edges="ramp10 z10 m10 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp11" edges="ramp11 z11 m11 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp12" edges="ramp12 z12 m12 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp13" edges="ramp13 z13 m13 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp14" edges="ramp14 z14 m14 z15 m15 z16 m16"/>
+    <route id="ramp15" edges="ramp15 z15 m15 z16 m16"/>
+    <route id="ramp16" edges="ramp16 z16 m16"/>
     <vehicle id="ego" type="egoCar" route="main" depart="0" departLane="0" departPos="1500" departSpeed="25.0" insertionChecks="none">
         <param key="network" value="../networks/onramps.net.xml"/>
         <param key="x0" value="0 0 0"/>
@@ -91,15 +99,19 @@
     <vehicle id="h37" type="human" route="main" depart="0" departLane="0" departPos="50" departSpeed="25"/>
     <vehicle id="h38" type="human" route="main" depart="0" departLane="1" departPos="20" departSpeed="25"/>
     <flow id="hf" type="human" route="main" begin="0" end="600" vehsPerHour="900" departLane="best" departSpeed="desired"/>
-    <flow id="rf1" type="human" route="ramp1" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf2" type="human" route="ramp2" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf3" type="human" route="ramp3" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf4" type="human" route="ramp4" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf5" type="human" route="ramp5" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf6" type="human" route="ramp6" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf7" type="human" route="ramp7" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf8" type="human" route="ramp8" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf9" type="human" route="ramp9" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf10" type="human" route="ramp10" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
-    <flow id="rf11" type="human" route="ramp11" begin="0" end="600" vehsPerHour="900" departLane="0" departSpeed="desired"/>
+    <flow id="rf1" type="human" route="ramp1" begin="0" end="110" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf2" type="human" route="ramp2" begin="30" end="150" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf3" type="human" route="ramp3" begin="70" end="190" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf4" type="human" route="ramp4" begin="110" end="230" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf5" type="human" route="ramp5" begin="150" end="270" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf6" type="human" route="ramp6" begin="190" end="310" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf7" type="human" route="ramp7" begin="230" end="350" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf8" type="human" route="ramp8" begin="270" end="390" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf9" type="human" route="ramp9" begin="310" end="430" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf10" type="human" route="ramp10" begin="350" end="470" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf11" type="human" route="ramp11" begin="390" end="510" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf12" type="human" route="ramp12" begin="430" end="550" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf13" type="human" route="ramp13" begin="470" end="590" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf14" type="human" route="ramp14" begin="510" end="600" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf15" type="human" route="ramp15" begin="550" end="600" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
 </routes>

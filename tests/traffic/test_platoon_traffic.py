@@ -107,14 +107,14 @@ def test_ramp_traffic_merges_into_the_platoon_which_keeps_its_lane(tmp_path):
     """mixed5_onramps: ramp cars leave the acceleration lane into the platoon's gaps (SUMO's own
     decisions) and pass on the left; every controlled car stays in the motorway's right lane."""
     text = route_text("mixed5_onramps").replace(
-        '<param key="duration" value="600"/>', '<param key="duration" value="30"/>'
+        '<param key="duration" value="600"/>', '<param key="duration" value="40"/>'
     )
     net = NETWORKS / "onramps.net.xml"
     route = write_route(
         tmp_path, text.replace('value="../networks/onramps.net.xml"', f'value="{net}"')
     )
     platoon = load_platoon(route)
-    assert len(platoon.scenario.ego.edges) == 23  # m0, then eleven merge zones and main edges
+    assert len(platoon.scenario.ego.edges) == 33  # m0, then sixteen merge zones and main edges
     fcd = tmp_path / "fcd.xml"
     res = sumo_platoon_episode(
         platoon, _linear(platoon), seed=0, sumo_options={"fcd-output": str(fcd)}
@@ -126,6 +126,35 @@ def test_ramp_traffic_merges_into_the_platoon_which_keeps_its_lane(tmp_path):
     assert left and all(c.new != c.old for c in left)
     for lanes in _lanes(fcd, res.vehicles).values():
         assert lanes <= {"m0_0", "z1_1", "m1_0"} and "m0_0" in lanes
+
+
+def test_every_ramp_the_platoon_passes_feeds_random_arrivals_while_it_passes():
+    """mixed5_onramps: each ramp the platoon reaches in its episode has a Poisson flow that runs
+    from before a car leaving the ramp then can meet the platoon's front until after its rear
+    has passed the merge zone (at the platoon's speed; it only gets later, by yielding)."""
+    route = ROUTES / "mixed5_onramps.rou.xml"
+    platoon = load_platoon(route)
+    sc = platoon.scenario
+    net = sc.network
+    root = ET.parse(route).getroot()
+    depart = {v.get("id"): float(v.get("departPos")) for v in root.iter("vehicle")}
+    front, rear, speed = depart["lead"], depart[platoon.vehicles[-1]], sc.v0
+    flows = {f.get("route"): f for f in root.iter("flow") if f.get("route") != "main"}
+    start, reached = 0.0, []
+    for edge in sc.ego.edges:
+        if edge.startswith("z"):  # a merge zone: its ramp ends where the zone starts
+            t_front = (start - front) / speed
+            if t_front < sc.duration:
+                ramp = f"ramp{edge[1:]}"
+                reached.append(ramp)
+                f = flows[ramp]
+                assert f.get("period", "").startswith("exp(")  # random arrivals
+                to_zone = max(net.edges[ramp]) / max(net.speeds[ramp])
+                assert float(f.get("begin")) <= max(0.0, t_front - to_zone)
+                t_rear = (start + max(net.edges[edge]) - rear) / speed
+                assert float(f.get("end")) >= min(sc.duration, t_rear + 30.0)
+        start += min(net.edges[edge])
+    assert len(reached) >= 15 and set(flows) == set(reached)
 
 
 def test_one_edge_is_still_required_for_one_ego(tmp_path):
