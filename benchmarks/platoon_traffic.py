@@ -100,6 +100,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4, 5, 6, 7])
     ap.add_argument("--duration", type=float, default=600.0)
     args = ap.parse_args()
+    args.route = args.route.resolve()  # the variants live elsewhere: ../networks/ absolute
     print(f"load average at start: {os.getloadavg()}")
     per_km, peak, average = density(args.route, args.duration)
     print(

@@ -6,9 +6,9 @@
      3 m/s^2 as the controlled cars' u_min, LC2013 with lcAssertive 5, desired speed 33.33 m/s x normc(1,
      0.1) within [0.85, 1.2]) at random (Poisson, 1200 veh/h) who must leave the 300 m acceleration lane
      into the platoon's lane: where a ramp car is when the platoon comes by is random, so every gap, the
-     one between lead and ego included, is cut into as often as any other. Merged humans then pass on the
-     left (another leader change). Ramp k's flow runs from 40 s before the platoon's front reaches its merge
-     zone (at 25 m/s) to 60 s after the rear has left it: cars released earlier drive ahead, faster than the
+     one between lead and ego included, is as likely to be cut into as any other. Merged humans then pass on the
+     left (another leader change). Ramp k's flow runs from 25 s before the platoon's front reaches its merge
+     zone (at 25 m/s) to 15 s after the rear has left it: cars released earlier drive ahead, faster than the
      platoon, and never meet it. Behind and beside the platoon at t = 0: 39 humans every 80 m over the first
      1.7 km (17 in the right lane behind car5, 22 in the left lane), and a flow of 900 veh/h from the road's
      start. Nothing is scripted; the controlled cars keep their lane (m<k> lane 0, z<k> lane 1). Leader
@@ -99,19 +99,19 @@
     <vehicle id="h37" type="human" route="main" depart="0" departLane="0" departPos="50" departSpeed="25"/>
     <vehicle id="h38" type="human" route="main" depart="0" departLane="1" departPos="20" departSpeed="25"/>
     <flow id="hf" type="human" route="main" begin="0" end="600" vehsPerHour="900" departLane="best" departSpeed="desired"/>
-    <flow id="rf1" type="human" route="ramp1" begin="0" end="110" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf2" type="human" route="ramp2" begin="30" end="150" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf3" type="human" route="ramp3" begin="70" end="190" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf4" type="human" route="ramp4" begin="110" end="230" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf5" type="human" route="ramp5" begin="150" end="270" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf6" type="human" route="ramp6" begin="190" end="310" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf7" type="human" route="ramp7" begin="230" end="350" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf8" type="human" route="ramp8" begin="270" end="390" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf9" type="human" route="ramp9" begin="310" end="430" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf10" type="human" route="ramp10" begin="350" end="470" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf11" type="human" route="ramp11" begin="390" end="510" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf12" type="human" route="ramp12" begin="430" end="550" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf13" type="human" route="ramp13" begin="470" end="590" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf14" type="human" route="ramp14" begin="510" end="600" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
-    <flow id="rf15" type="human" route="ramp15" begin="550" end="600" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf1" type="human" route="ramp1" begin="5" end="65" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf2" type="human" route="ramp2" begin="45" end="105" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf3" type="human" route="ramp3" begin="85" end="145" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf4" type="human" route="ramp4" begin="125" end="185" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf5" type="human" route="ramp5" begin="165" end="225" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf6" type="human" route="ramp6" begin="205" end="265" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf7" type="human" route="ramp7" begin="245" end="305" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf8" type="human" route="ramp8" begin="285" end="345" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf9" type="human" route="ramp9" begin="325" end="385" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf10" type="human" route="ramp10" begin="365" end="425" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf11" type="human" route="ramp11" begin="405" end="465" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf12" type="human" route="ramp12" begin="445" end="505" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf13" type="human" route="ramp13" begin="485" end="545" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf14" type="human" route="ramp14" begin="525" end="585" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
+    <flow id="rf15" type="human" route="ramp15" begin="565" end="600" period="exp(0.333333)" departLane="0" departSpeed="desired"/>
 </routes>

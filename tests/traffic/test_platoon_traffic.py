@@ -129,9 +129,10 @@ def test_ramp_traffic_merges_into_the_platoon_which_keeps_its_lane(tmp_path):
 
 
 def test_every_ramp_the_platoon_passes_feeds_random_arrivals_while_it_passes():
-    """mixed5_onramps: each ramp the platoon reaches in its episode has a Poisson flow that runs
-    from before a car leaving the ramp then can meet the platoon's front until after its rear
-    has passed the merge zone (at the platoon's speed; it only gets later, by yielding)."""
+    """mixed5_onramps: each ramp the platoon reaches in its episode has a Poisson flow (random
+    arrivals) that runs from before a car leaving the ramp then can reach the merge zone ahead of
+    the platoon's front until at least 10 s after its rear has left the zone, at the platoon's
+    speed (docs/traffic.md, "Mixed traffic")."""
     route = ROUTES / "mixed5_onramps.rou.xml"
     platoon = load_platoon(route)
     sc = platoon.scenario
@@ -152,7 +153,7 @@ def test_every_ramp_the_platoon_passes_feeds_random_arrivals_while_it_passes():
                 to_zone = max(net.edges[ramp]) / max(net.speeds[ramp])
                 assert float(f.get("begin")) <= max(0.0, t_front - to_zone)
                 t_rear = (start + max(net.edges[edge]) - rear) / speed
-                assert float(f.get("end")) >= min(sc.duration, t_rear + 30.0)
+                assert float(f.get("end")) >= min(sc.duration, t_rear + 10.0)
         start += min(net.edges[edge])
     assert len(reached) >= 15 and set(flows) == set(reached)
 
