@@ -23,6 +23,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from reproduce_speed import export
+
 ROOT = Path(__file__).resolve().parent.parent
 
 # Times the parts on section 4.3's batch (the delayed COM: IPO, DRL and their logs).
@@ -68,16 +70,6 @@ fresh = load_batch(path).episodes()[:n]  # a run reads an episode's id about ten
 out["main: 10 id reads"] = cpu(lambda: [[ep.id for _ in range(10)] for ep in fresh])
 print(json.dumps(out))
 """
-
-
-def export(revision: str, into: Path) -> Path:
-    """``git archive`` of ``revision`` unpacked into ``into``."""
-    into.mkdir(parents=True)
-    archive = subprocess.run(
-        ["git", "-C", str(ROOT), "archive", revision], capture_output=True, check=True
-    ).stdout
-    subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
-    return into
 
 
 def measure(root: Path, cache: Path, episodes: int) -> dict[str, float]:
