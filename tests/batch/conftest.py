@@ -53,11 +53,11 @@ horizon = 1.0
 """
 
 
-def n_parts(parts: Path) -> int:
-    """Whole part files (temporary ones being written start with a dot)."""
-    if not parts.is_dir():
-        return 0
-    return sum(1 for p in parts.glob("*.parquet") if not p.name.startswith("."))
+def n_parts(journal: Path) -> int:
+    """Episodes with a whole line in a batch's resume journal (``OUT/<batch>/journal``)."""
+    from sumo_acc.batch.store import read_journal
+
+    return len(read_journal(journal)) if journal.is_dir() else 0
 
 
 # ``sumo-acc`` as a terminal starts it: SIGINT raises KeyboardInterrupt. A shell without job

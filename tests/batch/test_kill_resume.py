@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 
 from sumo_acc.batch import load_batch, run_batch
-from sumo_acc.batch.store import PARTS
+from sumo_acc.batch.store import JOURNAL
 
 from .conftest import KILL_BATCH, batch_cmd, n_parts
 
@@ -23,11 +23,11 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path, stab
     proc = subprocess.Popen(
         cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
     )
-    parts = out / "killme" / PARTS
+    journal = out / "killme" / JOURNAL
     deadline = time.monotonic() + 120
     try:
         while time.monotonic() < deadline:
-            if n_parts(parts) >= 3:
+            if n_parts(journal) >= 3:
                 break
             assert proc.poll() is None, proc.stderr.read().decode()
             time.sleep(0.02)
@@ -35,7 +35,7 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path, stab
     finally:
         proc.wait(timeout=30)
         proc.stderr.close()
-    n_killed = n_parts(parts)
+    n_killed = n_parts(journal)
     assert 3 <= n_killed < 12, "the kill must land mid-batch"
 
     resumed = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
@@ -43,8 +43,9 @@ def test_kill_9_then_resume_equals_uninterrupted_run(write, tmp_path: Path, stab
     spec = load_batch(path).reduced()
     after = pd.read_parquet(out / "killme" / "episodes.parquet")
     assert len(after) == 12 and after["episode_id"].is_unique
-    assert not any(p.name.startswith(".tmp-") for p in parts.iterdir())
-    assert len(after) == n_parts(parts)
+    assert not any(p.name.startswith(".tmp-") for p in (out / "killme").rglob("*"))
+    assert sorted(p.name for p in journal.iterdir()) == ["0001.jsonl", "0002.jsonl"]
+    assert len(after) == n_parts(journal)
 
     reference = run_batch(spec, tmp_path / "clean", workers=0, progress=False).table
     pd.testing.assert_frame_equal(stable(after), stable(reference))
@@ -57,10 +58,10 @@ def test_ctrl_c_stops_cleanly_and_resumes(write, tmp_path: Path) -> None:
     proc = subprocess.Popen(
         cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
     )
-    parts = out / "killme" / PARTS
+    journal = out / "killme" / JOURNAL
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
-        if n_parts(parts) >= 2:
+        if n_parts(journal) >= 2:
             break
         time.sleep(0.02)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal does

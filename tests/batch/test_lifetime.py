@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from sumo_acc.batch._lifetime import die_with, set_parent_death_signal
-from sumo_acc.batch.store import PARTS
+from sumo_acc.batch.store import JOURNAL
 
 from .conftest import KILL_BATCH, batch_cmd, n_parts
 
@@ -71,7 +71,7 @@ def test_kill_9_of_the_batch_leaves_no_process_behind(write, tmp_path: Path) -> 
         while time.monotonic() < deadline:
             below = _descendants(proc.pid)
             workers = below - {p for p, f in _processes().items() if int(f[1]) == proc.pid}
-            if n_parts(out / "killme" / PARTS) >= 1 and len(workers) >= 2:
+            if n_parts(out / "killme" / JOURNAL) >= 1 and len(workers) >= 2:
                 break
             assert proc.poll() is None, "the batch ended before it could be killed"
             time.sleep(0.02)
@@ -79,7 +79,7 @@ def test_kill_9_of_the_batch_leaves_no_process_behind(write, tmp_path: Path) -> 
         os.kill(proc.pid, signal.SIGKILL)  # the batch process only, not its group
     finally:
         proc.wait(timeout=30)
-    assert n_parts(out / "killme" / PARTS) < 12, "the kill must land mid-batch"
+    assert n_parts(out / "killme" / JOURNAL) < 12, "the kill must land mid-batch"
     deadline = time.monotonic() + 5
     while time.monotonic() < deadline and (any(_live(p) for p in below) or _in_session(proc.pid)):
         time.sleep(0.05)

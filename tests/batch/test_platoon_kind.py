@@ -12,7 +12,7 @@ import pytest
 from sumo_acc.batch import load_batch, run_batch
 from sumo_acc.batch.platoon_kind import KEYS
 from sumo_acc.batch.scenarios import SCENARIO_KINDS
-from sumo_acc.batch.store import VEHICLE_PARTS, load_vehicles
+from sumo_acc.batch.store import JOURNAL, load_vehicles
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.paths import data_dir
@@ -140,13 +140,15 @@ def test_resume_runs_only_what_is_missing(write, tmp_path: Path, stable) -> None
     vehicles = load_vehicles(Path(first.out_dir))
     out = Path(first.out_dir)
     gone = first.table["episode_id"].iloc[1]
-    (out / "parts" / f"{gone}.parquet").unlink()  # killed after its vehicle rows, before its row
+    [journal] = (out / JOURNAL).iterdir()  # killed after its log, before its journal line
+    lines = journal.read_bytes().splitlines(keepends=True)
+    journal.write_bytes(b"".join(line for line in lines if gone.encode() not in line))
     again = run_batch(spec, tmp_path, workers=0, progress=False)
     assert (again.ran, again.skipped) == (1, len(spec.episodes()) - 1)
     resumed = load_vehicles(out)
     assert not resumed.duplicated(["episode_id", "vehicle"]).any()
     pd.testing.assert_frame_equal(_no_volatile(resumed, stable), _no_volatile(vehicles, stable))
-    assert len(list((out / VEHICLE_PARTS).glob("*.parquet"))) == len(spec.episodes())
+    assert len(resumed) == len(vehicles)
 
 
 def test_sumo_platoon_takes_each_car_from_its_route(write, tmp_path: Path) -> None:

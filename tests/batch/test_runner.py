@@ -103,10 +103,14 @@ def test_resume_skips_done_episodes_without_duplicates(
 
 def test_process_pool_equals_serial(small_batch: Path, tmp_path: Path, stable) -> None:
     spec = load_batch(small_batch)
-    serial = run_batch(spec, tmp_path / "a", workers=0, progress=False).table
-    pooled = run_batch(spec, tmp_path / "b", workers=2, progress=False).table
+    a, b = tmp_path / "a", tmp_path / "b"
+    serial = run_batch(spec, a, workers=0, progress=False).table
+    pooled = run_batch(spec, b, workers=2, progress=False).table
     pd.testing.assert_frame_equal(stable(pooled), stable(serial))
     assert os.getpid() not in set(pooled["pid"]) and pooled["pid"].nunique() <= 2  # workers ran
+    for eid in serial["episode_id"]:  # a worker encodes its log: the same file, to the byte
+        files = [root / "small" / "trajectories" / f"{eid}.parquet" for root in (a, b)]
+        assert files[0].read_bytes() == files[1].read_bytes()
     # controllers are built once per process: the other rows of a process report build_s = 0
     built = pooled.groupby(["pid", "controller"])["build_s"].apply(lambda s: int((s > 0).sum()))
     assert (built <= 1).all()

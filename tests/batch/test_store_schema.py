@@ -5,10 +5,16 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pandas as pd
 import pytest
 
-from sumo_acc.batch.store import SCHEMA, SCHEMA_VERSION, ResultStore, load_episodes
+from sumo_acc.batch.store import (
+    JOURNAL,
+    SCHEMA,
+    SCHEMA_VERSION,
+    ResultStore,
+    load_episodes,
+    read_journal,
+)
 from sumo_acc.errors import UserInputError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,7 +47,7 @@ def test_other_layout_is_refused_with_what_to_do(tmp_path, old):
         with pytest.raises(UserInputError, match=f"layout version {found}.*rerun") as err:
             action()
         assert "\n" not in str(err.value)
-    assert pd.read_parquet(store.dir / "parts" / "e1.parquet")["cost"].tolist() == [1.0]
+    assert read_journal(store.dir / JOURNAL)["e1"][0]["cost"] == 1.0  # nothing deleted
 
 
 def test_report_on_an_old_layout_is_one_line_and_exit_2(tmp_path):
