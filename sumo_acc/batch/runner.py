@@ -76,7 +76,8 @@ class Outcome:
     """What a worker sends back for one episode."""
 
     record: dict[str, Any]
-    trajectory: pa.Table | None  # the per-step log, when the batch keeps it
+    # the per-step log, when the batch keeps it; from a pool worker, its file's bytes
+    trajectory: pa.Table | bytes | None
     # the whole result (list-valued summary entries, diagnostics): in-process runs only, never
     # sent between processes
     result: EpisodeResult | None = None
@@ -240,13 +241,26 @@ def _worker_main(conn: Connection, batch_pid: int) -> None:
         while (episode := conn.recv()) is not None:
             outcome = execute(episode)
             try:
-                conn.send(outcome)
+                conn.send(_encoded(outcome, episode.id))
             except (TypeError, ValueError, AttributeError, pickle.PicklingError) as exc:
                 # pickling fails before anything is written: send the failure instead
                 error = f"cannot send the result: {type(exc).__name__}: {exc}"
                 conn.send(_died(episode, error))
     except (EOFError, OSError):  # the parent closed its end or is gone: nothing left to do
         return
+
+
+def _encoded(outcome: Outcome, episode_id: str) -> Outcome:
+    """``outcome`` with its log as the bytes of its file (what the main process writes).
+
+    Encoding here costs the worker what it would cost the batch process, and the pickled
+    bytes cost less than the pickled table on both ends (docs/runner.md, "Results").
+    """
+    if outcome.trajectory is not None and len(outcome.trajectory):
+        from sumo_acc.batch.store import encode_trajectory
+
+        outcome.trajectory = encode_trajectory(outcome.trajectory, episode_id)
+    return outcome
 
 
 class _Worker:
@@ -273,6 +287,32 @@ class _Worker:
         self.conn.close()
 
 
+_start_lock = threading.Lock()
+
+
+class _Starter:
+    """A thread starting ``n`` workers (each start waits for the fork server to serve it)."""
+
+    def __init__(self, ctx: multiprocessing.context.BaseContext, n: int) -> None:
+        self._ctx, self._n = ctx, n
+        self._workers: list[_Worker] = []
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="sumo-acc-pool-start", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        try:
+            for _ in range(self._n):
+                self._workers.append(_Worker(self._ctx))
+        except BaseException as exc:  # noqa: BLE001 - raised in the pool's own thread
+            self._error = exc
+
+    def result(self) -> tuple[list[_Worker], BaseException | None]:
+        """The started workers, once all are, and the error that stopped the thread, if any."""
+        self._thread.join()
+        return self._workers, self._error
+
+
 class WorkerPool:
     """Local worker processes, kept across batches so each keeps its built controllers.
 
@@ -289,21 +329,48 @@ class WorkerPool:
         self.warm = ",".join(sorted(warm))  # kinds the fork server warms up (sumo_acc.batch._warm)
         self._pool: list[_Worker] = []
         self._ctx: multiprocessing.context.BaseContext | None = None
+        self._starting: _Starter | None = None
 
     def start(self) -> None:
-        """Start every worker now (they boot while this process does other work)."""
-        while len(self._pool) < self.workers:
-            self._start_worker()
+        """Start every worker now; they boot while this process does other work.
 
-    def _start_worker(self) -> _Worker:
+        Starting a worker waits until the fork server has booted (imported the episode code,
+        loaded the kernels), so a thread of this process waits for that instead, and the pool
+        takes the started workers at its next use (docs/runner.md, "Workers").
+        """
+        if self._starting is None and len(self._pool) < self.workers:
+            ctx = self._context()
+            if ctx.get_start_method() == "forkserver":
+                from multiprocessing import forkserver
+
+                with _environ(_WARM_VAR, self.warm):  # read by the fork server as it starts
+                    forkserver.ensure_running()
+            self._starting = _Starter(ctx, self.workers - len(self._pool))
+
+    def _started(self) -> None:
+        """Take the workers :meth:`start` started (waiting for them); raise what it raised."""
+        with _start_lock:
+            starting, self._starting = self._starting, None
+            if starting is not None:
+                workers, error = starting.result()
+                self._pool += workers
+                if error is not None:
+                    raise error
+
+    def _context(self) -> multiprocessing.context.BaseContext:
         if self._ctx is None:
             self._ctx = _mp_context()
+        return self._ctx
+
+    def _start_worker(self) -> _Worker:
+        ctx = self._context()
         with _environ(_WARM_VAR, self.warm):  # read by the fork server when it starts
-            self._pool.append(_Worker(self._ctx))
+            self._pool.append(_Worker(ctx))
         return self._pool[-1]
 
     def running(self) -> dict[int, str]:
         """The episode id each busy worker is running, by worker pid."""
+        self._started()
         running = {}
         for w in list(self._pool):  # a copy: another thread may look while the pool changes
             episode, pid = w.episode, w.process.pid
@@ -317,10 +384,12 @@ class WorkerPool:
 
     def pids(self) -> list[int]:
         """The pids of the worker processes started so far and not yet stopped."""
+        self._started()
         return [w.process.pid for w in self._pool if w.process.pid is not None]
 
     def _idle_worker(self) -> _Worker:
         """A live idle worker, starting one if the pool is not full (dead ones replaced)."""
+        self._started()
         for w in list(self._pool):
             if w.episode is None and not w.process.is_alive():
                 w.stop(0)
@@ -412,6 +481,7 @@ class WorkerPool:
 
     def restart(self) -> None:
         """Kill the processes (after an interruption); the next use starts new ones."""
+        self._started()
         for w in self._pool:
             if w.process.is_alive():
                 w.process.kill()
@@ -422,6 +492,7 @@ class WorkerPool:
 
     def close(self) -> None:
         """Let the workers finish and exit."""
+        self._started()
         for w in self._pool:
             w.stop(10)
         self._pool = []
@@ -628,6 +699,7 @@ class _BatchRun:
         """Consolidate, write the final manifest, and report (``state``: complete/interrupted)."""
         start = min(self.t0, self.first_start)
         wall = time.perf_counter() - start if math.isfinite(start) else 0.0
+        self.store.close()
         table = self.store.consolidate([ep.id for ep in self.episodes], self.saved)
         ids = {ep.id for ep in self.todo}
         mine = [d for d in deaths if d["episode_id"] in ids]
