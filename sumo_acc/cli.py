@@ -77,13 +77,40 @@ def _run(args: argparse.Namespace) -> int:
         return int(args.run(args) or 0)
 
 
+def _exit_now(code: int) -> NoReturn:
+    """End the process with ``code`` after the exit handlers, skipping the interpreter's teardown.
+
+    The handlers (multiprocessing's, logging's, temporary folders') run as at a normal exit;
+    what is skipped is unloading the modules a command imported (pandas, matplotlib and the
+    report's, about half a second: docs/runner.md, "The main process").
+    """
+    import atexit
+
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _quiet_stdout()
+        code = SIGPIPE_EXIT
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``sumo-acc`` console script."""
+    """Entry point of the ``sumo-acc`` console script.
+
+    Run as the program (``argv`` None), a command that sets ``fast_exit`` (``reproduce``) ends
+    the process itself once it has succeeded (:func:`_exit_now`); called with ``argv`` it
+    returns.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         code = _run(args)
         sys.stdout.flush()
+        if argv is None and code == 0 and getattr(args, "fast_exit", False):
+            _exit_now(code)
         return code
     except UserInputError as exc:
         print(f"sumo-acc {args.command}: error: {_one_line(str(exc))}", file=sys.stderr)

@@ -507,6 +507,30 @@ class WorkerPool:
             self.restart()
 
 
+def release_fork_server() -> threading.Thread | None:
+    """Let multiprocessing's fork server exit now, in a thread; the next pool starts a new one.
+
+    The fork server holds this process's stdout and stderr and ends only when this process
+    does, and its own exit (unloading the episode code) then delays whoever waits for those
+    pipes: ``reproduce`` calls this when its last pool has closed, so that exit runs beside the
+    report instead of after it (docs/runner.md, "The main process"). Returns the thread (None
+    without a fork server).
+    """
+    from multiprocessing import forkserver
+
+    server = getattr(forkserver, "_forkserver", None)
+    if getattr(server, "_forkserver_pid", None) is None:
+        return None
+
+    def stop() -> None:  # closes the server's "alive" pipe, then waits for its exit
+        with contextlib.suppress(Exception):
+            server._stop()  # type: ignore[union-attr]
+
+    thread = threading.Thread(target=stop, name="sumo-acc-fork-server-exit", daemon=True)
+    thread.start()
+    return thread
+
+
 def _died(ep: Episode, error: str, attempt: int = 1) -> Outcome:
     """The row of an episode that produced no result of its own (``status = "failed"``)."""
     record = ep.config()

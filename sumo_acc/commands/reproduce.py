@@ -112,7 +112,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--no-report", action="store_true", help="skip the report (sumo_acc.report)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
-    p.set_defaults(run=run, validate=validate)
+    p.set_defaults(run=run, validate=validate, fast_exit=True)  # see sumo_acc.cli._exit_now
 
 
 def _check_sections(only: list[str] | None) -> None:
@@ -150,6 +150,7 @@ def run_experiments(
     files are checked, and no worker waits for the last episode of a section.
     """
     from sumo_acc.batch import WorkerPool, default_workers
+    from sumo_acc.batch.runner import release_fork_server
 
     _check_sections(only)
     folder = data_dir("experiments")
@@ -164,6 +165,7 @@ def run_experiments(
         _run_all(rows, specs, out, workers, scheduler, pool, progress)
     if not quick and (not only or HORIZON_STUDY in only):
         rows.append(_run_horizon_study(out, max(n, 1)))
+    release_fork_server()  # its exit runs beside the report (docs/runner.md)
     return rows
 
 
