@@ -198,3 +198,32 @@ def test_a_stream_hands_out_the_traffic_episodes_first_each_part_in_order() -> N
     assert sorted(ordered, key=episodes.index) == episodes  # a permutation of the stream
     for part in (ordered[:n_sumo], ordered[n_sumo:]):
         assert part == sorted(part, key=episodes.index)  # each part in the files' order
+
+
+def _fork_server_pid() -> int | None:
+    from multiprocessing import forkserver
+
+    return forkserver._forkserver._forkserver_pid  # type: ignore[attr-defined]
+
+
+def test_a_started_pool_boots_in_the_background_and_the_released_server_exits(
+    small_batch: Path, tmp_path: Path, stable
+) -> None:
+    from sumo_acc.batch.runner import release_fork_server
+
+    spec = load_batch(small_batch)
+    with WorkerPool(2) as pool:
+        pool.start()  # returns at once; the pool takes its workers at its first use
+        pids = pool.pids()
+        assert len(set(pids)) == 2 and all(Path(f"/proc/{pid}").exists() for pid in pids)
+        server = _fork_server_pid()
+        assert server is not None
+        first = run_batch(spec, tmp_path / "a", pool=pool, progress=False).table
+    thread = release_fork_server()
+    assert thread is not None
+    thread.join(30)
+    assert _fork_server_pid() is None and not Path(f"/proc/{server}").exists()
+    with WorkerPool(2) as pool:  # a new pool starts a new fork server
+        again = run_batch(spec, tmp_path / "b", pool=pool, progress=False).table
+    assert _fork_server_pid() not in (None, server)
+    pd.testing.assert_frame_equal(stable(again), stable(first))
