@@ -2,12 +2,13 @@
 
 Issue 16, item 5: what a COM episode costs a worker (its controller's solves included: the
 loop, the log, the row and the log's Arrow table are what changed) and what it costs the main
-process (receiving the outcome, writing its part and log files, reading its episode id as a
-run does), in CPU time (``process_time``) per episode. An episode's wall time outside its
-controller's calls is no measure of it: on a loaded machine its noise exceeds the parts, and
-IPO plans in ``reset``. The baseline revision is exported with ``git archive`` and both
-revisions run in fresh processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba
-cache folder; medians of the repeats, the ratios in the same run.
+process (receiving the outcome, writing its row and log, consolidating the table, reading its
+episode id as a run does) and what sending an outcome costs the worker, in CPU time
+(``process_time``) per episode. An episode's wall time outside its controller's calls is no
+measure of it: on a loaded machine its noise exceeds the parts, and IPO plans in ``reset``.
+The baseline revision is exported with ``git archive`` and both revisions run in fresh
+processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba cache folder;
+medians of the repeats, the ratios in the same run.
 
     nice python benchmarks/episode_overhead.py [--baseline e0234d0] [--episodes 40] [--repeat 3]
 """
@@ -55,7 +56,15 @@ for kind in ("ipo", "drl"):
     sample = by_kind[kind][1 : n + 1]
     runner.execute(by_kind[kind][0])  # builds the controller, loads its kernels
     out[f"worker: {kind} episode"] = cpu(lambda: [runner.execute(ep) for ep in sample])
-blobs = [pickle.dumps(runner.execute(ep)) for ep in by_kind["ipo"][1 : n + 1]]
+# what a pool worker does with an outcome before sending it (pickling it; the tree encodes
+# its log to its file's bytes first), as this revision's worker loop does
+encoded = getattr(runner, "_encoded", lambda outcome, episode_id: outcome)
+sample = by_kind["ipo"][1 : n + 1]
+outcomes = [runner.execute(ep) for ep in sample]
+blobs = []
+out["worker: send outcome"] = cpu(
+    lambda: blobs.extend(pickle.dumps(encoded(o, ep.id)) for o, ep in zip(outcomes, sample))
+)
 with tempfile.TemporaryDirectory() as folder:
     store = ResultStore(folder, "b")
     store.prepare()
@@ -66,6 +75,8 @@ with tempfile.TemporaryDirectory() as folder:
             store.save(outcome.record, outcome.trajectory)
 
     out["main: receive + store"] = cpu(receive_and_store)
+    rows = {str(o.record["episode_id"]): o.record for o in outcomes}
+    out["main: consolidate"] = cpu(lambda: store.consolidate(list(rows), rows))
 fresh = load_batch(path).episodes()[:n]  # a run reads an episode's id about ten times
 out["main: 10 id reads"] = cpu(lambda: [[ep.id for _ in range(10)] for ep in fresh])
 print(json.dumps(out))

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import resource
 import subprocess
@@ -35,6 +36,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
@@ -122,6 +124,7 @@ def run(
 ) -> dict[str, float]:
     """One ``sumo-acc reproduce --only SECTIONS`` from ``root``: its timings [s]."""
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
+    env["PYTHONUNBUFFERED"] = "1"  # each line as it is printed, to time the phases
     cmd = [sys.executable, "-m", "sumo_acc", "reproduce", "--out", str(out), "--no-progress"]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     load = os.getloadavg()[0]
@@ -136,8 +139,14 @@ def run(
         start_new_session=True,
     )
     sampler = SessionCPU(proc.pid)
-    stdout, stderr = proc.communicate()
+    lines: list[tuple[float, str]] = []  # stdout's lines with their time since the start [s]
+    reader = threading.Thread(target=_stamp, args=(proc.stdout, t0, lines), daemon=True)
+    reader.start()
+    stderr = proc.stderr.read() if proc.stderr is not None else ""
+    reader.join()
+    proc.wait()
     wall = time.perf_counter() - t0
+    stdout = "\n".join(line for _, line in lines)
     session_cpu = sampler.stop()
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
@@ -149,10 +158,36 @@ def run(
     main_cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return {
         **times,
+        **_phases(lines, times["report"], wall),
         "process wall": wall,
         "CPU all procs": max(session_cpu, main_cpu),
         "CPU main proc": main_cpu,
         "load (1 min)": load,
+    }
+
+
+def _stamp(stream: Any, t0: float, into: list[tuple[float, str]]) -> None:
+    """Read ``stream`` line by line, each with its time since ``t0`` [s]."""
+    for line in stream:
+        into.append((time.perf_counter() - t0, line.rstrip("\n")))
+
+
+def _phases(lines: list[tuple[float, str]], report_s: float, wall: float) -> dict[str, float]:
+    """The serial phases of a run [s].
+
+    To the first line (start-up), from the last section's end to the report's start (the table,
+    ``reproduce.json``), and from the report's line to the end of the process and of everything
+    holding its output (the exit).
+    """
+    first = next((t for t, line in lines if line.startswith("[")), math.nan)
+    done = [t for t, line in lines if line.startswith("[") and "] done in" in line]
+    report = [t for t, line in lines if line.startswith("report: ")]
+    end = done[-1] if done else math.nan
+    gap = report[-1] - report_s - end if report else math.nan
+    return {
+        "start-up": first,
+        "gap": gap,
+        "exit": wall - report[-1] if report else wall - end,
     }
 
 
@@ -223,7 +258,7 @@ def _print(rows: dict[str, dict[str, float]]) -> None:
     names = list(rows)
     print("".ljust(16) + "".join(n.rjust(22) for n in names))
     for k in keys:
-        print(k.ljust(16) + "".join(f"{rows[n][k]:22.1f}" for n in names))
+        print(k.ljust(16) + "".join(f"{rows[n][k]:22.2f}" for n in names))
 
 
 def main() -> None:

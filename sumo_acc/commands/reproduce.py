@@ -12,7 +12,9 @@ from __future__ import annotations
 import argparse
 import contextlib
 import datetime as _dt
+import importlib
 import json
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -142,12 +144,14 @@ def run_experiments(
     scheduler: str | None = None,
     only: list[str] | None = None,
     progress: bool = True,
+    preload: tuple[str, ...] = (),
 ) -> list[dict[str, Any]]:
     """Run every available section; return one status row per section.
 
     The sections' batches run as one stream on one pool (:func:`sumo_acc.batch.run_batches`):
     its workers start first and boot (warming up what the batches compile) while the batch
-    files are checked, and no worker waits for the last episode of a section.
+    files are checked and planned, and the modules ``preload`` names are imported (in a
+    thread); no worker waits for the last episode of a section.
     """
     from sumo_acc.batch import WorkerPool, default_workers
     from sumo_acc.batch.runner import release_fork_server
@@ -161,6 +165,8 @@ def run_experiments(
         if scheduler is None and n > 0:
             pool = stack.enter_context(WorkerPool(n, _file_kinds(folder, chosen)))
             pool.start()
+        for module in preload:
+            _import_in_background(module)
         rows, specs = _load_all(chosen, folder, quick)
         _run_all(rows, specs, out, workers, scheduler, pool, progress)
     if not quick and (not only or HORIZON_STUDY in only):
@@ -303,6 +309,23 @@ def _run_all(
         )
 
 
+def _import_in_background(module: str) -> threading.Thread:
+    """Import ``module`` in a thread (an import error is left to the import that needs it).
+
+    ``reproduce`` imports the report's modules (matplotlib, about half a second of CPU) while
+    the workers' fork server boots, not after the episodes (docs/runner.md, "The main
+    process"); the report's own import then waits for this one to finish (the module's lock).
+    """
+
+    def load() -> None:
+        with contextlib.suppress(Exception):
+            importlib.import_module(module)
+
+    thread = threading.Thread(target=load, name=f"import {module}", daemon=True)
+    thread.start()
+    return thread
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the suite, print per-experiment wall times, write the report."""
     validate(args)
@@ -319,6 +342,7 @@ def run(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
         only=args.only,
         progress=not args.no_progress,
+        preload=() if args.no_report else ("sumo_acc.report",),
     )
     total = time.perf_counter() - t0
     path = out / "reproduce.json"
@@ -347,7 +371,8 @@ def run(args: argparse.Namespace) -> int:
     )
     print(f"total wall time: {total:.1f} s")
     if not args.no_report:
-        from sumo_acc.report import build_report  # matplotlib only when a report is written
+        # matplotlib only when a report is written (imported while the pool booted)
+        from sumo_acc.report import build_report
 
         t1 = time.perf_counter()
         report = build_report(out, out / "report")
