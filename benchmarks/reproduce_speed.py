@@ -4,9 +4,11 @@ Issue 16, item 5 (target: under 30 s on 2 cores, the same numbers). The baseline
 (default ``047f0dc``) is exported with ``git archive`` into a temporary folder and run through
 ``SUMO_ACC_ROOT``, in the same rounds as the working tree, so a change of machine load hits both
 alike. Each round runs each revision once; per run it prints the wall time of every section
-(``reproduce.json``), of the report, of the whole process, and the CPU time (user + sys) of the
-process and all its descendants (the batch workers), which is less sensitive to a loaded
-machine than wall time; and the load average before the run.
+(``reproduce.json``), of the report, of the whole process and of its serial phases (start-up to
+the first line, the gap before the report, the exit after it), the CPU time (user + sys) of
+the process and all its descendants (the batch workers), which is less sensitive to a loaded
+machine than wall time, and of the batch process alone (sampled like the others: its rusage
+holds what it waited for); and the load average before the run.
 
 numba's compiled kernels (the MPC's Newton, the HFM step) are cached on disk. Each revision
 gets its own empty cache folder (``NUMBA_CACHE_DIR``), so its first round includes the
@@ -155,12 +157,15 @@ def run(
     times = {f"[{e['section']}]": float(e["wall_s"]) for e in meta["experiments"]}
     report = [ln for ln in stdout.splitlines() if ln.startswith("report: ")]
     times["report"] = float(report[-1].rsplit("(", 1)[1].split(" s)")[0]) if report else 0.0
-    main_cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    waited = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    # the batch process's own CPU: its rusage as a child also holds what it waited for (the
+    # report's forked sections; and, once it waits for the fork server's exit, the workers)
+    main_cpu = sampler.seen.get(proc.pid, 0.0)
     return {
         **times,
         **_phases(lines, times["report"], wall),
         "process wall": wall,
-        "CPU all procs": max(session_cpu, main_cpu),
+        "CPU all procs": max(session_cpu, waited),
         "CPU main proc": main_cpu,
         "load (1 min)": load,
     }
