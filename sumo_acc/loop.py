@@ -253,6 +253,28 @@ class VehicleLoop:
                 solve[live] = (time.perf_counter() - t0) / live.size
         return u
 
+    def act_one(self) -> tuple[float, float]:
+        """The one ego's :meth:`act`: its command [m/s^2] and controller time [s] (NaN: held).
+
+        Plain floats: the one-ego run's step (:func:`run_vehicles`) builds no per-step arrays.
+        """
+        obs = self.observe_one()
+        if obs is None:  # a dropped sample: the last command is held (docs/observation.md 2)
+            return float(self.sensor.last_u[0]), math.nan
+        t0 = time.perf_counter()
+        u = float(self.controllers[0].act(obs))
+        return u, time.perf_counter() - t0
+
+    def advance_one(self, u: float) -> StepEvents:
+        """The one ego's :meth:`advance` with its command ``u`` [m/s^2]."""
+        if self._record:
+            self.sensor.sent(u)
+        self.motion = ego = self.plants[0].step(u)
+        events: StepEvents = self.scene.advance(ego)
+        self.k += 1
+        self._observe()
+        return events
+
     def advance(self, u: Sequence[float] | np.ndarray) -> StepEvents:
         """Apply the commands ``u`` (one per vehicle) [m/s^2] for one step: send, move, observe."""
         us = u.tolist() if isinstance(u, np.ndarray) else u
@@ -357,7 +379,42 @@ def run_vehicles(
     n = loop.params.n_steps if n_steps is None else int(n_steps)
     t_start = time.perf_counter()
     loop.reset(x0, v0, seed, max((commands_wanted(c, p) for c, p in loop._pairs()), default=0))
-    log = RunLog(loop.n)
+    log = RunLog(loop.n, loop.plants)
+    run = _run_one if loop.one else _run_many
+    status, events, detail = run(loop, log, n)
+    wall = time.perf_counter() - t_start
+    cols, times = log.finish(loop.params)
+    return Finished(cols, times, n, wall, status, events, detail)
+
+
+def _run_one(loop: VehicleLoop, log: RunLog, n: int) -> tuple[str, StepEvents | None, str]:
+    """:func:`run_vehicles`' steps for one ego, in plain floats: the status, events, detail.
+
+    The same steps as :func:`_run_many` (the same floats logged), without the per-step arrays
+    of N commands and controller times.
+    """
+    act, advance, record, mode = loop.act_one, loop.advance_one, log.record, loop.modes
+    polls = log.polls
+    for k in range(n):
+        u, solve = act()
+        if not math.isfinite(u):
+            name = loop.controllers[0].name
+            return "nonfinite_action", None, (
+                f"controller {name} returned {u} at t={k * loop.params.dt:.1f} s"
+            )
+        record(loop, u, solve)
+        if mode:
+            log.mode(loop)
+        out = advance(u)
+        if polls:
+            log.signals(loop.plants)
+        if out.collision:
+            return "collision", out, ""
+    return "ok", None, ""
+
+
+def _run_many(loop: VehicleLoop, log: RunLog, n: int) -> tuple[str, StepEvents | None, str]:
+    """:func:`run_vehicles`' steps for N vehicles (a platoon scene): the status, events, detail."""
     status, events, detail = "ok", None, ""
     unsolved = np.full(loop.n, math.nan)
     for k in range(n):
@@ -375,13 +432,12 @@ def run_vehicles(
         if loop.modes:
             log.mode(loop)
         out = loop.advance(us)
-        log.signals(loop.plants)
+        if log.polls:
+            log.signals(loop.plants)
         if out.collision:
             status, events = "collision", out
             break
-    wall = time.perf_counter() - t_start
-    cols, times = log.finish(loop.params)
-    return Finished(cols, times, n, wall, status, events, detail)
+    return status, events, detail
 
 
 @dataclass

@@ -57,16 +57,20 @@ class RunLog:
     of the stacked arrays is contiguous, so its sums add in the order of a one-vehicle log.
     """
 
-    def __init__(self, n: int) -> None:
+    def __init__(self, n: int, plants: Sequence[Plant] = ()) -> None:
         self.n = n
         self._steps: list[tuple[Any, ...]] = []
         self._signals: list[list[dict[str, float]]] = []
         self._modes: list[tuple[float, float]] = []  # (leader present, ACC mode) per step
+        # Plants that keep their own signal log (``signal_log``) are read once, at the end;
+        # otherwise every plant is asked every step (:meth:`signals`).
+        self._plants = list(plants)
+        self.polls = not (self._plants and all(hasattr(p, "signal_log") for p in self._plants))
 
     @property
     def k(self) -> int:
         """Steps logged."""
-        return len(self._signals)
+        return len(self._steps)
 
     def record(self, loop: VehicleLoop, u: np.ndarray, solve: np.ndarray) -> None:
         """The step before it is taken: true states, commands, leaders, controller times."""
@@ -79,7 +83,7 @@ class RunLog:
         self._modes.append((float(bool(loop.leaders.vehicle)), mode))
 
     def signals(self, plants: Sequence[Plant]) -> None:
-        """The plants' per-step signals of the step just taken."""
+        """The plants' per-step signals of the step just taken (when :attr:`polls`)."""
         self._signals.append([plant.signals() for plant in plants])
 
     def _stacked(self, values: Sequence[Any], *shape: int) -> np.ndarray:
@@ -121,6 +125,14 @@ class RunLog:
     def _signal_columns(self) -> dict[str, np.ndarray]:
         """Each plant signal as (N, steps), NaN where a plant did not report it."""
         cols: dict[str, np.ndarray] = {}
+        if not self.polls:  # each plant's own log of the steps since its reset
+            for i, plant in enumerate(self._plants):
+                for key, values in plant.signal_log().items():  # type: ignore[attr-defined]
+                    col = cols.get(key)
+                    if col is None:
+                        col = cols[key] = np.full((self.n, self.k), math.nan)
+                    col[i] = values
+            return cols
         for j, step in enumerate(self._signals):
             for i, signals in enumerate(step):
                 for key, value in signals.items():

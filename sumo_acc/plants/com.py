@@ -7,6 +7,7 @@ v = 0 and a = 0. Controllers' prediction models keep the plain COM.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -66,6 +67,12 @@ class COMConfig:
         check_delay_bound(self.delay, params)
 
 
+@functools.lru_cache(maxsize=32)
+def _maps(params: ACCParams, h: float) -> AffineMap:
+    """The COM's RK4 step of length ``h`` [s] as ``A x + B u`` (computed once per process)."""
+    return affine_map(lambda x, u: ego_step(x, u, params, h=h), 3)
+
+
 def build(params: ACCParams, config: COMConfig) -> COMPlant:
     """The COM plant of ``config``."""
     return COMPlant(params, delay=config.delay)
@@ -93,18 +100,15 @@ class COMPlant:
         self.dt = self.params.dt
         self.delay = float(delay)
         self._m, self._r = delay_split(self.delay, self.dt)
-        self._full = self._maps(self.dt)
+        self._full = _maps(self.params, self.dt)
         if self._r:
-            self._early_map = self._maps(self._r)
-            self._late_map = self._maps(self.dt - self._r)
+            self._early_map = _maps(self.params, self._r)
+            self._late_map = _maps(self.params, self.dt - self._r)
         self._x = (0.0, 0.0, 0.0)
         self._history: list[float] = []
         self._a0 = 0.0
         self._applied = 0.0
-
-    def _maps(self, h: float) -> AffineMap:
-        p = self.params
-        return affine_map(lambda x, u: ego_step(x, u, p, h=h), 3)
+        self._applied_log: list[float] = []  # the applied input of every step since reset
 
     def _cmd(self, j: int) -> float:
         return self._history[j] if j >= 0 else self._a0
@@ -115,6 +119,7 @@ class COMPlant:
         self._history = []
         self._a0 = float(ego.a)
         self._applied = self._a0
+        self._applied_log = []
         return ego
 
     def step(self, u: float) -> EgoState:
@@ -133,6 +138,7 @@ class COMPlant:
             self._applied = self._cmd(k - self._m)
             x = self._advance(self._early_map, self._r, self._x, early)
             self._x = self._advance(self._late_map, self.dt - self._r, x, self._applied)
+        self._applied_log.append(self._applied)
         s, v, a = self._x
         return EgoState(s, v, a)
 
@@ -148,6 +154,14 @@ class COMPlant:
     def signals(self) -> dict[str, float]:
         """The input applied at the end of the last step [m/s^2]."""
         return {"u_applied": self._applied}
+
+    def signal_log(self) -> dict[str, list[float]]:
+        """:meth:`signals` of every step since :meth:`reset`, by name [m/s^2].
+
+        The loop's log reads it once per episode instead of every step (docs/runner.md section
+        "The loop"); the list is the plant's own, valid until the next :meth:`reset`.
+        """
+        return {"u_applied": self._applied_log}
 
     def summary(self) -> dict[str, float]:
         """The COM has no energy model: nothing to report."""
