@@ -118,6 +118,9 @@ class MPC:
             if solver == "newton"
             else self._get_ipopt()
         )
+        # prepared once: what every step would otherwise test again
+        self._newton = self._primary if isinstance(self._primary, NewtonShooting) else None
+        self._no_preview = preview == "none"
         self.reset()
 
     def _get_ipopt(self) -> IpoptShooting:
@@ -222,8 +225,8 @@ class MPC:
 
     def _solve(self, x0: np.ndarray, offset: np.ndarray | None) -> tuple[Solution, Solution | None]:
         """The primary solver's solution and the next warm start (None: not usable)."""
-        if isinstance(self._primary, NewtonShooting):
-            return self._primary.step(x0, self._warm, offset)
+        if self._newton is not None:
+            return self._newton.step(x0, self._warm, offset)
         sol = self._primary.solve(x0, self._warm)  # IPOPT: no preview (checked in __init__)
         return sol, self._primary.shifted(sol) if usable(sol) else None
 
@@ -232,10 +235,16 @@ class MPC:
         if modes_on(obs):
             return self._act_modes(obs)
         x0 = self._model_state(obs.state)
-        sol, warm = self._solve(x0, self._lead_offset(obs))
+        sol, warm = self._solve(x0, None if self._no_preview else self._lead_offset(obs))
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
-        if warm is None and self.solver == "newton":
+        if warm is not None:  # the usual step: the solve's first input, its shifted plan kept
+            self.last, self._warm = sol, warm
+            u0 = float(sol.u[0])
+            if self._buffer:
+                self._sent.append(u0)
+            return u0
+        if self.solver == "newton":
             self.fallbacks += 1
             sol = self._get_ipopt().solve(x0, self._warm)
             warm = self._primary.shifted(sol) if usable(sol) else None
