@@ -5,7 +5,9 @@ loop, the log, the row and the log's Arrow table are what changed) and what it c
 process (receiving the outcome, writing its part and log files, reading its episode id as a
 run does), in CPU time (``process_time``) per episode. An episode's wall time outside its
 controller's calls is no measure of it: on a loaded machine its noise exceeds the parts, and
-IPO plans in ``reset``. The baseline revision is exported with ``git archive`` and both
+IPO plans in ``reset``. A second child times a worker's whole episode of each kind reproduce
+runs in numbers (an MPC of 4.2, the delayed IPO, MPC and DRL of 4.3, a DRL and an MPC on the
+HFM of 4.4), each controller built before the timing. The baseline revision is exported with ``git archive`` and both
 revisions run in fresh processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba
 cache folder; medians of the repeats, the ratios in the same run.
 
@@ -72,6 +74,62 @@ print(json.dumps(out))
 """
 
 
+# A worker's episode of each kind reproduce runs many of (docs/runner.md section "A worker's
+# episode"): every distinct controller is built and its kernels loaded before the timing.
+WORKER_CHILD = r"""
+import json, math, sys, time
+import sumo_acc
+assert sumo_acc.__file__.startswith(sys.argv[2]), sumo_acc.__file__
+from sumo_acc.batch import runner
+from sumo_acc.batch.parsing import load_batch
+from sumo_acc.paths import data_dir
+
+n = int(sys.argv[1])
+GROUPS = (
+    ("4.2 mpc com", "sec4_2_grids.toml", "mpc", "com"),
+    ("4.3 ipo com (delayed)", "sec4_3_delay.toml", "ipo", "com"),
+    ("4.3 mpc com (delayed)", "sec4_3_delay.toml", "mpc", "com"),
+    ("4.3 drl com (delayed)", "sec4_3_delay.toml", "drl", "com"),
+    ("4.4 drl hfm", "sec4_4_hfm_speeds.toml", "drl", "hfm"),
+    ("4.4 mpc hfm", "sec4_4_hfm_speeds.toml", "mpc", "hfm"),
+)
+out = {}
+for name, file, kind, plant in GROUPS:
+    eps = [
+        ep
+        for ep in load_batch(data_dir("experiments") / file).episodes()
+        if ep.controller.kind == kind and ep.plant.kind == plant
+    ]
+    step = max(1, len(eps) // n)
+    sample = (eps[::step] * math.ceil(n / len(eps[::step])))[:n]
+    seen = set()
+    for ep in sample:  # build each controller once (the batch's cache), outside the timing
+        if ep.controller.spec not in seen:
+            seen.add(ep.controller.spec)
+            runner.execute(ep)
+    t = time.process_time()
+    for ep in sample:
+        runner.execute(ep)
+    out[f"worker: {name}"] = (time.process_time() - t) / n * 1e3
+print(json.dumps(out))
+"""
+
+
+def measure_worker(root: Path, cache: Path, episodes: int) -> dict[str, float]:
+    """One child run from ``root`` of :data:`WORKER_CHILD`: CPU [ms] per episode of each kind."""
+    env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
+    done = subprocess.run(
+        [sys.executable, "-c", WORKER_CHILD, str(episodes), str(root)],
+        env=env,
+        cwd=root,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    result: dict[str, float] = json.loads(done.stdout.strip().splitlines()[-1])
+    return result
+
+
 def measure(root: Path, cache: Path, episodes: int) -> dict[str, float]:
     """One child run from ``root``: CPU [ms] per episode of each part."""
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
@@ -103,15 +161,18 @@ def main() -> None:
         runs: dict[str, list[dict[str, float]]] = {name: [] for name in roots}
         for _ in range(args.repeat):
             for name, root in roots.items():
-                runs[name].append(measure(root, caches / f"numba-{name}", args.episodes))
+                cache = caches / f"numba-{name}"
+                parts = measure(root, cache, args.episodes)
+                parts.update(measure_worker(root, cache, args.episodes))
+                runs[name].append(parts)
     median = {
         name: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for name, rs in runs.items()
     }
     print(f"CPU per episode [ms], median of {args.repeat}; load {os.getloadavg()[0]:.1f}")
-    print(f"{'part':26s}{'baseline ' + args.baseline:>18s}{'tree':>10s}{'ratio':>8s}")
+    print(f"{'part':36s}{'baseline ' + args.baseline:>18s}{'tree':>10s}{'ratio':>8s}")
     for key, base in median["baseline"].items():
         tree = median["tree"][key]
-        print(f"{key:26s}{base:18.3f}{tree:10.3f}{base / tree:8.2f}")
+        print(f"{key:36s}{base:18.3f}{tree:10.3f}{base / tree:8.2f}")
 
 
 if __name__ == "__main__":

@@ -205,9 +205,12 @@ class VehicleLoop:
         The measurement is ``state`` itself under a perfect sensor.
         """
         lead, x, sensor = self.leaders, self.state, self.sensor
-        z, arrived = sensor.measure(x)
-        if not arrived[0]:
-            return None
+        if self._perfect:  # the measurement is the state, every sample arrives
+            z = x
+        else:
+            z, arrived = sensor.measure(x)
+            if not arrived[0]:
+                return None
         v_lead = lead.v if z is x else lead.v + (z[1] - x[1])
         commands = sensor.commands[0].copy() if sensor.m else EMPTY  # a snapshot, not the buffer
         t, leader = self.k * self.params.dt, bool(lead.vehicle)

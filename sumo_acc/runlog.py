@@ -9,6 +9,7 @@ loop"). Nothing here steps a vehicle: the control step is :mod:`sumo_acc.loop`'s
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -112,7 +113,7 @@ class RunLog:
             # Python floats: the same libm operations as on numpy scalars, element by element
             # (the bits of a one-step cost), at half the cost
             e, u_i, a = (out[c][i].tolist() for c in ("e", "u", "a"))
-            steps = [cost_terms(*x, params) for x in zip(e, u_i, a, strict=True)]
+            steps = list(map(cost_terms, e, u_i, a, itertools.repeat(params, k)))
             terms[:, i] = np.array(steps, dtype=float).reshape(k, 3).T
         out["c_e"], out["c_u"], out["c_j"] = terms
         out["cost"] = terms[0] + terms[1] + terms[2]
