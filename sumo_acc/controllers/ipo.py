@@ -127,9 +127,7 @@ class IPO:
         if rest == self.n:
             sol = self._solver.solve(xi)
             self.result = sol
-            problem = self._condensed(self.n)
         else:
-            problem = self._condensed(rest)
             newton = self._newton_cached(
                 rest, self.params, self.newton_method, self.compiled, self.delay
             )
@@ -140,7 +138,8 @@ class IPO:
             self.replans += 1
             self._history.append(self._plan[: self._k - self._k0])
         self._plan = sol.u
-        self._pred = problem.predict(sol.u, xi)[:, :3]
+        if self.replan_tol is not None:  # the prediction is read only to decide a replan
+            self._pred = self._condensed(rest).predict(sol.u, xi)[:, :3]
         self._k0 = self._k
 
     @staticmethod
