@@ -161,3 +161,48 @@ def test_logged_stage_costs_are_the_formula_on_numpy_scalars(params):
     for j in range(params.n_steps):
         e, u, a = log["e"][j], float(log["u"][j]), log["a"][j]  # np.float64, float, np.float64
         assert cost_terms(e, u, a, params) == (log["c_e"][j], log["c_u"][j], log["c_j"][j]), j
+
+
+class _Polled:
+    """A COM plant without its own signal log: the log asks it for its signals every step."""
+
+    def __init__(self, plant):
+        self._plant, self.dt, self.delay = plant, plant.dt, plant.delay
+
+    def reset(self, ego):
+        return self._plant.reset(ego)
+
+    def step(self, u):
+        return self._plant.step(u)
+
+    def signals(self):
+        return self._plant.signals()
+
+    def summary(self):
+        return self._plant.summary()
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.2, 0.25])
+def test_a_plant_s_own_signal_log_is_the_per_step_one(params, delay):
+    """A plant read once per episode (``signal_log``) logs what one polled every step does."""
+    from sumo_acc.runlog import RunLog
+
+    results = []
+    for plant in (COMPlant(params, delay), _Polled(COMPlant(params, delay))):
+        assert RunLog(1, [plant]).polls == isinstance(plant, _Polled)
+        with ControlLoop(PointLeadScene(), plant, params) as loop:
+            results.append(run_episode(IPO(params, delay=delay), loop, [5.0, -3.0, 0.5]))
+    own, polled = (r.log for r in results)
+    assert list(own) == list(polled)
+    for name in own:
+        np.testing.assert_array_equal(own[name], polled[name], err_msg=name)
+
+
+def test_a_collision_s_last_step_is_in_the_plant_s_signal_log(params):
+    """An episode that stops early logs the signals of exactly the steps it took."""
+    scene = PointLeadScene(detect_collisions=True)
+    with ControlLoop(scene, COMPlant(params, 0.2), params) as loop:
+        res = run_episode(Replay(np.full(params.n_steps, 0.5)), loop, [-1.0, -5.0, 0.0], v0=20.0)
+    assert res.summary["status"] == "collision"
+    assert len(res.log["u_applied"]) == res.summary["steps"] < params.n_steps
+    assert res.log["u_applied"].tolist() == [0.0, 0.0] + [0.5] * (res.summary["steps"] - 2)

@@ -139,3 +139,15 @@ def test_never_reverses_and_is_held_at_rest(params, delay):
             if ego.v == 0.0 and ego.a != 0.0:
                 pytest.fail(f"at rest with a = {ego.a} m/s^2")
             prev = ego
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.2, 0.25])
+def test_signal_log_is_every_step_s_signals_since_reset(params, delay):
+    plant = COMPlant(params, delay)
+    for _ in range(2):  # a second episode starts a new log
+        plant.reset(EgoState(0.0, 10.0, 0.3))
+        polled = []
+        for k in range(12):
+            plant.step(math.sin(k))
+            polled.append(plant.signals()["u_applied"])
+        assert plant.signal_log() == {"u_applied": polled}
