@@ -101,12 +101,24 @@ class Sensor:
         self._std = np.array([config.noise_gap, config.noise_rel_speed])
         self._noisy = bool(config.noise_gap or config.noise_rel_speed)
         self._random = not config.perfect or config.v2v_loss > 0
-        self.rng = sensor_rng(0)
+        self._rng: np.random.Generator | None = None  # made on first use (a perfect sensor's
+        # episodes never draw, and a generator's set-up costs more than their steps' reads)
         self.commands = np.zeros((self.n, self.m))
         self.last_u = np.zeros(self.n)
         self.dropped = np.zeros(self.n, dtype=np.int64)
         self._previous = np.zeros((self.n, 3))
         self._all = np.ones(self.n, dtype=bool)
+
+    @property
+    def rng(self) -> np.random.Generator:
+        """The generator the stage draws from (the episode seed's, :meth:`reset`; else seed 0)."""
+        if self._rng is None:
+            self._rng = sensor_rng(0)
+        return self._rng
+
+    @rng.setter
+    def rng(self, value: np.random.Generator) -> None:
+        self._rng = value
 
     def reset(self, true_states: np.ndarray, seed: int | np.random.Generator = 0) -> None:
         """Start an episode at the true states (shape (n, 3)).
