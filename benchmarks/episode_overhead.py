@@ -7,9 +7,10 @@ run does), in CPU time (``process_time``) per episode. An episode's wall time ou
 controller's calls is no measure of it: on a loaded machine its noise exceeds the parts, and
 IPO plans in ``reset``. A second child times a worker's whole episode of each kind reproduce
 runs in numbers (an MPC of 4.2, the delayed IPO, MPC and DRL of 4.3, a DRL and an MPC on the
-HFM of 4.4), each controller built before the timing. The baseline revision is exported with ``git archive`` and both
-revisions run in fresh processes through ``SUMO_ACC_ROOT``, alternately, each with its own numba
-cache folder; medians of the repeats, the ratios in the same run.
+HFM of 4.4), each controller built before the timing. The baseline revision is exported with
+``git archive`` and both revisions run in fresh processes through ``SUMO_ACC_ROOT``,
+alternately, each with its own numba cache folder; medians of the repeats, the ratios in the
+same run.
 
     nice python benchmarks/episode_overhead.py [--baseline e0234d0] [--episodes 40] [--repeat 3]
 """

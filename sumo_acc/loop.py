@@ -402,8 +402,10 @@ def _run_one(loop: VehicleLoop, log: RunLog, n: int) -> tuple[str, StepEvents | 
         u, solve = act()
         if not math.isfinite(u):
             name = loop.controllers[0].name
-            return "nonfinite_action", None, (
-                f"controller {name} returned {u} at t={k * loop.params.dt:.1f} s"
+            return (
+                "nonfinite_action",
+                None,
+                (f"controller {name} returned {u} at t={k * loop.params.dt:.1f} s"),
             )
         record(loop, u, solve)
         if mode:

@@ -73,8 +73,11 @@ class RunLog:
         """Steps logged."""
         return len(self._steps)
 
-    def record(self, loop: VehicleLoop, u: np.ndarray, solve: np.ndarray) -> None:
-        """The step before it is taken: true states, commands, leaders, controller times."""
+    def record(self, loop: VehicleLoop, u: np.ndarray | float, solve: np.ndarray | float) -> None:
+        """The step before it is taken: true states, commands, leaders, controller times.
+
+        ``u`` and ``solve`` are arrays of N, or floats for one ego (the one-ego run's step).
+        """
         m, lead = loop.motion, loop.leaders
         self._steps.append((loop.state, u, m.s, m.v, lead.v, lead.a, lead.gap, solve))
 
