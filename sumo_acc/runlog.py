@@ -137,6 +137,12 @@ class RunLog:
                         col = cols[key] = np.full((self.n, self.k), math.nan)
                     col[i] = values
             return cols
+        same = self._same_names()
+        if same is not None:  # the usual log: one array of all values, cut into columns
+            values = np.array(
+                [[tuple(s.values()) for s in step] for step in self._signals], dtype=float
+            ).reshape(self.k, self.n, len(same))
+            return {name: np.ascontiguousarray(values[..., c].T) for c, name in enumerate(same)}
         for j, step in enumerate(self._signals):
             for i, signals in enumerate(step):
                 for key, value in signals.items():
@@ -145,6 +151,13 @@ class RunLog:
                         col = cols[key] = np.full((self.n, self.k), math.nan)
                     col[i, j] = value
         return cols
+
+    def _same_names(self) -> tuple[str, ...] | None:
+        """The signals' names if every plant reported the same ones, in one order, every step."""
+        if not self._signals:
+            return None
+        names = tuple(self._signals[0][0]) if self.n else ()
+        return names if all(tuple(s) == names for step in self._signals for s in step) else None
 
 
 @dataclass

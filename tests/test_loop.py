@@ -206,3 +206,43 @@ def test_a_collision_s_last_step_is_in_the_plant_s_signal_log(params):
     assert res.summary["status"] == "collision"
     assert len(res.log["u_applied"]) == res.summary["steps"] < params.n_steps
     assert res.log["u_applied"].tolist() == [0.0, 0.0] + [0.5] * (res.summary["steps"] - 2)
+
+
+class _Signals:
+    """A plant stand-in for the log: the signals given per step (a dict, or a function of k)."""
+
+    def __init__(self, at):
+        self.at, self.k = at, 0
+
+    def signals(self):
+        self.k += 1
+        return self.at(self.k - 1)
+
+
+@pytest.mark.parametrize("ragged", [False, True])
+def test_polled_signal_columns_are_each_value_in_its_place(ragged):
+    """Columns (N, steps) of the polled signals; NaN where a plant did not report one."""
+    from sumo_acc.runlog import RunLog
+
+    def at(i):
+        def signals(k):
+            out = {"a": 10.0 * i + k, "on": k % 2 == 0, "n": k}
+            if ragged and i == 1 and k % 3 == 0:
+                del out["a"]  # reported at some steps only
+            return out
+
+        return signals
+
+    plants = [_Signals(at(i)) for i in range(3)]
+    log = RunLog(3)
+    for _ in range(7):
+        log._steps.append(())  # what record() adds; only its count matters here
+        log.signals(plants)
+    cols = log._signal_columns()
+    assert list(cols) == ["a", "on", "n"]
+    for i in range(3):
+        for k in range(7):
+            expected = at(i)(k)
+            for name, col in cols.items():
+                assert col.flags.c_contiguous and col.shape == (3, 7)
+                np.testing.assert_equal(col[i, k], float(expected.get(name, math.nan)))
