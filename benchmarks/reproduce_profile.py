@@ -94,16 +94,27 @@ def groups(sections: tuple[str, ...]) -> dict[tuple[str, str, str], list]:
 
 
 def cpu_pass(eps_by_group: dict, every: int) -> dict[tuple[str, str, str], tuple[float, int]]:
-    """CPU [s] of each group (scaled from the sample), and the group's size."""
+    """CPU [s] of each group (scaled from the sample), and the group's size.
+
+    The first episode of each controller in the sample builds it (as in a worker, once): its
+    time counts once, the others' are scaled up to the rest of the group.
+    """
     out = {}
     for key, eps in eps_by_group.items():
         sample = eps if len(eps) <= _RUN_ALL else eps[::every]
-        cpu = 0.0
+        built: set = set()
+        once = scaled = 0.0
         for ep in sample:
             t0 = time.process_time()
             execute(ep)
-            cpu += time.process_time() - t0
-        out[key] = (cpu * len(eps) / len(sample), len(eps))
+            cpu = time.process_time() - t0
+            if ep.controller.spec in built:
+                scaled += cpu
+            else:
+                built.add(ep.controller.spec)
+                once += cpu
+        rest = len(sample) - len(built)
+        out[key] = (once + (scaled * (len(eps) - len(built)) / rest if rest else 0.0), len(eps))
         print(f"{key}: {out[key][0]:.2f} s CPU for {len(eps)} episodes", file=sys.stderr)
     return out
 
