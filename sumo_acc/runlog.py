@@ -9,6 +9,7 @@ loop"). Nothing here steps a vehicle: the control step is :mod:`sumo_acc.loop`'s
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -57,19 +58,26 @@ class RunLog:
     of the stacked arrays is contiguous, so its sums add in the order of a one-vehicle log.
     """
 
-    def __init__(self, n: int) -> None:
+    def __init__(self, n: int, plants: Sequence[Plant] = ()) -> None:
         self.n = n
         self._steps: list[tuple[Any, ...]] = []
         self._signals: list[list[dict[str, float]]] = []
         self._modes: list[tuple[float, float]] = []  # (leader present, ACC mode) per step
+        # Plants that keep their own signal log (``signal_log``) are read once, at the end;
+        # otherwise every plant is asked every step (:meth:`signals`).
+        self._plants = list(plants)
+        self.polls = not (self._plants and all(hasattr(p, "signal_log") for p in self._plants))
 
     @property
     def k(self) -> int:
         """Steps logged."""
-        return len(self._signals)
+        return len(self._steps)
 
-    def record(self, loop: VehicleLoop, u: np.ndarray, solve: np.ndarray) -> None:
-        """The step before it is taken: true states, commands, leaders, controller times."""
+    def record(self, loop: VehicleLoop, u: np.ndarray | float, solve: np.ndarray | float) -> None:
+        """The step before it is taken: true states, commands, leaders, controller times.
+
+        ``u`` and ``solve`` are arrays of N, or floats for one ego (the one-ego run's step).
+        """
         m, lead = loop.motion, loop.leaders
         self._steps.append((loop.state, u, m.s, m.v, lead.v, lead.a, lead.gap, solve))
 
@@ -79,7 +87,7 @@ class RunLog:
         self._modes.append((float(bool(loop.leaders.vehicle)), mode))
 
     def signals(self, plants: Sequence[Plant]) -> None:
-        """The plants' per-step signals of the step just taken."""
+        """The plants' per-step signals of the step just taken (when :attr:`polls`)."""
         self._signals.append([plant.signals() for plant in plants])
 
     def _stacked(self, values: Sequence[Any], *shape: int) -> np.ndarray:
@@ -108,7 +116,7 @@ class RunLog:
             # Python floats: the same libm operations as on numpy scalars, element by element
             # (the bits of a one-step cost), at half the cost
             e, u_i, a = (out[c][i].tolist() for c in ("e", "u", "a"))
-            steps = [cost_terms(*x, params) for x in zip(e, u_i, a, strict=True)]
+            steps = list(map(cost_terms, e, u_i, a, itertools.repeat(params, k)))
             terms[:, i] = np.array(steps, dtype=float).reshape(k, 3).T
         out["c_e"], out["c_u"], out["c_j"] = terms
         out["cost"] = terms[0] + terms[1] + terms[2]
@@ -121,6 +129,20 @@ class RunLog:
     def _signal_columns(self) -> dict[str, np.ndarray]:
         """Each plant signal as (N, steps), NaN where a plant did not report it."""
         cols: dict[str, np.ndarray] = {}
+        if not self.polls:  # each plant's own log of the steps since its reset
+            for i, plant in enumerate(self._plants):
+                for key, values in plant.signal_log().items():  # type: ignore[attr-defined]
+                    col = cols.get(key)
+                    if col is None:
+                        col = cols[key] = np.full((self.n, self.k), math.nan)
+                    col[i] = values
+            return cols
+        same = self._same_names()
+        if same is not None:  # the usual log: one array of all values, cut into columns
+            values = np.array(
+                [[tuple(s.values()) for s in step] for step in self._signals], dtype=float
+            ).reshape(self.k, self.n, len(same))
+            return {name: np.ascontiguousarray(values[..., c].T) for c, name in enumerate(same)}
         for j, step in enumerate(self._signals):
             for i, signals in enumerate(step):
                 for key, value in signals.items():
@@ -129,6 +151,13 @@ class RunLog:
                         col = cols[key] = np.full((self.n, self.k), math.nan)
                     col[i, j] = value
         return cols
+
+    def _same_names(self) -> tuple[str, ...] | None:
+        """The signals' names if every plant reported the same ones, in one order, every step."""
+        if not self._signals:
+            return None
+        names = tuple(self._signals[0][0]) if self.n else ()
+        return names if all(tuple(s) == names for step in self._signals for s in step) else None
 
 
 @dataclass
