@@ -52,7 +52,8 @@ def validate(args: argparse.Namespace) -> TrainConfig:
     elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
         raise UserInputError(
             "--rand-*, --init-e, --init-agent, --obs-commands, --delay-curriculum, "
-            "--val-nominal-weight, --val-lead-weight and --hold-actor need --backend jax"
+            "--val-nominal-weight, --val-lead-weight, --hold-actor and --anchor-* need "
+            "--backend jax"
         )
     check_output_dir(args.out, "--out")
     return config

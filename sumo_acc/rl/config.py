@@ -165,6 +165,34 @@ def _check_robust_options(c: TrainConfig) -> None:
         )
 
 
+# Largest anchor weight: past it the actor only copies the anchor (the Q term is O(1) here).
+MAX_ANCHOR_WEIGHT = 1e6
+
+
+def _check_anchor(c: TrainConfig) -> None:
+    """The anchor's agent, weight and width (docs/rl.md, "A robust agent anchored ...")."""
+    w = c.anchor_weight
+    if not (math.isfinite(w) and 0 <= w <= MAX_ANCHOR_WEIGHT):
+        raise UserInputError(
+            f"TrainConfig.anchor_weight must be in [0, {MAX_ANCHOR_WEIGHT:g}], got {w!r}"
+        )
+    width = c.anchor_width
+    if not (math.isfinite(width) and 0 <= width <= MAX_INIT_E):
+        raise UserInputError(
+            f"TrainConfig.anchor_width must be in [0, {MAX_INIT_E:g}] m, got {width!r}"
+        )
+    if (w > 0 or width > 0) and not c.anchor_agent:
+        raise UserInputError(
+            "TrainConfig.anchor_weight and anchor_width need an anchor agent (--anchor-agent ZIP)"
+        )
+    if c.anchor_agent and not Path(c.anchor_agent).is_file():
+        raise UserInputError(f"TrainConfig.anchor_agent: agent file {c.anchor_agent} not found")
+    if c.anchor_agent and c.use_batch_norm:
+        raise UserInputError(
+            "TrainConfig.anchor_agent needs an actor without batch norm (add --no-batch-norm)"
+        )
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """One training run. Defaults are the paper's DDPG (section 3) plus observation scaling.
@@ -256,6 +284,14 @@ class TrainConfig:
     # A warm-started critic first learns the randomised domain with the actor held (its
     # learning rate 0); the default leaves the training as it was.
     hold_actor: int = _f(0, "transitions after learning_starts with the actor held", "-")
+    # The anchor (docs/rl.md, "A robust agent anchored to the nominal one"): a behaviour-cloning
+    # term towards an agent's action on the same state in the actor loss; the defaults leave the
+    # training as it was.
+    anchor_agent: str = _f("", "agent zip whose actions anchor the actor; '' = none")
+    anchor_weight: float = _f(0.0, "weight of the anchor term (actions in [-1, 1])", "-")
+    anchor_width: float = _f(
+        0.0, "anchor weight's Gaussian width in the gap error e; 0 = the same everywhere", "m"
+    )
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -265,6 +301,7 @@ class TrainConfig:
         _check_bounds(self)
         self._check_options()
         _check_randomisation(self)
+        _check_anchor(self)
 
     def _check_choices(self) -> None:
         """The algorithm and the noise type are known ones."""
@@ -362,6 +399,7 @@ class TrainConfig:
             or max(self.rand_noise) > 0
             or tuple(self.init_e) != TRAINING_RANGE.e
             or bool(self.init_agent)
+            or bool(self.anchor_agent)
         )
 
     @property

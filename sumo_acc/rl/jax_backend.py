@@ -47,6 +47,7 @@ from sumo_acc.rl.jax_policy import ACCJaxPolicy, set_learning_rate
 from sumo_acc.rl.jax_train import check_config
 from sumo_acc.rl.randomisation import (
     Domain,
+    anchor_actor,
     jax_reset,
     jax_step,
     robust_validation_cost,
@@ -86,6 +87,8 @@ class Carry(NamedTuple):
     n_updates: jax.Array  # gradient steps
     # the randomised env's episode (sumo_acc.rl.randomisation.Episode); None when not randomised
     dr: Any = None
+    # the anchor's actor parameters (sumo_acc.rl.randomisation.anchor_actor); None without one
+    anchor: Any = None
 
 
 @dataclass(frozen=True)
@@ -111,6 +114,8 @@ class Schedule:
     batch_norm: bool = False  # sumo_acc.rl.jax_bn's nets and update
     soft_stats: bool = False  # batch norm: targets' running statistics soft-updated with tau
     actor_from: int = 0  # transitions before which the actor's learning rate is 0 (0: none)
+    anchor_weight: float = 0.0  # of the anchor term in the actor loss (0: SBX's loss)
+    anchor_width: float = 0.0  # [m] its Gaussian width in e (0: the same weight everywhere)
 
     @classmethod
     def of(cls, config: TrainConfig, params: ACCParams) -> Schedule:
@@ -145,6 +150,8 @@ class Schedule:
             Domain.of(config, params),
             config.use_batch_norm,
             actor_from=config.learning_starts + config.hold_actor if config.hold_actor else 0,
+            anchor_weight=config.anchor_weight if config.anchor_agent else 0.0,
+            anchor_width=config.anchor_width,
         )
 
 
@@ -179,10 +186,12 @@ def training_env(config: TrainConfig, params: ACCParams) -> Any:
     return CarFollowingEnv(params, config={"obs_commands": config.obs_commands})
 
 
-def initial_carry(policy: ACCJaxPolicy, key: jax.Array, sched: Schedule) -> Carry:
-    """A run before its first transition (one compiled call)."""
+def initial_carry(
+    policy: ACCJaxPolicy, key: jax.Array, sched: Schedule, anchor: Any = None
+) -> Carry:
+    """A run before its first transition (one compiled call); ``anchor``: the anchor's actor."""
     fresh = jax.jit(partial(_fresh_carry, sched=sched))
-    return fresh(policy.actor_state, policy.qf_state, key)
+    return fresh(policy.actor_state, policy.qf_state, key)._replace(anchor=anchor)
 
 
 def _fresh_carry(
@@ -235,6 +244,43 @@ class Batch(NamedTuple):
     nxt: jax.Array
 
 
+class Anchor(NamedTuple):
+    """The anchor term of the actor loss (docs/rl.md, "A robust agent anchored ...")."""
+
+    params: Any  # the anchor's actor parameters, in the run's architecture
+    weight: float  # lambda [-] (actions in [-1, 1])
+    width: float  # [m] Gaussian width of lambda in the gap error e; 0: lambda everywhere
+
+
+def anchor_weights(obs: jax.Array, anchor: Anchor) -> jax.Array:
+    """Each sample's weight: lambda, times exp(-(e / width)^2 / 2) if width > 0 (e = obs[:, 0])."""
+    if anchor.width <= 0:
+        return jnp.full(obs.shape[:1], anchor.weight, jnp.float32)
+    return anchor.weight * jnp.exp(-0.5 * jnp.square(obs[:, 0] / anchor.width))
+
+
+def anchored_actor_loss(
+    params: Any, actor: RLTrainState, critic: RLTrainState, obs: jax.Array, anchor: Anchor
+) -> jax.Array:
+    """SBX's actor loss -mean Q(s, pi(s)) plus mean w(s) (pi(s) - pi_anchor(s))^2 (TD3+BC's).
+
+    The behaviour-cloning term of Fujimoto and Gu (2021), towards the anchor agent's action on
+    the same (observed) state instead of the replay's.
+    """
+    act = actor.apply_fn(params, obs)
+    q = jnp.min(critic.apply_fn(critic.params, obs, act), axis=0)
+    gap = jnp.sum(jnp.square(act - actor.apply_fn(anchor.params, obs)), axis=-1)
+    return -q.mean() + jnp.mean(anchor_weights(obs, anchor) * gap)
+
+
+def anchored_update_actor(
+    actor: RLTrainState, critic: RLTrainState, obs: jax.Array, anchor: Anchor
+) -> tuple[RLTrainState, jax.Array]:
+    """One Adam step of the actor on :func:`anchored_actor_loss`; the state and the loss."""
+    loss, grads = jax.value_and_grad(anchored_actor_loss)(actor.params, actor, critic, obs, anchor)
+    return actor.apply_gradients(grads=grads), loss
+
+
 def ddpg_update(
     actor: RLTrainState,
     critic: RLTrainState,
@@ -242,11 +288,13 @@ def ddpg_update(
     gamma: float,
     tau: float,
     key: jax.Array,
+    anchor: Anchor | None = None,
 ) -> tuple[RLTrainState, RLTrainState, jax.Array, jax.Array]:
     """One DDPG update, SBX's functions in SB3's order: critic, actor, then both targets.
 
     Returns the new states, (SBX critic loss, actor loss) and the key. SBX's critic loss is
     ``0.5 * MSE``, half SB3's ``MSE``; Adam's step does not depend on that factor (to ``eps``).
+    With ``anchor`` the actor's step is :func:`anchored_update_actor`'s instead of SBX's.
     """
     n = batch.rew.shape[0]
     critic, critic_loss, key = SBXDDPG.update_critic(
@@ -262,7 +310,10 @@ def ddpg_update(
         TARGET_NOISE_CLIP,
         key,
     )
-    actor, critic, actor_loss, key = SBXDDPG.update_actor(actor, critic, batch.obs, key)
+    if anchor is None:
+        actor, critic, actor_loss, key = SBXDDPG.update_actor(actor, critic, batch.obs, key)
+    else:
+        actor, actor_loss = anchored_update_actor(actor, critic, batch.obs, anchor)
     critic, actor = SBXDDPG.soft_update(tau, critic, actor)
     return actor, critic, jnp.stack([critic_loss, actor_loss]), key
 
@@ -279,8 +330,11 @@ def gradient_step(c: Carry, sched: Schedule, key: jax.Array) -> Carry:
             c.actor, c.critic, batch, sched.gamma, sched.tau, sched.soft_stats
         )
     else:
+        anchor = None
+        if sched.anchor_weight > 0:  # docs/rl.md, "A robust agent anchored to the nominal one"
+            anchor = Anchor(c.anchor, sched.anchor_weight, sched.anchor_width)
         actor, critic, losses, _ = ddpg_update(
-            c.actor, c.critic, batch, sched.gamma, sched.tau, key
+            c.actor, c.critic, batch, sched.gamma, sched.tau, key, anchor
         )
     return c._replace(
         actor=actor, critic=critic, losses=c.losses + losses, n_updates=c.n_updates + 1
@@ -681,7 +735,8 @@ def train(
         raise UserInputError(f"cannot resume: no {JAX_STATE} in {out_dir}")
     sched = replace(Schedule.of(config, params), soft_stats=soft_stats)
     policy, key = build_policy(config, params)
-    carry = initial_carry(policy, key, sched)
+    anchor = anchor_actor(policy, config.anchor_agent) if sched.anchor_weight > 0 else None
+    carry = initial_carry(policy, key, sched, anchor)
     if resume:
         carry = load_carry(out_dir / JAX_STATE, carry)
     run = Run(config, out_dir, params, prior)

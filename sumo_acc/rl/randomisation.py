@@ -218,6 +218,24 @@ def warm_start(policy: Any, agent: str) -> None:
     without the commands in its observation starts a policy with them: their first-layer
     weights are zero, so the warm-started networks compute the agent's own functions.
     """
+    a, q = policy.actor_state, policy.qf_state
+    trees = _agent_trees(policy, agent, "init_agent")
+    policy.actor_state = a.replace(params=trees["actor"], target_params=trees["actor_target"])
+    policy.qf_state = q.replace(params=trees["qf"], target_params=trees["qf_target"])
+
+
+def anchor_actor(policy: Any, agent: str) -> Any:
+    """The actor parameters of ``agent`` in ``policy``'s architecture (the anchor's network).
+
+    As for :func:`warm_start`: an agent without commands gets zero weights on them, so the
+    anchor computes the agent's action on [e, e_v, a] (docs/rl.md, "A robust agent anchored to
+    the nominal one").
+    """
+    return _agent_trees(policy, agent, "anchor_agent")["actor"]
+
+
+def _agent_trees(policy: Any, agent: str, field: str) -> dict[str, Any]:
+    """The four JAX trees of an agent zip, shaped as ``policy``'s (its inputs widened)."""
     from sumo_acc.controllers.drl import load_policy
     from sumo_acc.rl.jax_policy import from_sb3
 
@@ -225,12 +243,10 @@ def warm_start(policy: Any, agent: str) -> None:
     template = {"actor": a.params, "actor_target": a.target_params}
     template |= {"qf": q.params, "qf_target": q.target_params}
     trees = from_sb3(load_policy(Path(agent)), template)
-    trees = {k: _widen_inputs(trees[k], template[k], agent) for k in trees}
-    policy.actor_state = a.replace(params=trees["actor"], target_params=trees["actor_target"])
-    policy.qf_state = q.replace(params=trees["qf"], target_params=trees["qf_target"])
+    return {k: _widen_inputs(trees[k], template[k], agent, field) for k in trees}
 
 
-def _widen_inputs(tree: Any, template: Any, agent: str) -> Any:
+def _widen_inputs(tree: Any, template: Any, agent: str, field: str = "init_agent") -> Any:
     """``tree`` with zero first-layer rows for the inputs it lacks against ``template``.
 
     The rows go after the state's three (the commands come after [e, e_v, a], before the
@@ -247,7 +263,7 @@ def _widen_inputs(tree: Any, template: Any, agent: str) -> Any:
         extra = want - kernel.shape[0]
         if extra < 0 or kernel.shape[0] != (3 if name == "mu" else 4):  # the actor's, a critic's
             raise UserInputError(
-                f"TrainConfig.init_agent: {agent} has {kernel.shape[0]} inputs in {name}, "
+                f"TrainConfig.{field}: {agent} has {kernel.shape[0]} inputs in {name}, "
                 f"this run {want}; only an agent without commands can be widened"
             )
         zeros = jnp.zeros((extra, kernel.shape[1]), kernel.dtype)
