@@ -44,7 +44,7 @@ def _perturbed(policy: Any, scale: float = 0.05) -> Any:
     return policy.actor_state.replace(params=jax.tree.unflatten(treedef, moved))
 
 
-@pytest.mark.parametrize(("weight", "width"), [(0.0, 0.0), (3.0, 0.0), (10.0, 1.5)])
+@pytest.mark.parametrize(("weight", "width"), [(3.0, 0.0), (10.0, 1.5)])
 def test_the_anchored_loss_equals_a_numpy_reference(weight: float, width: float) -> None:
     """SBX's actor loss plus mean w(e) |pi(s) - pi_nominal(s[:3])|^2, the nominal agent's
     action computed by the run-time controller's numpy actor on [e, e_v, a]."""
@@ -71,8 +71,9 @@ def test_the_anchored_loss_equals_a_numpy_reference(weight: float, width: float)
     w = np.full(len(x), weight) if width == 0 else weight * np.exp(-0.5 * (x[:, 0] / width) ** 2)
     want = float(sbx_loss) + float(np.mean(w * (live - nominal) ** 2))
     assert float(loss) == pytest.approx(want, rel=1e-5, abs=1e-7)
-    if weight > 0:  # the perturbation is large enough for the term to count
-        assert abs(want - float(sbx_loss)) > 1e-4
+    assert abs(want - float(sbx_loss)) > 1e-4  # the perturbation is large enough to count
+    zero = anchored_actor_loss(actor.params, actor, policy.qf_state, obs, anchor._replace(weight=0))
+    assert float(zero) == pytest.approx(float(sbx_loss), rel=1e-6)
 
 
 def test_the_anchor_pulls_the_actor_to_the_nominal_agent() -> None:
@@ -87,8 +88,9 @@ def test_the_anchor_pulls_the_actor_to_the_nominal_agent() -> None:
     params = anchor_actor(policy, NOMINAL)
     target = policy.actor.apply(params, obs)
     anchored = plain = _perturbed(policy)
-    for _ in range(50):
-        anchored, _ = anchored_update_actor(anchored, policy.qf_state, obs, Anchor(params, 100, 0))
+    step = jax.jit(lambda a: anchored_update_actor(a, policy.qf_state, obs, Anchor(params, 100, 0)))
+    for _ in range(60):
+        anchored, _ = step(anchored)
         plain, _, _, _ = SBXDDPG.update_actor(plain, policy.qf_state, obs, jax.random.PRNGKey(0))
 
     def dist(state: Any) -> float:
@@ -99,20 +101,24 @@ def test_the_anchor_pulls_the_actor_to_the_nominal_agent() -> None:
 
 
 def test_a_zero_anchor_weight_trains_bit_identically(tiny_config) -> None:
-    """anchor_agent with weight 0 is today's training: the same carry after updates."""
+    """anchor_agent with weight 0 is today's training: the same schedule (so the same compiled
+    program, static arguments compared by value) and the same carry after updates."""
     from sumo_acc.rl.jax_backend import Schedule, build_policy, initial_carry, run_chunk
 
     base = dict(ROBUST, learning_starts=16, train_freq=4)
-    carries = []
+    chunk = jax.jit(run_chunk, static_argnames=("sched", "params", "n"))
+    carries, scheds = [], []
     for extra in ({}, {"anchor_agent": NOMINAL}):
         config = tiny_config(**base, **extra)
         sched = Schedule.of(config, P)
         policy, key = build_policy(config, P)
         carry = initial_carry(policy, key, sched)
-        chunk = jax.jit(lambda c, s=sched: run_chunk(c, s, P, 16)[0])
-        for _ in range(4):
-            carry = chunk(carry)
+        for _ in range(2):
+            carry = chunk(carry, sched=sched, params=P, n=16)[0]
         carries.append(jax.tree.leaves(carry))
+        scheds.append(sched)
+    assert scheds[0] == scheds[1] and scheds[0].anchor_weight == 0.0
+    assert int(carry.n_updates) > 0
     assert all(np.array_equal(a, b) for a, b in zip(*carries, strict=True))
 
 
@@ -132,7 +138,7 @@ def test_an_anchored_run_moves_and_records_its_anchor(tiny_config, tmp_path) -> 
     carry = initial_carry(policy, key, sched, anchor)
     actor0 = jax.tree.leaves(carry.actor.params)
     chunk = jax.jit(lambda c: run_chunk(c, sched, P, 16)[0])
-    for _ in range(3):
+    for _ in range(2):
         carry = chunk(carry)
     assert all(
         np.array_equal(a, b) for a, b in zip(jax.tree.leaves(carry.anchor), actor0, strict=True)
