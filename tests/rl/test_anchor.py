@@ -177,3 +177,19 @@ def test_an_anchor_of_another_width_is_a_one_line_error() -> None:
     policy, _ = build_policy(TrainConfig(**{**ROBUST, "obs_commands": 3}), P)  # type: ignore[arg-type]
     with pytest.raises(UserInputError, match="anchor_agent"):
         anchor_actor(policy, str(data_dir("agents") / "ddpg_robust.zip"))
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--no-batch-norm", "--anchor-agent", NOMINAL], "need --backend jax"),
+        (["--backend", "jax", "--no-batch-norm", "--anchor-weight", "2"], "anchor agent"),
+        (["--backend", "jax", "--no-batch-norm", "--anchor-agent", "x.zip"], "x.zip not found"),
+    ],
+)
+def test_cli_refuses_bad_anchors_before_any_work(tmp_path, capsys, extra, message) -> None:
+    from sumo_acc.cli import main
+
+    assert main(["train", "--out", str(tmp_path / "run"), *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err and not (tmp_path / "run").exists()
