@@ -16,7 +16,7 @@ from sumo_acc.commands._common import dump_json
 from sumo_acc.configs import add_flags, from_flags, from_mapping
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_dir
-from sumo_acc.rl.config import TrainConfig  # light: no torch, no SB3
+from sumo_acc.rl.config import SB3_BN_LAYOUTS, TrainConfig  # light: no torch, no SB3
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -49,6 +49,11 @@ def validate(args: argparse.Namespace) -> TrainConfig:
         from sumo_acc.rl.jax_train import check_config  # imports no jax
 
         check_config(config)
+    elif config.bn_layout not in SB3_BN_LAYOUTS or config.bn_td != "replay":
+        raise UserInputError(  # docs/rl.md, "Why the critic runs away (eighth stop)"
+            f"--bn-layout {config.bn_layout} / --bn-td {config.bn_td} need --backend jax "
+            f"(the sb3 backend has --bn-layout {' / '.join(SB3_BN_LAYOUTS)}, --bn-td replay)"
+        )
     elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
         raise UserInputError(
             "--rand-*, --init-e, --init-agent, --obs-commands, --delay-curriculum, "

@@ -21,10 +21,18 @@ NoiseType = Literal["normal", "ou"]
 # Where batch norm goes (docs/rl.md, "The batch-norm layout"): "all" after every hidden Linear
 # of actor and critic; "ddpg" Lillicrap et al.'s, the critic's BN on the state path only, the
 # action joining at the second layer.
-BNLayout = Literal["all", "ddpg"]
+# "actor" / "critic": batch norm in that network only (the JAX backend's ablations of docs/rl.md,
+# "Why the critic runs away (eighth stop)").
+BNLayout = Literal["all", "ddpg", "actor", "critic"]
+# Which batch the critic's BN normalises in the TD loss (same section): "replay" SB3's (s, a)
+# only; "joint" [(s, a); (s', mu'(s'))] through online and target critics; "crossq" that
+# joint batch through the online critic alone, which also gives Q(s', a').
+BNTD = Literal["replay", "joint", "crossq"]
 ALGOS: tuple[str, ...] = typing.get_args(Algo)
 NOISE_TYPES: tuple[str, ...] = typing.get_args(NoiseType)
 BN_LAYOUTS: tuple[str, ...] = typing.get_args(BNLayout)
+BN_TDS: tuple[str, ...] = typing.get_args(BNTD)
+SB3_BN_LAYOUTS = ("all", "ddpg")  # the SB3 backend's (the others are the JAX backend's)
 DEFAULT_OBS_SCALE = (15.0, 5.0, 3.0)  # [m, m/s, m/s^2]: e_nmax, training e_v range, |u_min|
 
 
@@ -208,7 +216,15 @@ class TrainConfig:
     hidden: tuple[int, ...] = _f((64, 64), "ReLU units per hidden layer, actor and critic")
     batch_norm: bool | None = _f(None, "batch norm between hidden layers; none = on for ddpg/td3")
     bn_layout: BNLayout = _f(
-        "all", "batch-norm layout: all hidden layers, or ddpg's (no BN at or after the action)"
+        "all",
+        "batch-norm layout: all hidden layers, ddpg's (no BN at or after the action), "
+        "or in the actor / critic only (jax backend)",
+    )
+    bn_td: BNTD = _f(
+        "replay",
+        "batch the critic's BN normalises in the TD loss: replay (s, a), joint "
+        "[(s, a); (s', mu'(s'))] in online and target critic, or crossq (online critic only; "
+        "jax backend)",
     )
     obs_scale: tuple[float, float, float] = _f(
         DEFAULT_OBS_SCALE, "observation scales E EV A", "m, m/s, m/s^2"
@@ -279,6 +295,10 @@ class TrainConfig:
                 f"TrainConfig.bn_layout must be one of {', '.join(BN_LAYOUTS)}, "
                 f"got {self.bn_layout!r}"
             )
+        if self.bn_td not in BN_TDS:
+            raise UserInputError(
+                f"TrainConfig.bn_td must be one of {', '.join(BN_TDS)}, got {self.bn_td!r}"
+            )
 
     def _check_counts(self) -> None:
         """Sizes and counts are integers >= 1 (learning_starts >= 0, gradient_steps -1 allowed)."""
@@ -346,6 +366,8 @@ class TrainConfig:
             raise UserInputError(
                 "batch norm is available for ddpg and td3 only; use --no-batch-norm with sac"
             )
+        if self.bn_td != "replay" and not self.use_batch_norm:
+            raise UserInputError(f"bn_td {self.bn_td!r} needs batch norm (drop --no-batch-norm)")
 
     @property
     def randomised(self) -> bool:
@@ -390,6 +412,7 @@ class TrainConfig:
         data = dict(data)
         # files written before the field existed had batch norm after every hidden layer
         data.setdefault("bn_layout", "all")
+        data.setdefault("bn_td", "replay")
         for key in ("hidden", "obs_scale", *RANGE_FIELDS):
             if key in data:
                 data[key] = tuple(data[key])

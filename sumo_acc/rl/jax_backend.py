@@ -110,6 +110,7 @@ class Schedule:
     domain: Domain | None = None  # what the episodes are drawn from (None: the nominal env)
     batch_norm: bool = False  # sumo_acc.rl.jax_bn's nets and update
     soft_stats: bool = False  # batch norm: targets' running statistics soft-updated with tau
+    bn_td: str = "replay"  # batch norm: TrainConfig.bn_td (sumo_acc.rl.jax_bn.critic_update)
     actor_from: int = 0  # transitions before which the actor's learning rate is 0 (0: none)
 
     @classmethod
@@ -145,6 +146,7 @@ class Schedule:
             Domain.of(config, params),
             config.use_batch_norm,
             actor_from=config.learning_starts + config.hold_actor if config.hold_actor else 0,
+            bn_td=config.bn_td,
         )
 
 
@@ -276,7 +278,7 @@ def gradient_step(c: Carry, sched: Schedule, key: jax.Array) -> Carry:
         from sumo_acc.rl.jax_bn import bn_update
 
         actor, critic, losses = bn_update(
-            c.actor, c.critic, batch, sched.gamma, sched.tau, sched.soft_stats
+            c.actor, c.critic, batch, sched.gamma, sched.tau, sched.soft_stats, sched.bn_td
         )
     else:
         actor, critic, losses, _ = ddpg_update(

@@ -106,22 +106,29 @@ class LateActionBNMLP(fnn.Module):
 
 
 class BNActor(fnn.Module):
-    """The batch-norm actor on raw observations [e, e_v, a]; output in (-1, 1)."""
+    """The batch-norm actor on raw observations [e, e_v, a]; output in (-1, 1).
+
+    ``batch_stats`` False freezes its BN layers at their initial running statistics (mean 0,
+    variance 1) in train mode too: a per-unit affine layer, the BN-free ablation of layout
+    ``critic`` (docs/rl.md, "Why the critic runs away (eighth stop)").
+    """
 
     hidden: Sequence[int]
     inv_scale: Sequence[float]
+    batch_stats: bool = True
 
     @fnn.compact
     def __call__(self, obs: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
         x = obs * jnp.asarray(self.inv_scale, jnp.float32)
-        return jnp.tanh(BNMLP((*self.hidden, 1), name="mu")(x, train))
+        return jnp.tanh(BNMLP((*self.hidden, 1), name="mu")(x, train and self.batch_stats))
 
 
 class BNCritic(fnn.Module):
     """``n_critics`` batch-norm Q heads on [obs / scale, action], shape (n_critics, batch, 1).
 
     ``layout`` is the ``bn_layout`` of :class:`sumo_acc.rl.config.TrainConfig` (docs/rl.md,
-    "The batch-norm layout").
+    "The batch-norm layout"); layout ``actor`` has ``all``'s layers with ``batch_stats`` False
+    (frozen statistics, as :class:`BNActor`'s).
     """
 
     hidden: Sequence[int]
@@ -129,12 +136,14 @@ class BNCritic(fnn.Module):
     n_critics: int = 1
     reward_params: ACCParams | None = None  # set: the reward critic
     layout: str = "all"  # "ddpg": :class:`LateActionBNMLP` heads
+    batch_stats: bool = True
 
     @fnn.compact
     def __call__(  # noqa: D102
         self, obs: jax.Array, action: jax.Array, train: bool = False
     ) -> jax.Array:
         x = obs * jnp.asarray(self.inv_scale, jnp.float32)
+        train = train and self.batch_stats
         widths = (*self.hidden, 1)
         if self.layout == "ddpg":
             heads = [
@@ -161,6 +170,9 @@ def _step(state: RLTrainState, grads: Any, stats: Any) -> RLTrainState:
     return state.replace(params={"params": state.params["params"], "batch_stats": stats})
 
 
+TD_MODES = ("replay", "joint", "crossq")  # TrainConfig.bn_td (docs/rl.md, eighth stop)
+
+
 def td_targets(actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float) -> jax.Array:
     """``r + gamma min_i Q'_i(s', mu'(s'))`` with both targets in eval mode, shape (batch, 1).
 
@@ -171,17 +183,49 @@ def td_targets(actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: f
     return jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
 
 
+def joint_inputs(actor: RLTrainState, batch: Batch) -> tuple[jax.Array, jax.Array]:
+    """``[s; s']`` and ``[a; mu'(s')]`` (target actor, eval mode): the joint batch of 2n rows."""
+    nxt_act = jnp.clip(actor.apply_fn(actor.target_params, batch.nxt), -1.0, 1.0)
+    return jnp.concatenate([batch.obs, batch.nxt]), jnp.concatenate([batch.act, nxt_act])
+
+
+def _joint_target(
+    critic: RLTrainState, obs: jax.Array, act: jax.Array, batch: Batch, gamma: float
+) -> jax.Array:
+    """TD target from the target critic in train mode on the joint batch (statistics unkept)."""
+    q, _ = critic.apply_fn(critic.target_params, obs, act, train=True, mutable="batch_stats")
+    n = batch.rew.shape[0]
+    return jax.lax.stop_gradient(batch.rew[:, None] + gamma * jnp.min(q[:, n:], axis=0))
+
+
 def critic_update(
-    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float
+    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float, td: str = "replay"
 ) -> tuple[RLTrainState, jax.Array]:
-    """The TD step with the critic in train mode; returns it and SBX's loss (0.5 MSE summed)."""
-    y = td_targets(actor, critic, batch, gamma)
+    """The TD step with the critic in train mode; returns it and SBX's loss (0.5 MSE summed).
+
+    ``td`` (one of :data:`TD_MODES`) is where the batch statistics come from: ``replay`` the
+    replay's (s, a) only, targets in eval mode (SB3's); ``joint`` the joint batch of
+    :func:`joint_inputs` through the online critic, and through the target critic for the
+    targets, both in train mode; ``crossq`` the joint batch through the online critic alone,
+    whose second half (gradient stopped) is Q(s', a') (CrossQ's, with the target actor kept).
+    """
+    n = batch.rew.shape[0]
+    if td == "replay":
+        obs, act, y = batch.obs, batch.act, td_targets(actor, critic, batch, gamma)
+    else:
+        obs, act = joint_inputs(actor, batch)
+        y = _joint_target(critic, obs, act, batch, gamma) if td == "joint" else None
 
     def loss(p: Any) -> tuple[jax.Array, Any]:
         q, new = critic.apply_fn(
-            _with_stats(critic.params, p), batch.obs, batch.act, train=True, mutable="batch_stats"
+            _with_stats(critic.params, p), obs, act, train=True, mutable="batch_stats"
         )
-        return 0.5 * jnp.sum(jnp.mean(jnp.square(y - q), axis=1)), new["batch_stats"]
+        target = y
+        if target is None:  # crossq
+            q_next = jnp.min(q[:, n:], axis=0)
+            target = jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
+        sq = jnp.square(target - q[:, :n])
+        return 0.5 * jnp.sum(jnp.mean(sq, axis=1)), new["batch_stats"]
 
     (value, stats), grads = jax.value_and_grad(loss, has_aux=True)(critic.params["params"])
     return _step(critic, grads, stats), value
@@ -222,9 +266,10 @@ def bn_update(
     gamma: float,
     tau: float,
     soft_stats: bool = False,
+    td: str = "replay",
 ) -> tuple[RLTrainState, RLTrainState, jax.Array]:
     """One DDPG update of batch-norm nets in SB3's order; (critic loss, actor loss) as SBX's."""
-    critic, critic_loss = critic_update(actor, critic, batch, gamma)
+    critic, critic_loss = critic_update(actor, critic, batch, gamma, td)
     actor, actor_loss = actor_update(actor, critic, batch)
     critic, actor = soft_update(critic, tau, soft_stats), soft_update(actor, tau, soft_stats)
     return actor, critic, jnp.stack([critic_loss, actor_loss])

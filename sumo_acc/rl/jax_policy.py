@@ -139,7 +139,8 @@ class ACCJaxPolicy(TD3Policy):
         dead_zone: Soft-threshold half-width of a pinned actor (pre-tanh units).
         reward_params: If set, the critic is the reward critic for this cost.
         batch_norm: Batch norm after each hidden layer (:mod:`sumo_acc.rl.jax_bn`).
-        bn_layout: Where the critic's batch norm goes, ``"all"`` or ``"ddpg"`` (:class:`BNCritic`).
+        bn_layout: Where the batch norm goes: ``"all"``, ``"ddpg"`` (:class:`BNCritic`), or only
+            in the ``"actor"`` / the ``"critic"`` (the other's BN layers frozen, :class:`BNActor`).
         **kwargs: As for ``TD3Policy``.
     """
 
@@ -192,9 +193,17 @@ class ACCJaxPolicy(TD3Policy):
         if self.batch_norm:
             from sumo_acc.rl.jax_bn import BNActor, BNCritic
 
-            self.actor = BNActor(self.net_arch_pi, self.inv_scale)  # type: ignore[assignment]
+            layout = self.bn_layout  # "actor" / "critic": BN in that net only, frozen elsewhere
+            self.actor = BNActor(  # type: ignore[assignment]
+                self.net_arch_pi, self.inv_scale, batch_stats=layout != "critic"
+            )
             self.qf = BNCritic(  # type: ignore[assignment]
-                self.net_arch_qf, self.inv_scale, self.n_critics, self.reward_params, self.bn_layout
+                self.net_arch_qf,
+                self.inv_scale,
+                self.n_critics,
+                self.reward_params,
+                layout,
+                batch_stats=layout != "actor",
             )
             return
         self.actor = ACCActor(self.net_arch_pi, self.inv_scale, self.pin_offset, self.dead_zone)  # type: ignore[assignment]
