@@ -24,6 +24,15 @@ state's replay only (the other rows print nan). Usage::
 
 ``--grids RUN ...`` scores training runs' best models on the grids against IPO (each run, then
 the mean, min and max over them; docs/rl.md, "The batch-norm layout").
+
+``--markers RUN ...`` prints, for each validated actor of JAX runs trained with ``--snapshots``
+(``snapshots/*_live.zip``, the whole SB3 model), the divergence markers on a replay sample of
+the transitions collected by then (from the run's final ``checkpoint_jax.npz``): validation
+cost, the logged critic loss, the saturated fraction, the eval-mode Q on (s, mu(s)) and on the
+replay's (s, a), and the mean |train-mode - eval-mode| Q over 64-sample batches (the batch
+statistics' noise); docs/rl.md, "Why the critic runs away (eighth stop)"::
+
+    python benchmarks/bn_recipe.py --markers /work/runs/bnfix/critic-s0 /work/runs/bnfix/all-s0
 """
 
 from __future__ import annotations
@@ -135,6 +144,73 @@ def _jax_markers(run_dir: Path, seed: int) -> tuple[float, float]:
     act = c.actor.apply_fn(c.actor.params, obs)
     q = c.critic.apply_fn(c.critic.params, obs, act)[0]
     return float(jnp.mean(jnp.abs(act) > SATURATED)), float(jnp.mean(q))
+
+
+def _replay(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Observations and actions of a JAX run's replay (``checkpoint_jax.npz``), in order."""
+    from sumo_acc.params import ACCParams
+    from sumo_acc.rl.config import TrainConfig
+    from sumo_acc.rl.jax_backend import JAX_STATE, Schedule, build_policy, initial_carry, load_carry
+
+    config = TrainConfig.from_dict(json.loads((run_dir / "config.json").read_text()))
+    params = ACCParams()
+    policy, key = build_policy(config, params)
+    c = load_carry(run_dir / JAX_STATE, initial_carry(policy, key, Schedule.of(config, params)))
+    size = int(c.size)
+    return np.asarray(c.replay.obs)[:size], np.asarray(c.replay.act)[:size]
+
+
+def _snapshot_markers(
+    path: Path, obs: np.ndarray, act: np.ndarray, seed: int, critic_bn: bool
+) -> list[float]:
+    """(saturated, Q(s, mu(s)), Q(s, a), |Q_train - Q_eval|) of one snapshot; see ``--markers``.
+
+    ``critic_bn`` False (layout ``actor``: the critic's BN layers frozen, never in train mode)
+    gives nan for the last.
+    """
+    import torch as th
+
+    from sumo_acc.rl.train import load_algorithm
+
+    model = load_algorithm(path, "ddpg")
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, len(obs), 2000)
+    o, a = th.as_tensor(obs[idx]), th.as_tensor(act[idx])
+    model.policy.set_training_mode(False)
+    with th.no_grad():
+        mu = model.actor(o)
+        q_pi = model.critic.q1_forward(o, mu)
+        q_sa = model.critic.q1_forward(o, a)
+        model.critic.train()  # batch statistics of 64-sample batches, as in the TD loss
+        q_train = th.cat(
+            [model.critic(o[k : k + 64], a[k : k + 64])[0] for k in range(0, 1984, 64)]
+        )
+    gap = (q_train - q_sa[:1984]).abs().mean() if critic_bn else th.tensor(np.nan)
+    sat = (mu.abs() > SATURATED).float().mean()
+    return [float(sat), float(q_pi.mean()), float(q_sa.mean()), float(gap)]
+
+
+def markers(runs: list[Path], seed: int = 0) -> None:
+    """The ``--markers`` table of each run (one row per snapshot)."""
+    print("run              steps  val_cost  critic_loss  saturated  Q(s,mu)   Q(s,a)  |Qtr-Qev|")
+    for run_dir in runs:
+        obs, act = _replay(run_dir)
+        layout = json.loads((run_dir / "config.json").read_text()).get("bn_layout", "all")
+        with (run_dir / "eval.csv").open() as fh:
+            val = {int(r["steps"]): float(r["val_cost"]) for r in csv.DictReader(fh)}
+        with (run_dir / "progress.csv").open() as fh:
+            loss = {
+                int(r["time/total_timesteps"]): float(r["train/critic_loss"] or "nan")
+                for r in csv.DictReader(fh)
+            }
+        for snap in sorted((run_dir / "snapshots").glob("*_live.zip")):
+            step = int(snap.name.split("_")[0])
+            m = _snapshot_markers(snap, obs[:step], act[:step], seed, layout != "actor")
+            print(
+                f"{run_dir.name[:15]:<15} {step:>7} {val.get(step, np.nan):9.2f} "
+                f"{loss.get(step, np.nan):12.4g} {m[0]:10.3f} {m[1]:8.2f} {m[2]:8.2f} {m[3]:9.3f}"
+            )
+        sys.stdout.flush()
 
 
 def run_jax(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[str, Any]:
@@ -260,7 +336,13 @@ def main() -> None:
         "--grids", type=Path, nargs="+", help="score these training runs on the grids instead"
     )
     ap.add_argument("--ipo-cache", type=Path, default=Path("agents/ddpg_com_ipo_reference.json"))
+    ap.add_argument(
+        "--markers", type=Path, nargs="+", help="divergence markers of JAX runs' snapshots"
+    )
     a = ap.parse_args()
+    if a.markers:
+        markers(a.markers)
+        return
     if a.grids:
         score_runs(a.grids, a.ipo_cache)
         return

@@ -248,3 +248,104 @@ def test_batch_norm_run_same_seed_is_bit_identical(tmp_path):
         r.split(",")[2] for r in csv_b.splitlines()
     ]
     assert not all(np.array_equal(x, y) for x, y in zip(a, c, strict=True))
+
+
+def _torch_td_step(model, batch, gamma, td):
+    """The ``bn_td`` TD step in torch on the SB3 critic: the reference of ``critic_update``.
+
+    The joint batch [(s, a); (s', mu'(s'))] goes through the online critic in train mode in one
+    call (so torch's BatchNorm1d normalises it by the concatenated batch's statistics); the
+    target's Q(s', a') is the second half of the target critic's train-mode call on it
+    (``joint``) or of the online critic's own (``crossq``). SB3's loss (the MSE), one Adam step.
+    """
+    obs, act, rew, nxt = (th.as_tensor(np.array(a)) for a in batch)
+    n = len(rew)
+    with th.no_grad():
+        model.actor_target.eval()
+        nxt_act = model.actor_target(nxt).clamp(-1, 1)
+    obs_j, act_j = th.cat([obs, nxt]), th.cat([act, nxt_act])
+    model.critic.train()
+    q = model.critic(obs_j, act_j)[0]
+    if td == "joint":
+        with th.no_grad():
+            q_next = model.critic_target.train()(obs_j, act_j)[0][n:]
+    else:
+        q_next = q[n:].detach()
+    y = rew[:, None] + gamma * q_next
+    loss = th.nn.functional.mse_loss(q[:n], y)
+    model.critic.optimizer.zero_grad()
+    loss.backward()
+    model.critic.optimizer.step()
+    return float(loss.detach()), obs_j, act_j
+
+
+@pytest.mark.parametrize("td", ["joint", "crossq"])
+def test_joint_td_step_equals_torch_on_the_concatenated_batch(tiny_config, td):
+    """``critic_update(td=...)``: loss, weights and running statistics as the torch reference.
+
+    The new running statistics are also checked against the concatenated batch's own first-layer
+    statistics (momentum 0.1 from the initial 0 and 1): the online critic normalised
+    [(s, a); (s', mu'(s'))] as one batch of 2n rows.
+    """
+    config = tiny_config(batch_norm=True, learning_starts=0, batch_size=32)
+    env, model, template, actor, critic = _pair(config)
+    buf = _fill_replay(model, env)
+    batch = _batch(buf, np.random.default_rng(5).integers(0, buf.pos, config.batch_size))
+    new, loss = critic_update(actor, critic, batch, config.gamma, td)
+    torch_loss, obs_j, act_j = _torch_td_step(model, batch, config.gamma, td)
+    assert 2 * float(loss) == pytest.approx(torch_loss, rel=1e-5)
+    after = from_sb3(model.policy, template)
+    _assert_same(new.params, after["qf"], config.critic_lr, set(bn_names(critic.params, "qf0")))
+    q0 = critic.params["params"]["qf0"]["l0"]
+    scaled = np.asarray(obs_j) / np.asarray(config.obs_scale, np.float32)
+    inp = np.concatenate([scaled, np.asarray(act_j)], axis=1)
+    pre = inp @ np.asarray(q0["kernel"]) + np.asarray(q0["bias"])
+    stats = new.params["batch_stats"]["qf0"]["bn0"]
+    m = len(pre)
+    np.testing.assert_allclose(stats["mean"], 0.1 * pre.mean(axis=0), rtol=1e-4, atol=1e-6)
+    unbiased = pre.var(axis=0) * m / (m - 1)
+    np.testing.assert_allclose(stats["var"], 0.9 + 0.1 * unbiased, rtol=1e-4)
+    env.close()
+
+
+@pytest.mark.parametrize("layout", ["actor", "critic"])
+def test_bn_in_one_net_only_freezes_the_others_statistics(tiny_config, layout):
+    """Layout ``actor`` / ``critic``: the other net's BN statistics stay at 0 and 1 (an affine
+    layer), this net's move; the SB3 model of layout ``all`` is the same function."""
+    config = tiny_config(batch_norm=True, learning_starts=0, bn_layout=layout)
+    env, model, _, actor, critic = _pair(config)
+    buf = _fill_replay(model, env)
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        batch = _batch(buf, rng.integers(0, buf.pos, size=config.batch_size))
+        actor, critic, _ = BN_UPDATE(actor, critic, batch, config.gamma, config.tau, False)
+    for state, frozen in ((actor, layout == "critic"), (critic, layout == "actor")):
+        for tree in (state.params, state.target_params):
+            stats = jax.tree.leaves(tree["batch_stats"])
+            initial = all(np.array_equal(s, np.round(s)) and np.all(s <= 1) for s in stats)
+            assert initial == frozen
+    to_sb3(model.policy, actor.params, critic.params)
+    obs = rng.uniform(-5, 5, size=(50, 3)).astype(np.float32)
+    act = rng.uniform(-1, 1, size=(50, 1)).astype(np.float32)
+    ours = np.asarray(actor.apply_fn(actor.params, jnp.asarray(obs)))
+    np.testing.assert_allclose(numpy_actor(model.policy)(obs), ours, rtol=1e-5, atol=1e-6)
+    q_jax = np.asarray(critic.apply_fn(critic.params, jnp.asarray(obs), jnp.asarray(act))[0])
+    with th.no_grad():
+        q_sb3 = model.critic.q1_forward(th.as_tensor(obs), th.as_tensor(act)).numpy()
+    np.testing.assert_allclose(q_sb3, q_jax, rtol=1e-5, atol=1e-5)
+    env.close()
+
+
+@pytest.mark.parametrize(
+    "flags",
+    [
+        ["--bn-layout", "actor"],
+        ["--bn-td", "joint"],
+        ["--backend", "jax", "--no-batch-norm", "--bn-td", "crossq"],
+    ],
+)
+def test_jax_only_bn_options_are_one_line_errors(flags, tmp_path, capsys):
+    assert main(["train", "--out", str(tmp_path / "x"), "--steps", "100", *flags]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and ("bn-td" in err[0] or "bn_td" in err[0]), err
+    assert not (tmp_path / "x").exists()
