@@ -170,16 +170,20 @@ def _step(state: RLTrainState, grads: Any, stats: Any) -> RLTrainState:
     return state.replace(params={"params": state.params["params"], "batch_stats": stats})
 
 
-TD_MODES = ("replay", "joint", "crossq")  # TrainConfig.bn_td (docs/rl.md, eighth stop)
+TD_MODES = ("replay", "joint", "crossq", "online")  # TrainConfig.bn_td (docs/rl.md, eighth stop)
 
 
-def td_targets(actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float) -> jax.Array:
+def td_targets(
+    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float, online: bool = False
+) -> jax.Array:
     """``r + gamma min_i Q'_i(s', mu'(s'))`` with both targets in eval mode, shape (batch, 1).
 
-    SB3's target-policy noise for DDPG is clipped to 0, so none is added.
+    SB3's target-policy noise for DDPG is clipped to 0, so none is added. ``online``: Q from
+    the online critic (eval mode) instead of the target critic.
     """
     nxt_act = jnp.clip(actor.apply_fn(actor.target_params, batch.nxt), -1.0, 1.0)
-    q_next = jnp.min(critic.apply_fn(critic.target_params, batch.nxt, nxt_act), axis=0)
+    q_params = critic.params if online else critic.target_params
+    q_next = jnp.min(critic.apply_fn(q_params, batch.nxt, nxt_act), axis=0)
     return jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
 
 
@@ -207,11 +211,14 @@ def critic_update(
     replay's (s, a) only, targets in eval mode (SB3's); ``joint`` the joint batch of
     :func:`joint_inputs` through the online critic, and through the target critic for the
     targets, both in train mode; ``crossq`` the joint batch through the online critic alone,
-    whose second half (gradient stopped) is Q(s', a') (CrossQ's, with the target actor kept).
+    whose second half (gradient stopped) is Q(s', a') (CrossQ's, with the target actor kept);
+    ``online`` as ``replay`` but Q(s', a') from the online critic in eval mode (the ablation
+    of ``crossq``'s dropped target critic without its joint statistics).
     """
     n = batch.rew.shape[0]
-    if td == "replay":
-        obs, act, y = batch.obs, batch.act, td_targets(actor, critic, batch, gamma)
+    if td in ("replay", "online"):
+        obs, act = batch.obs, batch.act
+        y = td_targets(actor, critic, batch, gamma, online=td == "online")
     else:
         obs, act = joint_inputs(actor, batch)
         y = _joint_target(critic, obs, act, batch, gamma) if td == "joint" else None
