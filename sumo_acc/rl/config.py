@@ -27,8 +27,9 @@ BNLayout = Literal["all", "ddpg", "actor", "critic"]
 # Which batch the critic's BN normalises in the TD loss (same section): "replay" SB3's (s, a)
 # only; "joint" [(s, a); (s', mu'(s'))] through online and target critics; "crossq" that
 # joint batch through the online critic alone, which also gives Q(s', a'); "online" the replay's
-# (s, a), Q(s', a') from the online critic in eval mode (crossq's ablation).
-BNTD = Literal["replay", "joint", "crossq", "online"]
+# (s, a), Q(s', a') from the online critic in eval mode, "separate" in train mode on the (s', a')
+# batch alone (crossq's ablations).
+BNTD = Literal["replay", "joint", "crossq", "online", "separate"]
 ALGOS: tuple[str, ...] = typing.get_args(Algo)
 NOISE_TYPES: tuple[str, ...] = typing.get_args(NoiseType)
 BN_LAYOUTS: tuple[str, ...] = typing.get_args(BNLayout)
@@ -225,7 +226,8 @@ class TrainConfig:
         "replay",
         "batch the critic's BN normalises in the TD loss: replay (s, a), joint "
         "[(s, a); (s', mu'(s'))] in online and target critic, crossq (online critic only), or "
-        "online (replay batch, Q(s', a') from the online critic; jax backend)",
+        "online / separate (replay batch, Q(s', a') from the online critic in eval mode / in "
+        "train mode on the (s', a') batch; jax backend)",
     )
     obs_scale: tuple[float, float, float] = _f(
         DEFAULT_OBS_SCALE, "observation scales E EV A", "m, m/s, m/s^2"

@@ -170,7 +170,8 @@ def _step(state: RLTrainState, grads: Any, stats: Any) -> RLTrainState:
     return state.replace(params={"params": state.params["params"], "batch_stats": stats})
 
 
-TD_MODES = ("replay", "joint", "crossq", "online")  # TrainConfig.bn_td (docs/rl.md, eighth stop)
+# TrainConfig.bn_td (docs/rl.md, "Why the critic runs away (eighth stop)")
+TD_MODES = ("replay", "joint", "crossq", "online", "separate")
 
 
 def td_targets(
@@ -193,13 +194,10 @@ def joint_inputs(actor: RLTrainState, batch: Batch) -> tuple[jax.Array, jax.Arra
     return jnp.concatenate([batch.obs, batch.nxt]), jnp.concatenate([batch.act, nxt_act])
 
 
-def _joint_target(
-    critic: RLTrainState, obs: jax.Array, act: jax.Array, batch: Batch, gamma: float
-) -> jax.Array:
-    """TD target from the target critic in train mode on the joint batch (statistics unkept)."""
-    q, _ = critic.apply_fn(critic.target_params, obs, act, train=True, mutable="batch_stats")
-    n = batch.rew.shape[0]
-    return jax.lax.stop_gradient(batch.rew[:, None] + gamma * jnp.min(q[:, n:], axis=0))
+def _train_mode_q(critic: RLTrainState, params: Any, obs: jax.Array, act: jax.Array) -> jax.Array:
+    """``min_i Q_i`` of ``params`` in train mode (its batch statistics unkept), (rows, 1)."""
+    q, _ = critic.apply_fn(params, obs, act, train=True, mutable="batch_stats")
+    return jnp.min(q, axis=0)
 
 
 def critic_update(
@@ -213,15 +211,25 @@ def critic_update(
     targets, both in train mode; ``crossq`` the joint batch through the online critic alone,
     whose second half (gradient stopped) is Q(s', a') (CrossQ's, with the target actor kept);
     ``online`` as ``replay`` but Q(s', a') from the online critic in eval mode (the ablation
-    of ``crossq``'s dropped target critic without its joint statistics).
+    of ``crossq``'s dropped target critic without its joint statistics); ``separate`` as
+    ``replay`` but Q(s', a') from the online critic in train mode on the (s', a') batch alone,
+    by its own batch statistics (``crossq``'s train-mode targets without shared statistics).
     """
     n = batch.rew.shape[0]
     if td in ("replay", "online"):
         obs, act = batch.obs, batch.act
         y = td_targets(actor, critic, batch, gamma, online=td == "online")
+    elif td == "separate":
+        obs, act = batch.obs, batch.act
+        nxt_obs, nxt_act = joint_inputs(actor, batch)
+        q_next = _train_mode_q(critic, critic.params, nxt_obs[n:], nxt_act[n:])
+        y = jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
     else:
         obs, act = joint_inputs(actor, batch)
-        y = _joint_target(critic, obs, act, batch, gamma) if td == "joint" else None
+        y = None  # crossq: from the loss's own forward pass
+        if td == "joint":
+            q_next = _train_mode_q(critic, critic.target_params, obs, act)[n:]
+            y = jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
 
     def loss(p: Any) -> tuple[jax.Array, Any]:
         q, new = critic.apply_fn(
