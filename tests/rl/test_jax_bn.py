@@ -1,5 +1,6 @@
 """Batch norm in the JAX backend against the SB3 backend's (docs/rl.md, "Batch norm in JAX")."""
 
+import copy
 import json
 
 import jax
@@ -253,39 +254,44 @@ def test_batch_norm_run_same_seed_is_bit_identical(tmp_path):
 def _torch_td_step(model, batch, gamma, td):
     """The ``bn_td`` TD step in torch on the SB3 critic: the reference of ``critic_update``.
 
-    The joint batch [(s, a); (s', mu'(s'))] goes through the online critic in train mode in one
-    call (so torch's BatchNorm1d normalises it by the concatenated batch's statistics); the
-    target's Q(s', a') is the second half of the target critic's train-mode call on it
-    (``joint``) or of the online critic's own (``crossq``). SB3's loss (the MSE), one Adam step.
+    ``joint`` / ``crossq``: the joint batch [(s, a); (s', mu'(s'))] goes through the online
+    critic in train mode in one call (so torch's BatchNorm1d normalises it by the concatenated
+    batch's statistics); Q(s', a') is the second half of the target critic's train-mode call on
+    it (``joint``) or of the online critic's own (``crossq``). ``online`` / ``separate``: the
+    loss's call is on (s, a) alone, Q(s', a') the online critic's in eval mode / in train mode
+    on (s', a') alone. SB3's loss (the MSE), one Adam step; returns it and the loss's rows.
     """
     obs, act, rew, nxt = (th.as_tensor(np.array(a)) for a in batch)
     n = len(rew)
     with th.no_grad():
         model.actor_target.eval()
         nxt_act = model.actor_target(nxt).clamp(-1, 1)
-    obs_j, act_j = th.cat([obs, nxt]), th.cat([act, nxt_act])
+        if td in ("online", "separate"):  # a copy: torch's train mode moves running statistics
+            q_next = copy.deepcopy(model.critic).train(td == "separate")(nxt, nxt_act)[0]
+        elif td == "joint":
+            q_next = model.critic_target.train()(th.cat([obs, nxt]), th.cat([act, nxt_act]))[0][n:]
+    rows = (
+        (obs, act) if td in ("online", "separate") else (th.cat([obs, nxt]), th.cat([act, nxt_act]))
+    )
     model.critic.train()
-    q = model.critic(obs_j, act_j)[0]
-    if td == "joint":
-        with th.no_grad():
-            q_next = model.critic_target.train()(obs_j, act_j)[0][n:]
-    else:
+    q = model.critic(*rows)[0]
+    if td == "crossq":
         q_next = q[n:].detach()
     y = rew[:, None] + gamma * q_next
     loss = th.nn.functional.mse_loss(q[:n], y)
     model.critic.optimizer.zero_grad()
     loss.backward()
     model.critic.optimizer.step()
-    return float(loss.detach()), obs_j, act_j
+    return float(loss.detach()), *rows
 
 
-@pytest.mark.parametrize("td", ["joint", "crossq"])
+@pytest.mark.parametrize("td", ["joint", "crossq", "online", "separate"])
 def test_joint_td_step_equals_torch_on_the_concatenated_batch(tiny_config, td):
     """``critic_update(td=...)``: loss, weights and running statistics as the torch reference.
 
-    The new running statistics are also checked against the concatenated batch's own first-layer
-    statistics (momentum 0.1 from the initial 0 and 1): the online critic normalised
-    [(s, a); (s', mu'(s'))] as one batch of 2n rows.
+    The new running statistics are also checked against the first-layer statistics of the rows
+    the loss's forward pass normalised (momentum 0.1 from the initial 0 and 1): for ``joint`` and
+    ``crossq`` [(s, a); (s', mu'(s'))] as one batch of 2n rows, else (s, a).
     """
     config = tiny_config(batch_norm=True, learning_starts=0, batch_size=32)
     env, model, template, actor, critic = _pair(config)
