@@ -17,6 +17,10 @@ after each hidden ``Linear`` of actor and critic, Linear -> BN -> ReLU) and its 
   running statistics copied (SB3's ``polyak_update(..., 1.0)``), or soft-updated with ``tau``
   too (``soft_stats``, the candidate of "The other candidates, measured").
 * Rollouts and validation call the nets without ``train``: eval mode, as SB3's ``predict``.
+* ``TrainConfig.bn_td`` chooses the batch the critic's BN normalises in the TD loss
+  (:func:`critic_update`; ``crossq``: the joint batch [(s, a); (s', mu'(s'))], Bhatt et al.'s
+  CrossQ), ``bn_layout`` ``actor`` / ``critic`` BN in one network only (docs/rl.md, "Why the
+  critic runs away (eighth stop)").
 
 :func:`copy_bn_to_torch` and :func:`copy_bn_from_torch` carry the BN layers to and from the SB3
 model (for :func:`sumo_acc.rl.jax_policy.to_sb3` and ``from_sb3``), so the agent file (and the
