@@ -113,6 +113,7 @@ class Schedule:
     domain: Domain | None = None  # what the episodes are drawn from (None: the nominal env)
     batch_norm: bool = False  # sumo_acc.rl.jax_bn's nets and update
     soft_stats: bool = False  # batch norm: targets' running statistics soft-updated with tau
+    bn_td: str = "replay"  # batch norm: TrainConfig.bn_td (sumo_acc.rl.jax_bn.critic_update)
     actor_from: int = 0  # transitions before which the actor's learning rate is 0 (0: none)
     anchor_weight: float = 0.0  # of the anchor term in the actor loss (0: SBX's loss)
     anchor_width: float = 0.0  # [m] its Gaussian width in e (0: the same weight everywhere)
@@ -152,6 +153,7 @@ class Schedule:
             actor_from=config.learning_starts + config.hold_actor if config.hold_actor else 0,
             anchor_weight=config.anchor_weight if config.anchor_agent else 0.0,
             anchor_width=config.anchor_width,
+            bn_td=config.bn_td,
         )
 
 
@@ -327,7 +329,7 @@ def gradient_step(c: Carry, sched: Schedule, key: jax.Array) -> Carry:
         from sumo_acc.rl.jax_bn import bn_update
 
         actor, critic, losses = bn_update(
-            c.actor, c.critic, batch, sched.gamma, sched.tau, sched.soft_stats
+            c.actor, c.critic, batch, sched.gamma, sched.tau, sched.soft_stats, sched.bn_td
         )
     else:
         anchor = None

@@ -17,6 +17,10 @@ after each hidden ``Linear`` of actor and critic, Linear -> BN -> ReLU) and its 
   running statistics copied (SB3's ``polyak_update(..., 1.0)``), or soft-updated with ``tau``
   too (``soft_stats``, the candidate of "The other candidates, measured").
 * Rollouts and validation call the nets without ``train``: eval mode, as SB3's ``predict``.
+* ``TrainConfig.bn_td`` chooses the batch the critic's BN normalises in the TD loss
+  (:func:`critic_update`; ``crossq``: the joint batch [(s, a); (s', mu'(s'))], Bhatt et al.'s
+  CrossQ), ``bn_layout`` ``actor`` / ``critic`` BN in one network only (docs/rl.md, "Why the
+  critic runs away (eighth stop)").
 
 :func:`copy_bn_to_torch` and :func:`copy_bn_from_torch` carry the BN layers to and from the SB3
 model (for :func:`sumo_acc.rl.jax_policy.to_sb3` and ``from_sb3``), so the agent file (and the
@@ -106,22 +110,29 @@ class LateActionBNMLP(fnn.Module):
 
 
 class BNActor(fnn.Module):
-    """The batch-norm actor on raw observations [e, e_v, a]; output in (-1, 1)."""
+    """The batch-norm actor on raw observations [e, e_v, a]; output in (-1, 1).
+
+    ``batch_stats`` False freezes its BN layers at their initial running statistics (mean 0,
+    variance 1) in train mode too: a per-unit affine layer, the BN-free ablation of layout
+    ``critic`` (docs/rl.md, "Why the critic runs away (eighth stop)").
+    """
 
     hidden: Sequence[int]
     inv_scale: Sequence[float]
+    batch_stats: bool = True
 
     @fnn.compact
     def __call__(self, obs: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
         x = obs * jnp.asarray(self.inv_scale, jnp.float32)
-        return jnp.tanh(BNMLP((*self.hidden, 1), name="mu")(x, train))
+        return jnp.tanh(BNMLP((*self.hidden, 1), name="mu")(x, train and self.batch_stats))
 
 
 class BNCritic(fnn.Module):
     """``n_critics`` batch-norm Q heads on [obs / scale, action], shape (n_critics, batch, 1).
 
     ``layout`` is the ``bn_layout`` of :class:`sumo_acc.rl.config.TrainConfig` (docs/rl.md,
-    "The batch-norm layout").
+    "The batch-norm layout"); layout ``actor`` has ``all``'s layers with ``batch_stats`` False
+    (frozen statistics, as :class:`BNActor`'s).
     """
 
     hidden: Sequence[int]
@@ -129,12 +140,14 @@ class BNCritic(fnn.Module):
     n_critics: int = 1
     reward_params: ACCParams | None = None  # set: the reward critic
     layout: str = "all"  # "ddpg": :class:`LateActionBNMLP` heads
+    batch_stats: bool = True
 
     @fnn.compact
     def __call__(  # noqa: D102
         self, obs: jax.Array, action: jax.Array, train: bool = False
     ) -> jax.Array:
         x = obs * jnp.asarray(self.inv_scale, jnp.float32)
+        train = train and self.batch_stats
         widths = (*self.hidden, 1)
         if self.layout == "ddpg":
             heads = [
@@ -161,27 +174,77 @@ def _step(state: RLTrainState, grads: Any, stats: Any) -> RLTrainState:
     return state.replace(params={"params": state.params["params"], "batch_stats": stats})
 
 
-def td_targets(actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float) -> jax.Array:
+# TrainConfig.bn_td (docs/rl.md, "Why the critic runs away (eighth stop)")
+TD_MODES = ("replay", "joint", "crossq", "online", "separate")
+
+
+def td_targets(
+    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float, online: bool = False
+) -> jax.Array:
     """``r + gamma min_i Q'_i(s', mu'(s'))`` with both targets in eval mode, shape (batch, 1).
 
-    SB3's target-policy noise for DDPG is clipped to 0, so none is added.
+    SB3's target-policy noise for DDPG is clipped to 0, so none is added. ``online``: Q from
+    the online critic (eval mode) instead of the target critic.
     """
     nxt_act = jnp.clip(actor.apply_fn(actor.target_params, batch.nxt), -1.0, 1.0)
-    q_next = jnp.min(critic.apply_fn(critic.target_params, batch.nxt, nxt_act), axis=0)
+    q_params = critic.params if online else critic.target_params
+    q_next = jnp.min(critic.apply_fn(q_params, batch.nxt, nxt_act), axis=0)
     return jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
 
 
+def joint_inputs(actor: RLTrainState, batch: Batch) -> tuple[jax.Array, jax.Array]:
+    """``[s; s']`` and ``[a; mu'(s')]`` (target actor, eval mode): the joint batch of 2n rows."""
+    nxt_act = jnp.clip(actor.apply_fn(actor.target_params, batch.nxt), -1.0, 1.0)
+    return jnp.concatenate([batch.obs, batch.nxt]), jnp.concatenate([batch.act, nxt_act])
+
+
+def _train_mode_q(critic: RLTrainState, params: Any, obs: jax.Array, act: jax.Array) -> jax.Array:
+    """``min_i Q_i`` of ``params`` in train mode (its batch statistics unkept), (rows, 1)."""
+    q, _ = critic.apply_fn(params, obs, act, train=True, mutable="batch_stats")
+    return jnp.min(q, axis=0)
+
+
 def critic_update(
-    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float
+    actor: RLTrainState, critic: RLTrainState, batch: Batch, gamma: float, td: str = "replay"
 ) -> tuple[RLTrainState, jax.Array]:
-    """The TD step with the critic in train mode; returns it and SBX's loss (0.5 MSE summed)."""
-    y = td_targets(actor, critic, batch, gamma)
+    """The TD step with the critic in train mode; returns it and SBX's loss (0.5 MSE summed).
+
+    ``td`` (one of :data:`TD_MODES`) is where the batch statistics come from: ``replay`` the
+    replay's (s, a) only, targets in eval mode (SB3's); ``joint`` the joint batch of
+    :func:`joint_inputs` through the online critic, and through the target critic for the
+    targets, both in train mode; ``crossq`` the joint batch through the online critic alone,
+    whose second half (gradient stopped) is Q(s', a') (CrossQ's, with the target actor kept);
+    ``online`` as ``replay`` but Q(s', a') from the online critic in eval mode (the ablation
+    of ``crossq``'s dropped target critic without its joint statistics); ``separate`` as
+    ``replay`` but Q(s', a') from the online critic in train mode on the (s', a') batch alone,
+    by its own batch statistics (``crossq``'s train-mode targets without shared statistics).
+    """
+    n = batch.rew.shape[0]
+    if td in ("replay", "online"):
+        obs, act = batch.obs, batch.act
+        y = td_targets(actor, critic, batch, gamma, online=td == "online")
+    elif td == "separate":
+        obs, act = batch.obs, batch.act
+        nxt_obs, nxt_act = joint_inputs(actor, batch)
+        q_next = _train_mode_q(critic, critic.params, nxt_obs[n:], nxt_act[n:])
+        y = jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
+    else:
+        obs, act = joint_inputs(actor, batch)
+        y = None  # crossq: from the loss's own forward pass
+        if td == "joint":
+            q_next = _train_mode_q(critic, critic.target_params, obs, act)[n:]
+            y = jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
 
     def loss(p: Any) -> tuple[jax.Array, Any]:
         q, new = critic.apply_fn(
-            _with_stats(critic.params, p), batch.obs, batch.act, train=True, mutable="batch_stats"
+            _with_stats(critic.params, p), obs, act, train=True, mutable="batch_stats"
         )
-        return 0.5 * jnp.sum(jnp.mean(jnp.square(y - q), axis=1)), new["batch_stats"]
+        target = y
+        if target is None:  # crossq
+            q_next = jnp.min(q[:, n:], axis=0)
+            target = jax.lax.stop_gradient(batch.rew[:, None] + gamma * q_next)
+        sq = jnp.square(target - q[:, :n])
+        return 0.5 * jnp.sum(jnp.mean(sq, axis=1)), new["batch_stats"]
 
     (value, stats), grads = jax.value_and_grad(loss, has_aux=True)(critic.params["params"])
     return _step(critic, grads, stats), value
@@ -222,9 +285,10 @@ def bn_update(
     gamma: float,
     tau: float,
     soft_stats: bool = False,
+    td: str = "replay",
 ) -> tuple[RLTrainState, RLTrainState, jax.Array]:
     """One DDPG update of batch-norm nets in SB3's order; (critic loss, actor loss) as SBX's."""
-    critic, critic_loss = critic_update(actor, critic, batch, gamma)
+    critic, critic_loss = critic_update(actor, critic, batch, gamma, td)
     actor, actor_loss = actor_update(actor, critic, batch)
     critic, actor = soft_update(critic, tau, soft_stats), soft_update(actor, tau, soft_stats)
     return actor, critic, jnp.stack([critic_loss, actor_loss])
