@@ -5,7 +5,8 @@ report on the same stored results (``--results``, the folder of a ``reproduce`` 
 alternating rounds so a change of machine load hits both alike; the baseline is exported with
 ``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time, the CPU
 time of the build and its forked section processes, and the load average before it; at the end
-whether both wrote the same bytes: ``report.md`` and every table, and which figures differ. With
+whether both wrote the same bytes: ``report.md`` and every table, and which figures differ in
+bytes and which in pixels (decoded). With
 ``--profile`` it first renders this tree's sections one after the other in this process and
 prints each one's CPU time and where it goes (the parts of
 ``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow under rows+log, ...).
@@ -69,14 +70,27 @@ def same_bytes(a: Path, b: Path) -> str:
         return f"DIFFERENT files: {sorted(map(str, fa ^ fb))[:5]}"
     differ = [p for p in sorted(fa) if (a / p).read_bytes() != (b / p).read_bytes()]
     text = [str(p) for p in differ if p.parts[0] != "figures"]
-    figs = [p.name for p in differ if p.parts[0] == "figures"]
+    figs = [p for p in differ if p.parts[0] == "figures"]
     n_figs = sum(1 for p in fa if p.parts[0] == "figures")
     head = (
         f"DIFFERENT report.md or tables: {text[:5]}"
         if text
         else f"report.md and tables: same bytes ({len(fa) - n_figs} files)"
     )
-    return f"{head}; figures: {n_figs - len(figs)} of {n_figs} same bytes, differ: {figs}"
+    pixels = [p.name for p in figs if not same_pixels(a / p, b / p)]
+    return (
+        f"{head}; figures: {n_figs - len(figs)} of {n_figs} same bytes, "
+        f"{n_figs - len(pixels)} of {n_figs} same pixels, pixels differ: {pixels}"
+    )
+
+
+def same_pixels(a: Path, b: Path) -> bool:
+    """Whether two PNG files decode to the same image (size, mode and every pixel)."""
+    import numpy as np
+    from PIL import Image
+
+    with Image.open(a) as ia, Image.open(b) as ib:
+        return ia.size == ib.size and ia.mode == ib.mode and np.array_equal(ia, ib)
 
 
 def profile_sections(results: Path, out: Path) -> None:

@@ -13,13 +13,25 @@ import pandas as pd  # noqa: E402
 
 from sumo_acc.report.results import Method  # noqa: E402
 
+# zlib level of the PNGs: the same pixels as Pillow's default 6 in half the encoding time, in
+# files about 10 % larger (docs/experiments.md "Building the report")
+PNG_COMPRESS_LEVEL = 1
+
 
 def save(fig: Any, out: Path, name: str) -> str:
-    """Write ``fig`` to ``out/figures/<name>.png``; return the path relative to ``out``."""
+    """Write ``fig`` to ``out/figures/<name>.png``; return the path relative to ``out``.
+
+    Laid out once by ``tight_layout``, then drawn once: the layout leaves a place-holder
+    engine behind, for which ``savefig`` would first draw the whole figure without rendering
+    (a second layout pass over every text and tick) before the real draw; the figure is laid
+    out already, so the engine is removed and the pixels are the same (docs/experiments.md
+    "Building the report").
+    """
     path = out / "figures" / f"{name}.png"
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.set_layout_engine(None)
+    fig.savefig(path, dpi=110, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     plt.close(fig)
     return f"figures/{name}.png"
 
