@@ -94,24 +94,57 @@ def same_pixels(a: Path, b: Path) -> bool:
 
 
 def profile_sections(results: Path, out: Path) -> None:
-    """Each section of this tree's report rendered in turn: CPU [s] and its parts."""
+    """Each job of this tree's report run in turn here: CPU [s], its parts, the schedule.
+
+    Prints the parent's parts (reading the results, planning the jobs), each job's CPU time
+    (under cProfile, so inflated alike) and where it goes, then the longest process's CPU
+    when two processes take the jobs in order as they come free, against the same jobs
+    grouped by section and handed out in the sections' order (the build before the jobs).
+    """
     from sumo_acc.report import render
     from sumo_acc.report.context import Context
     from sumo_acc.report.results import Results
 
     t0 = time.process_time()
     ctx = Context(Results(results), out)
-    print(f"{'results loaded':32s}{time.process_time() - t0:8.2f} s CPU")
-    for i, (sec, title, _) in enumerate(render.SECTIONS):
+    print(f"{'results loaded':36s}{time.process_time() - t0:8.2f} s CPU")
+    t0 = time.process_time()
+    todo = render.jobs(ctx)
+    print(f"{'jobs planned':36s}{time.process_time() - t0:8.2f} s CPU ({len(todo)} jobs)")
+    cpu: dict[str, float] = {}
+    for job in todo:
         prof = cProfile.Profile()
         t0 = time.process_time()
-        prof.runcall(render._section, ctx, i)
-        cpu = time.process_time() - t0
+        prof.runcall(job.run)
+        cpu[job.name] = time.process_time() - t0
         parts = split(pstats.Stats(prof))
         total = sum(parts.values()) or 1.0
         top = sorted(parts.items(), key=lambda kv: -kv[1])
         shares = ", ".join(f"{k} {100 * v / total:.0f}%" for k, v in top if v >= 0.02 * total)
-        print(f"{sec + ' ' + title[:24]:32s}{cpu:8.2f} s CPU (profiled); {shares}")
+        print(f"{job.name[:36]:36s}{cpu[job.name]:8.2f} s CPU (profiled); {shares}")
+    by_section = {
+        sec: cpu[f"section {sec}"]
+        + sum(cpu[f"figure {n}"] for n in ctx.elsewhere if _section_of(n) == sec)
+        for sec, _, _ in render.SECTIONS
+    }
+    print(
+        f"two processes: jobs longest first {greedy([cpu[j.name] for j in todo]):.2f} s; "
+        f"one job per section in order {greedy(list(by_section.values())):.2f} s; "
+        f"all jobs' CPU {sum(cpu.values()):.2f} s (profiled)"
+    )
+
+
+def _section_of(figure: str) -> str:
+    """The section of a figure's name, e.g. ``sec4_5_ftp75`` -> ``4.5``."""
+    return figure[3] + "." + figure[5]
+
+
+def greedy(costs: list[float], workers: int = 2) -> float:
+    """The longest process's time when ``workers`` take ``costs`` in order as they come free."""
+    ends = [0.0] * workers
+    for c in costs:
+        ends[ends.index(min(ends))] += c
+    return max(ends)
 
 
 def main() -> None:

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import pandas as pd
 
@@ -30,13 +31,30 @@ class Facts:
     c4: tuple[str, str] | None = None  # safety section: claim c4's verdict and evidence
 
 
+class FigureJob(NamedTuple):
+    """A figure a section lets its own job draw (docs/experiments.md "Building the report").
+
+    ``title``: its link's text in the section; ``rows``: the stored log rows it draws (how the
+    jobs are ordered, longest first); ``draw``: draws and saves it, returning its path.
+    """
+
+    title: str
+    rows: int
+    draw: Callable[[], str]
+
+
 @dataclass
 class Context:
-    """The results, the report folder and the facts found so far."""
+    """The results, the report folder and the facts found so far.
+
+    ``elsewhere``: the names of the figures drawn by their own jobs (set by
+    :mod:`sumo_acc.report.render`); a section only links those.
+    """
 
     res: Results
     out: Path
     facts: Facts = field(default_factory=Facts)
+    elsewhere: frozenset[str] = frozenset()
 
     @property
     def quick(self) -> bool:
@@ -46,6 +64,10 @@ class Context:
     def title(self, text: str) -> str:
         """A figure title, marked as a smoke test for quick results."""
         return f"{text}\n({QUICK_NOTE})" if self.quick else text
+
+    def figure(self, name: str, job: FigureJob) -> tuple[str, str]:
+        """Figure ``name``'s link (title, path): drawn now, unless its own job draws it."""
+        return job.title, f"figures/{name}.png" if name in self.elsewhere else job.draw()
 
     def write_table(self, rows: list[dict[str, Any]], name: str) -> None:
         """Write ``tables/<name>.csv``."""

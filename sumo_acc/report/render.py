@@ -8,8 +8,10 @@ import multiprocessing
 import os
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from sumo_acc.report import (
     claims,
@@ -23,7 +25,7 @@ from sumo_acc.report import (
     sec_platoon,
     sec_safety,
 )
-from sumo_acc.report.context import QUICK_NOTE, Context, Facts
+from sumo_acc.report.context import QUICK_NOTE, Context, Facts, FigureJob
 from sumo_acc.report.markdown import md_table
 from sumo_acc.report.results import Results
 
@@ -160,7 +162,28 @@ def configuration(res: Results) -> list[str]:
     return lines
 
 
-_forked: Context | None = None  # the report's context, inherited by the forked processes
+# The sections whose figures are drawn by jobs of their own (docs/experiments.md "Building the
+# report"): each gives its figures by name, with what draws them.
+FIGURE_JOBS: dict[str, Callable[[Context], dict[str, FigureJob]]] = {
+    "4.1": sec41.figure_jobs,
+    "4.4": sec44.figure_jobs,
+    "4.5": sec45.figure_jobs,
+}
+# A figure's own cost (axes, ticks, text, the PNG) against drawing one stored log row: jobs are
+# ordered by rows, this many for each figure they draw, so the long jobs start first.
+FIGURE_ROWS = 20_000
+
+
+class ReportError(RuntimeError):
+    """A job of the report failed (a figure or a section): named, with its cause."""
+
+
+class Job(NamedTuple):
+    """One piece of the report: a section's markdown and facts, or one figure."""
+
+    name: str  # e.g. "section 4.3", "figure sec4_5_ftp75"
+    rows: int  # stored log rows it reads or draws, plus FIGURE_ROWS per figure
+    run: Callable[[], tuple[str, Facts] | str]
 
 
 def _section(ctx: Context, i: int) -> tuple[str, Facts]:
@@ -171,34 +194,80 @@ def _section(ctx: Context, i: int) -> tuple[str, Facts]:
     return f"## {sec} {title}\n\n{run_note(ctx.res, sec)}{text}", ctx.facts
 
 
-def _forked_section(i: int) -> tuple[str, Facts]:
+def jobs(ctx: Context) -> list[Job]:
+    """Every section and split-off figure as a job, the most stored log rows first.
+
+    Sets ``ctx.elsewhere`` to the split-off figures, which the sections then only link. A
+    section's rows are its batch's logged steps (what it may read; 0 for the sections that
+    load their own batches).
+    """
+    figs = {name: job for key in FIGURE_JOBS for name, job in FIGURE_JOBS[key](ctx).items()}
+    ctx.elsewhere = frozenset(figs)
+    out = [Job(f"figure {n}", FIGURE_ROWS + j.rows, j.draw) for n, j in figs.items()]
+    for i, (sec, _, _) in enumerate(SECTIONS):
+        df = ctx.res.tables.get(sec)
+        rows = int(df["steps"].sum()) if df is not None and "steps" in df else 0
+        out.append(Job(f"section {sec}", rows, partial(_section, ctx, i)))
+    return sorted(out, key=lambda job: -job.rows)  # stable: ties keep the sections' order
+
+
+_forked: list[Job] | None = None  # the report's jobs, inherited by the forked processes
+
+
+def _forked_job(i: int) -> tuple[str, Facts] | str:
     assert _forked is not None
-    return _section(_forked, i)
+    return _forked[i].run()
 
 
-def _sections(ctx: Context) -> list[str]:
-    """Every section's markdown, the facts merged into ``ctx.facts``.
+def _run(todo: list[Job], overlap: Callable[[], None]) -> list[tuple[str, Facts] | str]:
+    """Each job's result, in ``todo``'s order; ``overlap`` runs here while they run.
 
-    Most of a report's time is its sections' figures and stored logs, and the sections are
-    independent, so on a machine with more than one core they are rendered by forked
-    processes, one section at a time each (the batch workers are gone by then); each returns
-    its markdown and facts, merged here in the sections' order.
+    On a machine with more than one core the jobs run in forked processes (the batch
+    workers are gone by then), handed out in order as processes come free; a job that raises,
+    or a process that dies, is a :class:`ReportError` naming the job.
     """
     global _forked
-    jobs = range(len(SECTIONS))
-    workers = min(len(SECTIONS), os.cpu_count() or 1)
+    workers = min(len(todo), os.cpu_count() or 1)
     if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
-        done = [_section(ctx, i) for i in jobs]
-    else:
-        _forked = ctx  # set before the pool forks: the processes inherit it, nothing pickled
-        try:
-            fork = multiprocessing.get_context("fork")
-            with ProcessPoolExecutor(workers, mp_context=fork) as pool:
-                done = list(pool.map(_forked_section, jobs))
-        finally:
-            _forked = None
-    ctx.facts = _merge_facts(facts for _, facts in done)
-    return [text for text, _ in done]
+        overlap()
+        return [_checked(job, job.run) for job in todo]
+    _forked = todo  # set before the pool forks: the processes inherit it, nothing pickled
+    fork = multiprocessing.get_context("fork")
+    try:
+        with ProcessPoolExecutor(workers, mp_context=fork) as pool:
+            futures = [pool.submit(_forked_job, i) for i in range(len(todo))]
+            overlap()
+            try:
+                return [_checked(job, f.result) for job, f in zip(todo, futures, strict=True)]
+            except ReportError:
+                pool.shutdown(cancel_futures=True)
+                raise
+    finally:
+        _forked = None
+
+
+def _checked(job: Job, result: Callable[[], tuple[str, Facts] | str]) -> tuple[str, Facts] | str:
+    try:
+        return result()
+    except BrokenProcessPool as exc:
+        raise ReportError(f"report job {job.name}: a report process died ({exc})") from exc
+    except Exception as exc:
+        raise ReportError(f"report job {job.name} failed: {type(exc).__name__}: {exc}") from exc
+
+
+def _sections(ctx: Context, overlap: Callable[[], None] = lambda: None) -> list[str]:
+    """Every section's markdown in the sections' order, the facts merged into ``ctx.facts``.
+
+    Most of a report's time is its sections' figures and stored logs, and the sections and
+    split-off figures are independent: :func:`jobs`, run by :func:`_run`; each section returns
+    its markdown and facts, merged here in the sections' order.
+    """
+    todo = jobs(ctx)
+    done = dict(zip((job.name for job in todo), _run(todo, overlap), strict=True))
+    parts = [done[f"section {sec}"] for sec, _, _ in SECTIONS]
+    sections = [part for part in parts if isinstance(part, tuple)]
+    ctx.facts = _merge_facts(facts for _, facts in sections)
+    return [text for text, _ in sections]
 
 
 def _merge_facts(parts: Iterable[Facts]) -> Facts:
@@ -218,23 +287,31 @@ def build_report(results: Path, out: Path) -> Path:
     """Write ``report.md``, figures and tables for the results under ``results``."""
     out.mkdir(parents=True, exist_ok=True)
     ctx = Context(Results(results), out)
-    lines = header(ctx.res) + _sections(ctx)
+    parts: dict[str, Any] = {}
+
+    def overlap() -> None:  # the parts that need no section, while the sections' jobs run
+        parts["header"] = header(ctx.res)
+        parts["timings"] = md_table(timings(ctx.res), nd=3)
+        parts["configuration"] = configuration(ctx.res)
+
+    lines = _sections(ctx, overlap)
     verdicts = claims.claims(ctx.facts, ctx.quick)
     ctx.write_table([v._asdict() for v in verdicts], "claims")
+    lines = parts["header"] + lines
     lines += [
         "## Timings per controller",
         "",
         "Wall time per episode and compute per control step, as stored in each row "
         "(this machine, shared with other jobs while it ran).",
         "",
-        md_table(timings(ctx.res), nd=3),
+        parts["timings"],
         "",
         "## Claims of the paper (section 4.6), re-tested",
         "",
         md_table([v._asdict() for v in verdicts]),
         "",
     ]
-    lines += configuration(ctx.res)
+    lines += parts["configuration"]
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

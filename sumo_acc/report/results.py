@@ -155,14 +155,24 @@ class Results:
             return None
         return [c.to_numpy() for c in pq.read_table(path, columns=list(names)).columns]
 
+    def logged(self, sec: str, episodes: pd.DataFrame) -> pd.DataFrame:
+        """The first episode of each method in ``episodes`` with a stored per-step log."""
+        root = self.root / _TABLES[sec] / TRAJECTORIES
+        seen: set[Method] = set()
+        keep = []
+        for i, r in enumerate(episodes.itertuples()):
+            if r.method not in seen and (root / f"{r.episode_id}.parquet").is_file():
+                seen.add(r.method)
+                keep.append(i)
+        return episodes.iloc[keep]
+
     def trajectories(self, sec: str, episodes: pd.DataFrame) -> dict[Method, pd.DataFrame]:
         """The stored per-step logs of ``episodes``, keyed by method (first episode of each)."""
-        out: dict[Method, pd.DataFrame] = {}
-        for r in episodes.itertuples():
-            if r.method not in out:
-                t = self.trajectory(sec, r.episode_id)
-                if t is not None:
-                    out[r.method] = t
+        out = {}
+        for r in self.logged(sec, episodes).itertuples():
+            t = self.trajectory(sec, r.episode_id)
+            if t is not None:  # removed since :meth:`logged` looked
+                out[r.method] = t
         return out
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import matplotlib.pyplot as plt
@@ -10,7 +11,7 @@ from matplotlib.ticker import FixedLocator, ScalarFormatter
 
 from sumo_acc import paper
 from sumo_acc.report import figures
-from sumo_acc.report.context import Context
+from sumo_acc.report.context import Context, FigureJob
 from sumo_acc.report.markdown import links, md_table
 from sumo_acc.report.results import DRL, IPO, MPC5, Method, pct, pick
 
@@ -120,27 +121,50 @@ def variants_table(ctx: Context) -> str:
     )
 
 
+def _timeseries_figure(ctx: Context, drawn: pd.DataFrame) -> str:
+    trajs = ctx.res.trajectories("4.1", drawn)
+    title = ctx.title("Section 4.1: x0 = [5 m, 5 m/s, 0 m/s^2] on the COM")
+    return figures.timeseries(trajs, title, ctx.out, "sec4_1_timeseries")
+
+
+def _episodes(ctx: Context) -> tuple[pd.DataFrame, float] | None:
+    """The episodes that ran and IPO's cost (the reference), None without an IPO run."""
+    df = ctx.res.ok("4.1")
+    ipo = pick(df, IPO)
+    return None if ipo.empty else (df, float(ipo["cost"].iloc[0]))
+
+
+def figure_jobs(ctx: Context) -> dict[str, FigureJob]:
+    """Cost against horizon, then the time series of :data:`TIMESERIES` if logged, by name."""
+    found = _episodes(ctx)
+    if found is None:
+        return {}
+    df, ref = found
+    jobs = {
+        "sec4_1_cost_vs_horizon": FigureJob(
+            "Cost vs horizon", 0, partial(horizon_figure, ctx, df, ref)
+        )
+    }
+    drawn = ctx.res.logged("4.1", df[df["method"].isin(TIMESERIES)])
+    if len(drawn):
+        draw = partial(_timeseries_figure, ctx, drawn)
+        jobs["sec4_1_timeseries"] = FigureJob(
+            "Single-state time series", int(drawn["steps"].sum()), draw
+        )
+    return jobs
+
+
 def section(ctx: Context) -> str:
     """Markdown of section 4.1, its table and figures."""
-    df = ctx.res.ok("4.1")
-    if df.empty:
+    if ctx.res.ok("4.1").empty:
         return "_not run_\n"
-    ipo = pick(df, IPO)
-    if ipo.empty:
+    found = _episodes(ctx)
+    if found is None:
         return "_IPO reference missing_\n"
-    ref = float(ipo["cost"].iloc[0])
+    df, ref = found
     rows = table(ctx, df, ref)
     ctx.write_table(rows, "sec4_1")
-    figs = [("Cost vs horizon", horizon_figure(ctx, df, ref))]
-    trajs = ctx.res.trajectories("4.1", df[df["method"].isin(TIMESERIES)])
-    if trajs:
-        title = ctx.title("Section 4.1: x0 = [5 m, 5 m/s, 0 m/s^2] on the COM")
-        figs.append(
-            (
-                "Single-state time series",
-                figures.timeseries(trajs, title, ctx.out, "sec4_1_timeseries"),
-            )
-        )
+    figs = [ctx.figure(name, job) for name, job in figure_jobs(ctx).items()]
     note = (
         "Time = wall time of the whole episode, solver construction excluded "
         "(the paper's is its Python episode time).\n\n"

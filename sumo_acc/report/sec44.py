@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import pandas as pd
 
 from sumo_acc.report import figures
-from sumo_acc.report.context import Context
+from sumo_acc.report.context import Context, FigureJob
 from sumo_acc.report.markdown import links, md_table
 from sumo_acc.report.results import DRL, MPC5, Method, pct
 
@@ -52,14 +53,7 @@ def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
     return rows
 
 
-def section(ctx: Context) -> str:
-    """Markdown of section 4.4, its table and figures."""
-    df = ctx.res.ok("4.4")
-    paper = "" if ctx.quick else f"Paper (qualitative): {PAPER_SAYS}.\n\n"
-    if df.empty:
-        return f"_not run_\n\n{paper}"
-    rows = table(ctx, df)
-    ctx.write_table(rows, "sec4_4")
+def _cost_figure(ctx: Context, df: pd.DataFrame) -> str:
     series = {
         m.label: (g["v0"].tolist(), g["cost"].tolist())
         for m, g in df.sort_values("v0").groupby("method", sort=False)
@@ -69,17 +63,38 @@ def section(ctx: Context) -> str:
         "episode cost [-]",
         ctx.title("Section 4.4: HFM, cost vs speed, x0 = [5, 5, 0]"),
     )
-    figs = [
-        ("HFM cost vs speed", figures.line_plot(series, labels, ctx.out, "sec4_4_cost_vs_speed"))
-    ]
+    return figures.line_plot(series, labels, ctx.out, "sec4_4_cost_vs_speed")
+
+
+def _episode_figure(ctx: Context, r: Any, name: str) -> str:
+    traj = ctx.res.trajectory("4.4", r.episode_id)
+    title = ctx.title(f"Section 4.4: HFM, {r.method.label}, v0 = {r.v0:g} m/s, lead + 5 m/s")
+    return figures.save(figures.hfm_episode(traj, title), ctx.out, name)
+
+
+def figure_jobs(ctx: Context) -> dict[str, FigureJob]:
+    """Cost against speed, then one episode figure per method at the highest speed, by name."""
+    df = ctx.res.ok("4.4")
+    if df.empty:
+        return {}
+    jobs = {
+        "sec4_4_cost_vs_speed": FigureJob("HFM cost vs speed", 0, partial(_cost_figure, ctx, df))
+    }
     vmax = df["v0"].max()
-    for method, traj in ctx.res.trajectories("4.4", df[df["v0"] == vmax]).items():
-        title = ctx.title(f"Section 4.4: HFM, {method.label}, v0 = {vmax:g} m/s, lead + 5 m/s")
-        name = f"sec4_4_{method.kind}_fast"
-        figs.append(
-            (
-                f"{method.label} at {vmax:g} m/s",
-                figures.save(figures.hfm_episode(traj, title), ctx.out, name),
-            )
-        )
+    for r in ctx.res.logged("4.4", df[df["v0"] == vmax]).itertuples():
+        name = f"sec4_4_{r.method.kind}_fast"
+        title = f"{r.method.label} at {vmax:g} m/s"
+        jobs[name] = FigureJob(title, int(r.steps), partial(_episode_figure, ctx, r, name))
+    return jobs
+
+
+def section(ctx: Context) -> str:
+    """Markdown of section 4.4, its table and figures."""
+    df = ctx.res.ok("4.4")
+    paper = "" if ctx.quick else f"Paper (qualitative): {PAPER_SAYS}.\n\n"
+    if df.empty:
+        return f"_not run_\n\n{paper}"
+    rows = table(ctx, df)
+    ctx.write_table(rows, "sec4_4")
+    figs = [ctx.figure(name, job) for name, job in figure_jobs(ctx).items()]
     return paper + md_table(rows, nd=3) + links(figs)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -10,7 +11,7 @@ import pandas as pd
 
 from sumo_acc import paper
 from sumo_acc.report import figures
-from sumo_acc.report.context import Context
+from sumo_acc.report.context import Context, FigureJob
 from sumo_acc.report.markdown import links, md_table
 from sumo_acc.report.results import DRL, MPC5, Method, pct, pick
 
@@ -85,19 +86,37 @@ def table(ctx: Context, df: pd.DataFrame) -> list[dict[str, Any]]:
     return rows
 
 
+def cycles(ctx: Context) -> pd.DataFrame:
+    """The section's episodes that ran, with their drive cycle (column ``cycle``)."""
+    df = ctx.res.ok("4.5")
+    return df.assign(cycle=df["route"].map(cycle_name)) if len(df) else df
+
+
+def _cycle_figure(ctx: Context, cycle: str, g: pd.DataFrame, name: str) -> str:
+    trajs = ctx.res.trajectories("4.5", g)
+    title = ctx.title(f"Section 4.5: HFM behind a {cycle} lead in SUMO")
+    return figures.timeseries(trajs, title, ctx.out, name, speeds=True)
+
+
+def figure_jobs(ctx: Context) -> dict[str, FigureJob]:
+    """One time-series figure per cycle with a stored log, by name (docs/experiments.md)."""
+    df = cycles(ctx)
+    jobs = {}
+    for cycle, g in df.groupby("cycle", sort=False) if len(df) else ():
+        drawn = ctx.res.logged("4.5", g)
+        if len(drawn):
+            name = f"sec4_5_{cycle}"
+            draw = partial(_cycle_figure, ctx, str(cycle), drawn, name)
+            jobs[name] = FigureJob(f"{cycle} time series", int(drawn["steps"].sum()), draw)
+    return jobs
+
+
 def section(ctx: Context) -> str:
     """Markdown of section 4.5, its table and one time-series figure per cycle."""
-    df = ctx.res.ok("4.5")
+    df = cycles(ctx)
     if df.empty:
         return "_not run_\n"
-    df = df.assign(cycle=df["route"].map(cycle_name))
     rows = table(ctx, df)
     ctx.write_table(rows, "sec4_5")
-    figs = []
-    for cycle, g in df.groupby("cycle", sort=False):
-        trajs = ctx.res.trajectories("4.5", g)
-        if trajs:
-            title = ctx.title(f"Section 4.5: HFM behind a {cycle} lead in SUMO")
-            path = figures.timeseries(trajs, title, ctx.out, f"sec4_5_{cycle}", speeds=True)
-            figs.append((f"{cycle} time series", path))
+    figs = [ctx.figure(name, job) for name, job in figure_jobs(ctx).items()]
     return md_table(rows, nd=1) + links(figs)
