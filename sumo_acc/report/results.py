@@ -138,9 +138,11 @@ class Results:
         return df[df["status"] != "failed"]
 
     def trajectory(self, sec: str, episode_id: str) -> pd.DataFrame | None:
-        """One episode's per-step log, if stored."""
+        """One episode's per-step log, if stored (the frame ``pandas.read_parquet`` reads)."""
         path = self.root / _TABLES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
-        return pd.read_parquet(path) if path.is_file() else None
+        if not path.is_file():
+            return None
+        return _read_log(path, None).to_pandas()
 
     def log_columns(self, sec: str, episode_id: str, names: tuple[str, ...]) -> list[Any] | None:
         """Some columns of one episode's per-step log as numpy arrays, if stored.
@@ -148,12 +150,10 @@ class Results:
         Reads only those columns, without a DataFrame: the report's tables that read every
         episode's log (section 4.3's steady state) spend most of their time here.
         """
-        import pyarrow.parquet as pq
-
         path = self.root / _TABLES[sec] / TRAJECTORIES / f"{episode_id}.parquet"
         if not path.is_file():
             return None
-        return [c.to_numpy() for c in pq.read_table(path, columns=list(names)).columns]
+        return [c.to_numpy() for c in _read_log(path, list(names)).columns]
 
     def logged(self, sec: str, episodes: pd.DataFrame) -> pd.DataFrame:
         """The first episode of each method in ``episodes`` with a stored per-step log."""
@@ -174,6 +174,19 @@ class Results:
             if t is not None:  # removed since :meth:`logged` looked
                 out[r.method] = t
         return out
+
+
+def _read_log(path: Path, columns: list[str] | None) -> Any:
+    """A stored log (one small Parquet file) as an Arrow table, of ``columns`` or all.
+
+    Read through the file itself in this thread: ``pyarrow.parquet.read_table`` (and so
+    ``pandas.read_parquet``) goes through the datasets layer and a thread pool, about three
+    times the CPU for a log of a few hundred rows (docs/experiments.md "Building the report").
+    """
+    import pyarrow.parquet as pq
+
+    with pq.ParquetFile(path, pre_buffer=False) as f:
+        return f.read(columns=columns, use_threads=False, use_pandas_metadata=True)
 
 
 def pct(a: float, ref: float) -> float:
