@@ -3,13 +3,14 @@
 Issue 16, item 5: the report is part of ``sumo-acc reproduce``'s time. Both revisions build the
 report on the same stored results (``--results``, the folder of a ``reproduce`` run), in
 alternating rounds so a change of machine load hits both alike; the baseline is exported with
-``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time, the CPU
-time of the build and its forked section processes, and the load average before it; at the end
-whether both wrote the same bytes: ``report.md`` and every table, and which figures differ in
-bytes and which in pixels (decoded). With
-``--profile`` it first renders this tree's sections one after the other in this process and
-prints each one's CPU time and where it goes (the parts of
-``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow under rows+log, ...).
+``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time of the
+process, of its import of ``sumo_acc.report`` and of ``build_report`` itself (the figure
+``sumo-acc reproduce`` prints), the CPU time of the build and its forked processes, and the
+load average before it; at the end whether both wrote the same bytes: ``report.md`` and every
+table, and which figures differ in bytes and which in pixels (decoded). With ``--profile`` it
+first runs this tree's report jobs one after the other in this process and prints each one's
+CPU time and where it goes (the parts of ``benchmarks/reproduce_profile.py``: matplotlib,
+pandas, pyarrow under rows+log, ...), then the two processes' schedule.
 
 Usage: ``nice python benchmarks/reproduce_report.py --results DIR [--baseline REV] [--rounds 3]
 [--profile]``
@@ -31,9 +32,15 @@ from pathlib import Path
 from reproduce_profile import split
 from reproduce_speed import ROOT, SessionCPU, export
 
-_BUILD = "import sys; from pathlib import Path; from sumo_acc.report import build_report; " + (
-    "build_report(Path(sys.argv[1]), Path(sys.argv[2]))"
+# as ``sumo-acc reproduce`` times it: build_report's own wall, its imports before (pandas and
+# pyarrow are loaded by then, by the batches)
+_BUILD = (
+    "import sys, time; from pathlib import Path; import pandas, pyarrow.parquet; "
+    "t0 = time.perf_counter(); from sumo_acc.report import build_report; "
+    "t1 = time.perf_counter(); build_report(Path(sys.argv[1]), Path(sys.argv[2])); "
+    "print(t1 - t0, time.perf_counter() - t1)"
 )
+COLUMNS = ("wall", "import", "build", "CPU", "load")
 
 
 def build(root: Path, results: Path, out: Path) -> dict[str, float]:
@@ -45,17 +52,19 @@ def build(root: Path, results: Path, out: Path) -> dict[str, float]:
         [sys.executable, "-c", _BUILD, str(results), str(out)],
         env=env,
         cwd=root,
+        stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
     )
     sampler = SessionCPU(proc.pid)
-    _, stderr = proc.communicate()
+    stdout, stderr = proc.communicate()
     wall = time.perf_counter() - t0
     cpu = sampler.stop()
     if proc.returncode != 0:
         raise SystemExit(f"{root}: report failed:\n{stderr[-3000:]}")
-    return {"wall": wall, "CPU": cpu, "load": load}
+    imp, own = map(float, stdout.split()[-2:])
+    return {"wall": wall, "import": imp, "build": own, "CPU": cpu, "load": load}
 
 
 def same_bytes(a: Path, b: Path) -> str:
@@ -167,14 +176,16 @@ def main() -> None:
                 runs[name].append(build(root, args.results, Path(tmp) / f"{name}-{i}"))
                 print(f"{name} round {i}: {runs[name][-1]['wall']:.2f} s", file=sys.stderr)
         print(f"report build on {args.results} (baseline {args.baseline}), {args.rounds} rounds")
-        print("".ljust(10) + "".join(k.rjust(12) for k in ("wall [s]", "CPU [s]", "load")))
+        print("medians; wall: the process; import: sumo_acc.report's; build: build_report's wall")
+        print("".ljust(10) + "".join(f"{k} [s]".rjust(12) for k in COLUMNS[:-1]) + "load".rjust(12))
         for name, rs in runs.items():
-            med = [statistics.median(r[k] for r in rs) for k in ("wall", "CPU", "load")]
+            med = [statistics.median(r[k] for r in rs) for k in COLUMNS]
             print(name.ljust(10) + "".join(f"{v:12.2f}" for v in med))
-        ratio = statistics.median(r["wall"] for r in runs["baseline"]) / statistics.median(
-            r["wall"] for r in runs["tree"]
-        )
-        print(f"baseline / tree wall: {ratio:.2f}x")
+        for k in ("wall", "build", "CPU"):
+            ratio = statistics.median(r[k] for r in runs["baseline"]) / statistics.median(
+                r[k] for r in runs["tree"]
+            )
+            print(f"baseline / tree {k}: {ratio:.2f}x")
         print(same_bytes(Path(tmp) / "baseline-0", Path(tmp) / "tree-0"))
 
 
