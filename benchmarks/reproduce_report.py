@@ -5,12 +5,14 @@ report on the same stored results (``--results``, the folder of a ``reproduce`` 
 alternating rounds so a change of machine load hits both alike; the baseline is exported with
 ``git archive`` and run through ``SUMO_ACC_ROOT``. Per build it prints the wall time of the
 process, of its import of ``sumo_acc.report`` and of ``build_report`` itself (the figure
-``sumo-acc reproduce`` prints), the CPU time of the build and its forked processes, and the
-load average before it; at the end whether both wrote the same bytes: ``report.md`` and every
-table, and which figures differ in bytes and which in pixels (decoded). With ``--profile`` it
-first runs this tree's report jobs one after the other in this process and prints each one's
-CPU time and where it goes (the parts of ``benchmarks/reproduce_profile.py``: matplotlib,
-pandas, pyarrow under rows+log, ...), then the two processes' schedule.
+``sumo-acc reproduce`` prints), the CPU time of the build and its forked processes, the CPU of
+its longest chain (the process's own and its busiest forked process's: about the wall of an
+idle 2-core machine, and far less moved by the load than the wall) and the load average before
+it; at the end whether both wrote the same bytes: ``report.md`` and every table, and which
+figures differ in bytes and which in pixels (decoded). With ``--profile`` it first runs this
+tree's report jobs one after the other in this process and prints each one's CPU time and
+where it goes (the parts of ``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow
+under rows+log, ...), then the two processes' schedule.
 
 Usage: ``nice python benchmarks/reproduce_report.py --results DIR [--baseline REV] [--rounds 3]
 [--profile]``
@@ -40,7 +42,7 @@ _BUILD = (
     "t1 = time.perf_counter(); build_report(Path(sys.argv[1]), Path(sys.argv[2])); "
     "print(t1 - t0, time.perf_counter() - t1)"
 )
-COLUMNS = ("wall", "import", "build", "CPU", "load")
+COLUMNS = ("wall", "import", "build", "CPU", "path", "load")
 
 
 def build(root: Path, results: Path, out: Path) -> dict[str, float]:
@@ -64,7 +66,9 @@ def build(root: Path, results: Path, out: Path) -> dict[str, float]:
     if proc.returncode != 0:
         raise SystemExit(f"{root}: report failed:\n{stderr[-3000:]}")
     imp, own = map(float, stdout.split()[-2:])
-    return {"wall": wall, "import": imp, "build": own, "CPU": cpu, "load": load}
+    forked = [c for pid, c in sampler.seen.items() if pid != proc.pid]
+    path = sampler.seen.get(proc.pid, 0.0) + max(forked, default=0.0)
+    return {"wall": wall, "import": imp, "build": own, "CPU": cpu, "path": path, "load": load}
 
 
 def same_bytes(a: Path, b: Path) -> str:
@@ -176,12 +180,15 @@ def main() -> None:
                 runs[name].append(build(root, args.results, Path(tmp) / f"{name}-{i}"))
                 print(f"{name} round {i}: {runs[name][-1]['wall']:.2f} s", file=sys.stderr)
         print(f"report build on {args.results} (baseline {args.baseline}), {args.rounds} rounds")
-        print("medians; wall: the process; import: sumo_acc.report's; build: build_report's wall")
+        print(
+            "medians; wall: the process; import: sumo_acc.report's; build: build_report's wall;"
+            " path: CPU of the process and its busiest forked one (the wall of an idle machine)"
+        )
         print("".ljust(10) + "".join(f"{k} [s]".rjust(12) for k in COLUMNS[:-1]) + "load".rjust(12))
         for name, rs in runs.items():
             med = [statistics.median(r[k] for r in rs) for k in COLUMNS]
             print(name.ljust(10) + "".join(f"{v:12.2f}" for v in med))
-        for k in ("wall", "build", "CPU"):
+        for k in ("wall", "build", "CPU", "path"):
             ratio = statistics.median(r[k] for r in runs["baseline"]) / statistics.median(
                 r[k] for r in runs["tree"]
             )
