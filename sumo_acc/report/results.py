@@ -88,7 +88,9 @@ def with_methods(df: pd.DataFrame) -> pd.DataFrame:
     """``df`` with a ``method`` column of :class:`Method` values."""
     if df.empty:
         return df.assign(method=pd.Series(dtype=object))
-    return df.assign(method=[method_of(r) for r in df.itertuples()])
+    # the identifying columns only: a row of ~100 columns as a tuple costs most of the time
+    ids = df[[c for c in ("controller_kind", "horizon", "agent") if c in df]]
+    return df.assign(method=[method_of(r) for r in ids.itertuples()])
 
 
 def pick(df: pd.DataFrame, method: Method) -> pd.DataFrame:

@@ -47,8 +47,9 @@ def episodes(
 def steady_state(ctx: Context, g: pd.DataFrame) -> tuple[float, float]:
     """Mean |e| [m] and mean std(u) [m/s^2] over the last 5 s of the stored logs of ``g``."""
     es, us = [], []
-    for r in g.itertuples():
-        log = ctx.res.log_columns(r.section, r.episode_id, ("t", "e", "u"))
+    for sec, episode_id in zip(g["section"], g["episode_id"], strict=True):  # not itertuples:
+        # a row of ~100 columns as a tuple costs more than reading its log's three columns
+        log = ctx.res.log_columns(sec, episode_id, ("t", "e", "u"))
         if log is None or not len(log[0]):
             continue
         t, e, u = log
