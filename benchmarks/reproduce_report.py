@@ -7,12 +7,13 @@ alternating rounds so a change of machine load hits both alike; the baseline is 
 process, of its import of ``sumo_acc.report`` and of ``build_report`` itself (the figure
 ``sumo-acc reproduce`` prints), the CPU time of the build and its forked processes, the CPU of
 its longest chain (the process's own and its busiest forked process's: about the wall of an
-idle 2-core machine, and far less moved by the load than the wall) and the load average before
-it; at the end whether both wrote the same bytes: ``report.md`` and every table, and which
-figures differ in bytes and which in pixels (decoded). With ``--profile`` it first runs this
-tree's report jobs one after the other in this process and prints each one's CPU time and
-where it goes (the parts of ``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow
-under rows+log, ...), then the two processes' schedule.
+idle 2-core machine, and far less moved by the load than the wall; ``build path`` the same from
+``build_report``'s start) and the load average before it; at the end whether both wrote the
+same bytes: ``report.md`` and every table, and which figures differ in bytes and which in
+pixels (decoded). With ``--profile`` it first runs this tree's report jobs one after the other
+in this process and prints each one's CPU time and where it goes (the parts of
+``benchmarks/reproduce_profile.py``: matplotlib, pandas, pyarrow under rows+log, ...), then the
+two processes' schedule.
 
 Usage: ``nice python benchmarks/reproduce_report.py --results DIR [--baseline REV] [--rounds 3]
 [--profile]``
@@ -39,10 +40,11 @@ from reproduce_speed import ROOT, SessionCPU, export
 _BUILD = (
     "import sys, time; from pathlib import Path; import pandas, pyarrow.parquet; "
     "t0 = time.perf_counter(); from sumo_acc.report import build_report; "
-    "t1 = time.perf_counter(); build_report(Path(sys.argv[1]), Path(sys.argv[2])); "
-    "print(t1 - t0, time.perf_counter() - t1)"
+    "t1, c1 = time.perf_counter(), time.process_time(); "
+    "build_report(Path(sys.argv[1]), Path(sys.argv[2])); "
+    "print(t1 - t0, time.perf_counter() - t1, c1)"
 )
-COLUMNS = ("wall", "import", "build", "CPU", "path", "load")
+COLUMNS = ("wall", "import", "build", "CPU", "path", "build path", "load")
 
 
 def build(root: Path, results: Path, out: Path) -> dict[str, float]:
@@ -65,10 +67,18 @@ def build(root: Path, results: Path, out: Path) -> dict[str, float]:
     cpu = sampler.stop()
     if proc.returncode != 0:
         raise SystemExit(f"{root}: report failed:\n{stderr[-3000:]}")
-    imp, own = map(float, stdout.split()[-2:])
+    imp, own, before = map(float, stdout.split()[-3:])
     forked = [c for pid, c in sampler.seen.items() if pid != proc.pid]
     path = sampler.seen.get(proc.pid, 0.0) + max(forked, default=0.0)
-    return {"wall": wall, "import": imp, "build": own, "CPU": cpu, "path": path, "load": load}
+    return {
+        "wall": wall,
+        "import": imp,
+        "build": own,
+        "CPU": cpu,
+        "path": path,
+        "build path": path - before,  # the path after the imports: build_report's own
+        "load": load,
+    }
 
 
 def same_bytes(a: Path, b: Path) -> str:
@@ -182,13 +192,14 @@ def main() -> None:
         print(f"report build on {args.results} (baseline {args.baseline}), {args.rounds} rounds")
         print(
             "medians; wall: the process; import: sumo_acc.report's; build: build_report's wall;"
-            " path: CPU of the process and its busiest forked one (the wall of an idle machine)"
+            " path: CPU of the process and its busiest forked one (about the wall of an idle"
+            " machine); build path: the same from build_report's start"
         )
-        print("".ljust(10) + "".join(f"{k} [s]".rjust(12) for k in COLUMNS[:-1]) + "load".rjust(12))
+        print("".ljust(10) + "".join(f"{k} [s]".rjust(14) for k in COLUMNS[:-1]) + "load".rjust(14))
         for name, rs in runs.items():
             med = [statistics.median(r[k] for r in rs) for k in COLUMNS]
-            print(name.ljust(10) + "".join(f"{v:12.2f}" for v in med))
-        for k in ("wall", "build", "CPU", "path"):
+            print(name.ljust(10) + "".join(f"{v:14.2f}" for v in med))
+        for k in ("wall", "build", "CPU", "path", "build path"):
             ratio = statistics.median(r[k] for r in runs["baseline"]) / statistics.median(
                 r[k] for r in runs["tree"]
             )
