@@ -195,10 +195,10 @@ def main() -> None:
             " path: CPU of the process and its busiest forked one (about the wall of an idle"
             " machine); build path: the same from build_report's start"
         )
-        print("".ljust(10) + "".join(f"{k} [s]".rjust(14) for k in COLUMNS[:-1]) + "load".rjust(14))
+        print("".ljust(10) + "".join(f"{k} [s]".rjust(16) for k in COLUMNS[:-1]) + "load".rjust(16))
         for name, rs in runs.items():
             med = [statistics.median(r[k] for r in rs) for k in COLUMNS]
-            print(name.ljust(10) + "".join(f"{v:14.2f}" for v in med))
+            print(name.ljust(10) + "".join(f"{v:16.2f}" for v in med))
         for k in ("wall", "build", "CPU", "path", "build path"):
             ratio = statistics.median(r[k] for r in runs["baseline"]) / statistics.median(
                 r[k] for r in runs["tree"]
