@@ -33,8 +33,15 @@ def _check_finite(obj: object, *names: str) -> None:
 
 
 def is_multiple(value: float, step: float, rel: float = 1e-9) -> bool:
-    """Return True if ``value`` is an integer multiple of ``step`` (to rounding)."""
-    n = round(value / step)
+    """Return True if ``value`` is an integer multiple of ``step`` (to rounding).
+
+    False where ``value / step`` overflows (e.g. a delay of 1e308 s on a 10 ms step): no
+    finite count of steps makes it.
+    """
+    ratio = value / step
+    if not math.isfinite(ratio):
+        return False
+    n = round(ratio)
     return abs(value - n * step) <= rel * max(1.0, abs(value))
 
 

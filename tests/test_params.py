@@ -4,7 +4,14 @@ import numpy as np
 import pytest
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.params import GRIDS, TRAINING_RANGE, ACCParams, StateRange, validate_state
+from sumo_acc.params import (
+    GRIDS,
+    TRAINING_RANGE,
+    ACCParams,
+    StateRange,
+    is_multiple,
+    validate_state,
+)
 
 
 def test_defaults_are_table_one(params):
@@ -76,3 +83,20 @@ def test_training_range_sampling_stays_inside():
 def test_validate_state_rejects(bad):
     with pytest.raises(UserInputError, match="x0"):
         validate_state(bad)
+
+
+@pytest.mark.parametrize(
+    ("value", "step", "expected"),
+    [(0.3, 0.1, True), (0.25, 0.1, False), (0.0, 0.01, True), (1e308, 0.01, False)],
+)
+def test_is_multiple(value, step, expected):
+    """A multiple to rounding; a quotient that overflows is no multiple (and no OverflowError)."""
+    assert is_multiple(value, step) is expected
+
+
+def test_hfm_delay_beyond_float_range_is_a_user_error():
+    """``episode --plant hfm --delay 1e308`` (found by tests/cli's property test) is one line."""
+    from sumo_acc.plants.prius.params import check_delay
+
+    with pytest.raises(UserInputError, match="multiple of the model step"):
+        check_delay(1e308)
