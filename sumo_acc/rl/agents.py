@@ -30,7 +30,7 @@ class AgentEntry:
 AGENTS: tuple[AgentEntry, ...] = (
     AgentEntry("ddpg_com", "shipped recipe"),
     AgentEntry("ddpg_g995", "shipped recipe, gamma 0.995"),
-    AgentEntry("ddpg_paper", "paper recipe (batch norm, fixed)"),
+    AgentEntry("ddpg_paper", "paper recipe (batch norm, joint-batch TD)"),
     AgentEntry("ddpg_robust", "robust"),
     AgentEntry("ddpg_ft", "ddpg_com fine-tuned, grid-box selection"),
 )
