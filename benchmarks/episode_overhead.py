@@ -126,26 +126,14 @@ print(json.dumps(out))
 """
 
 
-def measure_worker(root: Path, cache: Path, episodes: int) -> dict[str, float]:
-    """One child run from ``root`` of :data:`WORKER_CHILD`: CPU [ms] per episode of each kind."""
+def measure(root: Path, cache: Path, episodes: int, child: str) -> dict[str, float]:
+    """One run of ``child`` (:data:`CHILD` or :data:`WORKER_CHILD`) from ``root``.
+
+    Returns the CPU [ms] per episode of each part the child times.
+    """
     env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
     done = subprocess.run(
-        [sys.executable, "-c", WORKER_CHILD, str(episodes), str(root)],
-        env=env,
-        cwd=root,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    result: dict[str, float] = json.loads(done.stdout.strip().splitlines()[-1])
-    return result
-
-
-def measure(root: Path, cache: Path, episodes: int) -> dict[str, float]:
-    """One child run from ``root``: CPU [ms] per episode of each part."""
-    env = dict(os.environ, SUMO_ACC_ROOT=str(root), NUMBA_CACHE_DIR=str(cache))
-    done = subprocess.run(
-        [sys.executable, "-c", CHILD, str(episodes), str(root)],
+        [sys.executable, "-c", child, str(episodes), str(root)],
         env=env,
         cwd=root,
         capture_output=True,
@@ -173,8 +161,8 @@ def main() -> None:
         for _ in range(args.repeat):
             for name, root in roots.items():
                 cache = caches / f"numba-{name}"
-                parts = measure(root, cache, args.episodes)
-                parts.update(measure_worker(root, cache, args.episodes))
+                parts = measure(root, cache, args.episodes, CHILD)
+                parts.update(measure(root, cache, args.episodes, WORKER_CHILD))
                 runs[name].append(parts)
     median = {
         name: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for name, rs in runs.items()
