@@ -390,6 +390,13 @@ def run_vehicles(
     return Finished(cols, times, n, wall, status, events, detail)
 
 
+def _nonfinite(loop: VehicleLoop, i: int, u: float, k: int) -> str:
+    """The run's detail when vehicle ``i``'s controller returned ``u`` at step ``k``."""
+    whose = "" if loop.one else f" of {loop.vehicles[i]}"
+    name = loop.controllers[i].name
+    return f"controller {name}{whose} returned {u} at t={k * loop.params.dt:.1f} s"
+
+
 def _run_one(loop: VehicleLoop, log: RunLog, n: int) -> tuple[str, StepEvents | None, str]:
     """:func:`run_vehicles`' steps for one ego, in plain floats: the status, events, detail.
 
@@ -401,12 +408,7 @@ def _run_one(loop: VehicleLoop, log: RunLog, n: int) -> tuple[str, StepEvents | 
     for k in range(n):
         u, solve = act()
         if not math.isfinite(u):
-            name = loop.controllers[0].name
-            return (
-                "nonfinite_action",
-                None,
-                (f"controller {name} returned {u} at t={k * loop.params.dt:.1f} s"),
-            )
+            return "nonfinite_action", None, _nonfinite(loop, 0, u, k)
         record(loop, u, solve)
         if mode:
             log.mode(loop)
@@ -428,10 +430,7 @@ def _run_many(loop: VehicleLoop, log: RunLog, n: int) -> tuple[str, StepEvents |
         us = u.tolist()
         if not all(map(math.isfinite, us)):
             i = next(i for i, ui in enumerate(us) if not math.isfinite(ui))
-            whose = "" if loop.one else f" of {loop.vehicles[i]}"
-            name = loop.controllers[i].name
-            detail = f"controller {name}{whose} returned {us[i]} at t={k * loop.params.dt:.1f} s"
-            status = "nonfinite_action"
+            status, detail = "nonfinite_action", _nonfinite(loop, i, us[i], k)
             break
         log.record(loop, u, solve)
         if loop.modes:
