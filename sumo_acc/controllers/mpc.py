@@ -120,7 +120,6 @@ class MPC:
         )
         # prepared once: what every step would otherwise test again
         self._newton = self._primary if isinstance(self._primary, NewtonShooting) else None
-        self._no_preview = preview == "none"
         self.reset()
 
     def _get_ipopt(self) -> IpoptShooting:
@@ -235,15 +234,12 @@ class MPC:
         if modes_on(obs):
             return self._act_modes(obs)
         x0 = self._model_state(obs.state)
-        sol, warm = self._solve(x0, None if self._no_preview else self._lead_offset(obs))
+        sol, warm = self._solve(x0, self._lead_offset(obs))
         self.solves += 1
         self.iterations_total += max(sol.iterations, 0)
         if warm is not None:  # the usual step: the solve's first input, its shifted plan kept
             self.last, self._warm = sol, warm
-            u0 = float(sol.u[0])
-            if self._buffer:
-                self._sent.append(u0)
-            return u0
+            return self._sending(float(sol.u[0]))
         if self.solver == "newton":
             self.fallbacks += 1
             sol = self._get_ipopt().solve(x0, self._warm)
