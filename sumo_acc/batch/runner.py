@@ -287,9 +287,6 @@ class _Worker:
         self.conn.close()
 
 
-_start_lock = threading.Lock()
-
-
 class _Starter:
     """A thread starting ``n`` workers (each start waits for the fork server to serve it)."""
 
@@ -330,6 +327,7 @@ class WorkerPool:
         self._pool: list[_Worker] = []
         self._ctx: multiprocessing.context.BaseContext | None = None
         self._starting: _Starter | None = None
+        self._start_lock = threading.Lock()  # another thread may ask running() meanwhile
 
     def start(self) -> None:
         """Start every worker now; they boot while this process does other work.
@@ -349,7 +347,7 @@ class WorkerPool:
 
     def _started(self) -> None:
         """Take the workers :meth:`start` started (waiting for them); raise what it raised."""
-        with _start_lock:
+        with self._start_lock:
             starting, self._starting = self._starting, None
             if starting is not None:
                 workers, error = starting.result()
