@@ -16,7 +16,6 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from sumo_acc.commands import COMMANDS
-from sumo_acc.commands._common import check_passed
 from sumo_acc.errors import UserInputError
 
 SIGPIPE_EXIT = 128 + 13  # the exit status of a Unix tool killed by SIGPIPE (``... | head``)
@@ -42,19 +41,31 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {_one_line(message)}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``sumo-acc`` parser with one sub-command per entry of :data:`COMMANDS`."""
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The ``sumo-acc`` parser with one sub-command per entry of :data:`COMMANDS`.
+
+    ``only`` names the one command whose arguments are built (the others are listed with their
+    help line but take no arguments): what :func:`main` parses with, so that a command imports
+    no other command's modules (docs/cli.md, "Start-up"); ``""`` builds none (``sumo-acc
+    --help``), ``None`` every command.
+    """
     parser = _Parser(prog="sumo-acc", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for command in COMMANDS:
-        command.add_parser(sub)
-    for p in sub.choices.values():
-        p.add_argument(
-            "--check",
-            action="store_true",
-            help="validate the arguments and the files they name, then exit (run nothing)",
-        )
+        p = sub.add_parser(command.name, help=command.help)
+        if only is None or command.name == only:
+            command.add_arguments(p)
+            p.add_argument(
+                "--check",
+                action="store_true",
+                help="validate the arguments and the files they name, then exit (run nothing)",
+            )
     return parser
+
+
+def _command_named(argv: Sequence[str]) -> str:
+    # The top-level parser has no options but --help, so a command, if any, is the first word.
+    return argv[0] if argv and not argv[0].startswith("-") else ""
 
 
 def _quiet_stdout() -> None:
@@ -67,6 +78,8 @@ def _quiet_stdout() -> None:
 
 def _run(args: argparse.Namespace) -> int:
     if args.check:
+        from sumo_acc.commands._common import check_passed
+
         args.validate(args)
         return check_passed(args)
     from sumo_acc.threads import single_threaded_blas
@@ -104,8 +117,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     the process itself once it has succeeded (:func:`_exit_now`); called with ``argv`` it
     returns.
     """
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else argv
+    args = build_parser(_command_named(words)).parse_args(words)
     try:
         code = _run(args)
         sys.stdout.flush()

@@ -115,3 +115,21 @@ def test_table_com_single_json():
     collapse = json.loads(proc.stdout)["collapse"]
     assert 2.5 <= collapse["collapsed_s"] < collapse["recovered_s"] <= 5.0
     assert collapse["recovered_s"] - collapse["collapsed_s"] == pytest.approx(0.1)
+
+
+def test_the_parser_of_one_command_is_that_command_of_the_whole_parser():
+    from sumo_acc.cli import build_parser
+    from sumo_acc.commands import COMMANDS
+
+    def options(parser, name):
+        sub = next(a for a in parser._actions if a.dest == "command").choices[name]
+        return [(a.dest, tuple(a.option_strings), a.default, a.help) for a in sub._actions]
+
+    whole = build_parser()
+    for command in COMMANDS:
+        assert options(build_parser(command.name), command.name) == options(whole, command.name)
+        assert "--check" in [s for a in options(whole, command.name) for s in a[1]]
+    # Without a command only the names and help lines are built.
+    listed = next(a for a in build_parser("")._actions if a.dest == "command").choices
+    assert sorted(listed) == sorted(c.name for c in COMMANDS)
+    assert all(len(p._actions) == 1 for p in listed.values())  # -h alone

@@ -26,9 +26,8 @@ def check_workers(args: argparse.Namespace) -> None:
         )
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser("batch", help="run a batch file (scenarios x controllers x plants x seeds)")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument("file", type=Path, help="batch definition (.toml)")
     p.add_argument(
         "--workers",

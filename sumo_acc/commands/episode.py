@@ -52,9 +52,8 @@ SUMMARY_KEYS = (
 )
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser("episode", help="run one episode without SUMO (COM or HFM plant)")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument(
         "--x0",
         type=finite_float,

@@ -50,12 +50,8 @@ def trajectory_name(controller: str, v0: float) -> str:
     return f"{controller}_v0_{v0:g}.csv"
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser(
-        "hfm-speeds",
-        help="docs/experiments.md section 4.4: MPC and DRL on the Prius HFM, v0 = 0..25 m/s",
-    )
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument(
         "--v0",
         type=finite_float,

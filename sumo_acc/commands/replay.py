@@ -8,11 +8,8 @@ import tempfile
 from pathlib import Path
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser(
-        "replay", help="replay an episode's fcd output (sumo --sumo-option fcd-output=...)"
-    )
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument("--fcd", required=True, type=Path, help="the episode's fcd output (XML)")
     p.add_argument("--route", required=True, type=Path, help="the episode's route file")
     p.add_argument(

@@ -84,9 +84,8 @@ HORIZON_STUDY = "4.1v"
 HORIZON_TITLE = "MPC horizon threshold under formulation variants (independent MPC)"
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser("reproduce", help="run the paper's experiments and write the report")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument("--out", type=Path, default=Path("results"), help="results folder")
     p.add_argument(
         "--quick",

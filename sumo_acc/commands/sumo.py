@@ -32,9 +32,8 @@ from sumo_acc.plants import PLANTS
 SUMMARY_KEYS = (*EPISODE_KEYS, "collision")
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser("sumo", help="run one episode in a SUMO scenario (route file)")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument(
         "--route", required=True, type=Path, help="route file, e.g. routes/cutin.rou.xml"
     )

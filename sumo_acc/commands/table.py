@@ -38,9 +38,8 @@ _GRID_COLS = (
 )
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command."""
-    p = sub.add_parser("table", help="rebuild a COM table of the paper (computed in this command)")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments (its name and help are in :data:`sumo_acc.commands.COMMANDS`)."""
     p.add_argument("name", choices=("com-single", "com-grid"))
     p.add_argument(
         "--scenario",

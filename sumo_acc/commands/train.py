@@ -19,9 +19,8 @@ from sumo_acc.fileio import check_output_dir
 from sumo_acc.rl.config import SB3_BN_LAYOUTS, TrainConfig  # light: no torch, no SB3
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the sub-command: its own options, then one flag per :class:`TrainConfig` field."""
-    p = sub.add_parser("train", help="train a DRL agent (stable-baselines3) on the COM")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sub-command's arguments: its options, then one flag per :class:`TrainConfig` field."""
     p.add_argument("--out", type=Path, required=True, help="output folder (models, logs)")
     p.add_argument(
         "--backend",

@@ -76,15 +76,13 @@ def test_jax_backend_bad_input_exits_2_before_importing_jax(tmp_path, capsys, ex
 
 
 def test_config_file_with_flags_on_top(tmp_path):
-    import argparse
-
-    from sumo_acc.commands.train import add_parser, config_from_args
+    from sumo_acc.cli import build_parser
+    from sumo_acc.commands.train import config_from_args
     from sumo_acc.rl.config import TrainConfig
 
     path = tmp_path / "train.toml"
     path.write_text('algo = "td3"\ntotal_steps = 500\nhidden = [16, 16]\nseed = 1\n')
-    parser = argparse.ArgumentParser()
-    add_parser(parser.add_subparsers())
+    parser = build_parser("train")
     args = parser.parse_args(["train", "--out", str(tmp_path / "o"), "--config", str(path)])
     assert config_from_args(args) == TrainConfig(
         algo="td3", total_steps=500, hidden=(16, 16), seed=1
