@@ -21,8 +21,8 @@ from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
-from scipy.linalg import lapack
 
+from sumo_acc.controllers._lapack import flapack
 from sumo_acc.model import com_step, delay_split
 from sumo_acc.params import ACCParams
 
@@ -228,6 +228,7 @@ class CondensedProblem:
         # the line search takes care of the step length.
         diag += 1e-12 + 1e-12 * float(diag.max())
         g = grad[free]
+        lapack = flapack()
         chol, info = lapack.dpotrf(h, lower=False, overwrite_a=True, clean=False)
         if info != 0:
             return -g

@@ -28,7 +28,9 @@ import numpy as np
 from llvmlite import ir
 from numba import njit
 from numba.core import types
-from numba.extending import get_cython_function_address, intrinsic, overload, register_jitable
+from numba.extending import intrinsic, overload, register_jitable
+
+from sumo_acc.controllers._lapack import address
 
 # Index = status code returned by the kernels; value = (status text, success).
 STATUS = (
@@ -46,22 +48,17 @@ def _box(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(x, lo), hi)
 
 
-def _address(lib: str, name: str) -> int:
-    """The address of a BLAS/LAPACK routine of scipy's own library (pointer arguments)."""
-    return int(get_cython_function_address(f"scipy.linalg.cython_{lib}", name))
-
-
 # The routines the numpy version reaches through ``@`` and scipy.linalg.lapack, called with the
 # arguments numpy passes, so the dense port's iterates are bitwise those of the numpy code.
 # They are passed to the kernel as arguments (numba would not cache code with a global
 # pointer), as plain addresses: the dispatcher types a tuple of ctypes functions slowly, at
 # every call (longer than a warm-started solve at n = 50), a tuple of integers at once.
 BLAS_LAPACK = (
-    _address("blas", "dgemv"),
-    _address("blas", "ddot"),
-    _address("blas", "dsyrk"),
-    _address("lapack", "dpotrf"),
-    _address("lapack", "dpotrs"),
+    address("blas", "dgemv"),
+    address("blas", "ddot"),
+    address("blas", "dsyrk"),
+    address("lapack", "dpotrf"),
+    address("lapack", "dpotrs"),
 )
 
 
