@@ -5,7 +5,6 @@ from __future__ import annotations
 import functools
 import platform
 import subprocess
-from importlib import metadata
 
 from sumo_acc.paths import project_root
 
@@ -25,6 +24,8 @@ _PACKAGES = (
 @functools.cache
 def versions() -> dict[str, str]:
     """Versions of Python and the libraries that shape results."""
+    from importlib import metadata  # 0.02 s to import: only where a result is recorded
+
     out = {"python": platform.python_version()}
     for name in _PACKAGES:
         try:
