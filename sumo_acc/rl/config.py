@@ -14,7 +14,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 from sumo_acc.errors import UserInputError
-from sumo_acc.params import MAX_SEED, TRAINING_RANGE
+from sumo_acc.model import delay_split
+from sumo_acc.params import MAX_SEED, TRAINING_RANGE, ACCParams
 
 Algo = Literal["ddpg", "td3", "sac"]
 NoiseType = Literal["normal", "ou"]
@@ -203,6 +204,37 @@ def _check_anchor(c: TrainConfig) -> None:
         )
 
 
+# Longest prediction of the Smith-predictor composition [s]: the randomised delays' range.
+MAX_PREDICT_DELAY = 0.4
+
+
+def _check_predict(c: TrainConfig) -> None:
+    """The prediction's delay and what it needs (docs/rl.md, "The HWFET target (ninth stop)")."""
+    d = c.predict_delay
+    if not (math.isfinite(d) and 0 <= d <= MAX_PREDICT_DELAY):
+        raise UserInputError(
+            f"TrainConfig.predict_delay must be in [0, {MAX_PREDICT_DELAY:g}] s, got {d!r}"
+        )
+    if d == 0:
+        return
+    if not (c.init_agent or c.anchor_agent):
+        raise UserInputError(
+            "TrainConfig.predict_delay needs an agent to compose (--init-agent or --anchor-agent)"
+        )
+    need = commands_needed(d, ACCParams.dt)
+    if c.obs_commands < need:
+        raise UserInputError(
+            f"TrainConfig.predict_delay {d!r} s needs the last {need} commands in the "
+            f"observation (--obs-commands >= {need}), got obs_commands {c.obs_commands!r}"
+        )
+
+
+def commands_needed(delay: float, dt: float) -> int:
+    """Commands in flight over ``delay`` [s] (steps of ``dt``): m, one more for a split step."""
+    m, rest = delay_split(delay, dt)
+    return m + (1 if rest > 0 else 0)
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """One training run. Defaults are the paper's DDPG (section 3) plus observation scaling.
@@ -311,6 +343,12 @@ class TrainConfig:
     anchor_width: float = _f(
         0.0, "anchor weight's Gaussian width in the gap error e; 0 = the same everywhere", "m"
     )
+    # The Smith-predictor composition (docs/rl.md, "The HWFET target (ninth stop)"): the
+    # warm-start and anchor agents act on the state predicted over this delay from the commands
+    # in the observation; the default leaves the training as it was.
+    predict_delay: float = _f(
+        0.0, "warm-start/anchor agents act on the state predicted this far ahead; 0 = none", "s"
+    )
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -321,6 +359,7 @@ class TrainConfig:
         self._check_options()
         _check_randomisation(self)
         _check_anchor(self)
+        _check_predict(self)
 
     def _check_choices(self) -> None:
         """The algorithm and the noise type are known ones."""

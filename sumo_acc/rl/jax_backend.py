@@ -50,6 +50,7 @@ from sumo_acc.rl.randomisation import (
     anchor_actor,
     jax_reset,
     jax_step,
+    prediction,
     robust_validation_cost,
     warm_start,
 )
@@ -175,7 +176,7 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
     )
     key = policy.build(jax.random.PRNGKey(config.seed), lambda _: config.actor_lr, config.critic_lr)
     if config.init_agent:
-        warm_start(policy, config.init_agent)
+        warm_start(policy, config.init_agent, prediction(config, params))
     return policy, key
 
 
@@ -737,7 +738,9 @@ def train(
         raise UserInputError(f"cannot resume: no {JAX_STATE} in {out_dir}")
     sched = replace(Schedule.of(config, params), soft_stats=soft_stats)
     policy, key = build_policy(config, params)
-    anchor = anchor_actor(policy, config.anchor_agent) if sched.anchor_weight > 0 else None
+    anchor = None
+    if sched.anchor_weight > 0:
+        anchor = anchor_actor(policy, config.anchor_agent, prediction(config, params))
     carry = initial_carry(policy, key, sched, anchor)
     if resume:
         carry = load_carry(out_dir / JAX_STATE, carry)

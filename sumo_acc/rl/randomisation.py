@@ -209,33 +209,40 @@ def jax_step(
     return x_next, ep._replace(obs=observe(x_next, ep, obs_key, jax, jnp, dom.n_commands))
 
 
-def warm_start(policy: Any, agent: str) -> None:
+def warm_start(policy: Any, agent: str, predict: np.ndarray | None = None) -> None:
     """Start ``policy`` (an :class:`~sumo_acc.rl.jax_policy.ACCJaxPolicy`) from an agent zip.
 
     The actor, the critic and their targets take the agent's weights (the same architecture:
     hidden layers, pinning, reward critic); the optimisers start afresh. The curriculum of the
     robust agent: the nominal agent first, then the randomised domain (docs/rl.md). An agent
     without the commands in its observation starts a policy with them: their first-layer
-    weights are zero, so the warm-started networks compute the agent's own functions.
+    weights are zero, so the warm-started networks compute the agent's own functions; with
+    ``predict`` (:func:`predictor`) they compute them on the predicted state instead.
     """
     a, q = policy.actor_state, policy.qf_state
-    trees = _agent_trees(policy, agent, "init_agent")
+    trees = _agent_trees(policy, agent, "init_agent", predict)
     policy.actor_state = a.replace(params=trees["actor"], target_params=trees["actor_target"])
     policy.qf_state = q.replace(params=trees["qf"], target_params=trees["qf_target"])
 
 
-def anchor_actor(policy: Any, agent: str) -> Any:
+def anchor_actor(policy: Any, agent: str, predict: np.ndarray | None = None) -> Any:
     """The actor parameters of ``agent`` in ``policy``'s architecture (the anchor's network).
 
     As for :func:`warm_start`: an agent without commands gets zero weights on them, so the
     anchor computes the agent's action on [e, e_v, a] (docs/rl.md, "A robust agent anchored to
-    the nominal one").
+    the nominal one"); with ``predict`` (:func:`predictor`) on the predicted state.
     """
-    return _agent_trees(policy, agent, "anchor_agent")["actor"]
+    return _agent_trees(policy, agent, "anchor_agent", predict)["actor"]
 
 
-def _agent_trees(policy: Any, agent: str, field: str) -> dict[str, Any]:
-    """The four JAX trees of an agent zip, shaped as ``policy``'s (its inputs widened)."""
+def _agent_trees(
+    policy: Any, agent: str, field: str, predict: np.ndarray | None = None
+) -> dict[str, Any]:
+    """The four JAX trees of an agent zip, shaped as ``policy``'s (its inputs widened).
+
+    With ``predict`` (the (3, 3 + K) map of :func:`predictor`) every network reads the
+    predicted state: its first layer's state rows become ``predict.T @ rows``.
+    """
     from sumo_acc.controllers.drl import load_policy
     from sumo_acc.rl.jax_policy import from_sb3
 
@@ -243,7 +250,76 @@ def _agent_trees(policy: Any, agent: str, field: str) -> dict[str, Any]:
     template = {"actor": a.params, "actor_target": a.target_params}
     template |= {"qf": q.params, "qf_target": q.target_params}
     trees = from_sb3(load_policy(Path(agent)), template)
-    return {k: _widen_inputs(trees[k], template[k], agent, field) for k in trees}
+    wide = {k: _widen_inputs(trees[k], template[k], agent, field) for k in trees}
+    if predict is None:
+        return wide
+    for k in trees:
+        _check_narrow(trees[k], agent, field)
+    return {k: _predicted_inputs(wide[k], predict) for k in wide}
+
+
+def _check_narrow(tree: Any, agent: str, field: str) -> None:
+    """Only an agent on [e, e_v, a] composes with the predictor (its commands would be lost)."""
+    kernel = tree["params"]["mu" if "mu" in tree["params"] else "qf0"]["l0"]["kernel"]
+    if kernel.shape[0] != (3 if "mu" in tree["params"] else 4):
+        raise UserInputError(
+            f"TrainConfig.{field}: predict_delay composes an agent on [e, e_v, a] only; "
+            f"{agent} reads {kernel.shape[0]} inputs"
+        )
+
+
+def _predicted_inputs(tree: Any, predict: np.ndarray) -> Any:
+    """``tree`` whose first layers read the predicted state: rows ``predict.T @ rows[:3]``.
+
+    The rows after the observation's (the critic's action input) are kept.
+    """
+    import jax.numpy as jnp
+
+    n = predict.shape[1]
+    m = jnp.asarray(predict.T, jnp.float32)
+    out = {"params": dict(tree["params"])}
+    for name, layers in tree["params"].items():
+        kernel = layers["l0"]["kernel"]
+        rows = jnp.concatenate([m @ kernel[:3], kernel[n:]], axis=0)
+        out["params"][name] = {**layers, "l0": {**layers["l0"], "kernel": rows}}
+    return out
+
+
+def predicted_state(obs: np.ndarray, delay: float, params: ACCParams) -> np.ndarray:
+    """The COM state [e, e_v, a] (3, n) when a command sent now starts to act [m, m/s, m/s^2].
+
+    ``obs`` (3 + K, n) is [e, e_v, a] and the last K commands sent, oldest first; the delayed
+    COM of :func:`delayed_step` (the command m steps old over a step, the one m + 1 old over
+    its first r s) runs ``delay`` = m dt + r s ahead on those commands, lead at constant speed:
+    a Smith predictor (docs/rl.md, "The HWFET target (ninth stop)").
+    """
+    x = np.array(obs[:3], dtype=float)
+    sent = np.asarray(obs[3:], dtype=float)[::-1]  # newest first
+    m, r = delay_split(delay, params.dt)
+    for j in range(m):
+        if r > 0:
+            x = com_step(x, sent[m - j], params, 0.0, h=r)
+        x = com_step(x, sent[m - 1 - j], params, 0.0, h=params.dt - r)
+    return com_step(x, sent[0], params, 0.0, h=r) if r > 0 else x
+
+
+def predictor(delay: float, scale: tuple[float, ...], params: ACCParams) -> np.ndarray:
+    """:func:`predicted_state` as a map (3, 3 + K) of scaled observations to the scaled state.
+
+    The COM is linear, so the prediction is ``P obs``; on the networks' inputs (observations
+    divided by ``scale``, ``TrainConfig.full_obs_scale``) it is ``diag(1 / scale[:3]) P
+    diag(scale)``.
+    """
+    s = np.asarray(scale, dtype=float)
+    p = predicted_state(np.eye(s.size), delay, params)
+    return p * s[None, :] / s[:3, None]
+
+
+def prediction(config: Any, params: ACCParams) -> np.ndarray | None:
+    """The run's :func:`predictor` (``config.predict_delay`` > 0), else None (no composition)."""
+    if config.predict_delay <= 0:
+        return None
+    return predictor(config.predict_delay, config.full_obs_scale, params)
 
 
 def _widen_inputs(tree: Any, template: Any, agent: str, field: str = "init_agent") -> Any:
