@@ -224,8 +224,8 @@ def _check_predict(c: TrainConfig) -> None:
     need = commands_needed(d, ACCParams.dt)
     if c.obs_commands < need:
         raise UserInputError(
-            f"TrainConfig.predict_delay {d!r} s needs the last {need} commands in the "
-            f"observation (--obs-commands >= {need}), got obs_commands {c.obs_commands!r}"
+            f"TrainConfig.predict_delay {d!r} s reads the {need} commands in flight: needs "
+            f"obs_commands >= {need} (--obs-commands), got {c.obs_commands!r}"
         )
 
 
