@@ -24,6 +24,8 @@ SHIPPED = (
     "--noise-std 0.2 --policy-avg 0.9998 --pin-equilibrium --reward-critic"
 ).split()
 
+FT = ["--init-agent", "agents/ddpg_com.zip", "--actor-lr", "5e-5"]
+
 # recipe name -> flags given after the shipped ones (a later flag overrides an earlier one)
 RECIPES: dict[str, list[str]] = {
     "shipped": [],
@@ -32,7 +34,14 @@ RECIPES: dict[str, list[str]] = {
     "g995avg9999": ["--gamma", "0.995", "--policy-avg", "0.9999"],
     "batch1024": ["--batch-size", "1024"],
     # polish the shipped agent: its actor, critic and targets, then small actor steps
-    "ft": ["--init-agent", "agents/ddpg_com.zip", "--actor-lr", "5e-5"],
+    "ft": FT,
+    # ninth stop (docs/rl.md): the fine-tune from initial states reaching the cut-in grid's box
+    # (e down to -20 m), with TD3's target smoothing, four times the mini-batch
+    "ftwide": [*FT, "--init-e", "-20", "5"],
+    "fttd3": [*FT, "--target-noise", "0.5"],
+    "ftb1024": [*FT, "--batch-size", "1024"],
+    "ftwidetd3": [*FT, "--init-e", "-20", "5", "--target-noise", "0.5"],
+    "ftwideb1024": [*FT, "--init-e", "-20", "5", "--batch-size", "1024"],
 }
 
 

@@ -54,6 +54,8 @@ def validate(args: argparse.Namespace) -> TrainConfig:
             f"--bn-layout {config.bn_layout} / --bn-td {config.bn_td} need --backend jax "
             f"(the sb3 backend has --bn-layout {' / '.join(SB3_BN_LAYOUTS)}, --bn-td replay)"
         )
+    elif config.target_noise > 0:  # docs/rl.md, "Ninth stop"
+        raise UserInputError("--target-noise needs --backend jax")
     elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
         raise UserInputError(
             "--rand-*, --init-e, --init-agent, --obs-commands, --delay-curriculum, "

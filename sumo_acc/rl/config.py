@@ -203,6 +203,23 @@ def _check_anchor(c: TrainConfig) -> None:
         )
 
 
+# Largest target-policy noise std [m/s^2]: the width of the command range of any vehicle here.
+MAX_TARGET_NOISE = 40.0
+
+
+def _check_target_noise(c: TrainConfig) -> None:
+    """TD3's target smoothing: a std in [0, 40] m/s^2, on the jax backend's DDPG without BN."""
+    sigma = c.target_noise
+    if not (math.isfinite(sigma) and 0 <= sigma <= MAX_TARGET_NOISE):
+        raise UserInputError(
+            f"TrainConfig.target_noise must be in [0, {MAX_TARGET_NOISE:g}] m/s^2, got {sigma!r}"
+        )
+    if sigma > 0 and (c.algo != "ddpg" or c.use_batch_norm):
+        raise UserInputError(
+            "TrainConfig.target_noise needs ddpg without batch norm (add --no-batch-norm)"
+        )
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """One training run. Defaults are the paper's DDPG (section 3) plus observation scaling.
@@ -311,6 +328,11 @@ class TrainConfig:
     anchor_width: float = _f(
         0.0, "anchor weight's Gaussian width in the gap error e; 0 = the same everywhere", "m"
     )
+    # TD3's target policy smoothing (docs/rl.md, "Ninth stop"): noise on the target actor's
+    # command in the critic's target, clipped at TD3's 2.5 stds; the default 0 is DDPG's target.
+    target_noise: float = _f(
+        0.0, "std of the target actor's command noise (TD3 smoothing); 0 = off (jax)", "m/s^2"
+    )
 
     def __post_init__(self) -> None:
         self._check_choices()
@@ -321,6 +343,7 @@ class TrainConfig:
         self._check_options()
         _check_randomisation(self)
         _check_anchor(self)
+        _check_target_noise(self)
 
     def _check_choices(self) -> None:
         """The algorithm and the noise type are known ones."""

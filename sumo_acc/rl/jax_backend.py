@@ -56,6 +56,8 @@ from sumo_acc.rl.randomisation import (
 
 # DDPG as SB3 and SBX define it: target-policy noise of 0.1 clipped to 0, i.e. none.
 TARGET_NOISE, TARGET_NOISE_CLIP = 0.1, 0.0
+# TD3's clip of its target-policy noise, in stds (Fujimoto et al. 2018: 0.5 at a std of 0.2).
+TD3_CLIP_STDS = 2.5
 
 
 class Replay(NamedTuple):
@@ -117,6 +119,7 @@ class Schedule:
     actor_from: int = 0  # transitions before which the actor's learning rate is 0 (0: none)
     anchor_weight: float = 0.0  # of the anchor term in the actor loss (0: SBX's loss)
     anchor_width: float = 0.0  # [m] its Gaussian width in e (0: the same weight everywhere)
+    target_noise: float = 0.0  # TD3 target smoothing std [action units] (0: DDPG's target)
 
     @classmethod
     def of(cls, config: TrainConfig, params: ACCParams) -> Schedule:
@@ -154,6 +157,7 @@ class Schedule:
             anchor_weight=config.anchor_weight if config.anchor_agent else 0.0,
             anchor_width=config.anchor_width,
             bn_td=config.bn_td,
+            target_noise=config.target_noise * 2.0 / (params.u_max - params.u_min),
         )
 
 
@@ -283,6 +287,17 @@ def anchored_update_actor(
     return actor.apply_gradients(grads=grads), loss
 
 
+def target_smoothing(sigma: float) -> tuple[float, float]:
+    """(std, clip) of the target-policy noise [action units]: DDPG's none, or TD3's at ``sigma``.
+
+    docs/rl.md, "Ninth stop": TD3's smoothing of the critic's target, Q'(s', clip(mu'(s') +
+    clip(sigma N(0, 1), -c, c), -1, 1)) with c = TD3_CLIP_STDS sigma.
+    """
+    if sigma <= 0:
+        return TARGET_NOISE, TARGET_NOISE_CLIP
+    return sigma, TD3_CLIP_STDS * sigma
+
+
 def ddpg_update(
     actor: RLTrainState,
     critic: RLTrainState,
@@ -291,14 +306,17 @@ def ddpg_update(
     tau: float,
     key: jax.Array,
     anchor: Anchor | None = None,
+    target_noise: float = 0.0,
 ) -> tuple[RLTrainState, RLTrainState, jax.Array, jax.Array]:
     """One DDPG update, SBX's functions in SB3's order: critic, actor, then both targets.
 
     Returns the new states, (SBX critic loss, actor loss) and the key. SBX's critic loss is
     ``0.5 * MSE``, half SB3's ``MSE``; Adam's step does not depend on that factor (to ``eps``).
-    With ``anchor`` the actor's step is :func:`anchored_update_actor`'s instead of SBX's.
+    With ``anchor`` the actor's step is :func:`anchored_update_actor`'s instead of SBX's; with
+    ``target_noise`` [action units] the critic's target is TD3's (:func:`target_smoothing`).
     """
     n = batch.rew.shape[0]
+    noise, clip = target_smoothing(target_noise)
     critic, critic_loss, key = SBXDDPG.update_critic(
         actor,
         critic,
@@ -308,8 +326,8 @@ def ddpg_update(
         batch.rew,
         jnp.zeros((n,), jnp.float32),
         jnp.full((n,), gamma, jnp.float32),
-        TARGET_NOISE,
-        TARGET_NOISE_CLIP,
+        noise,
+        clip,
         key,
     )
     if anchor is None:
@@ -336,7 +354,7 @@ def gradient_step(c: Carry, sched: Schedule, key: jax.Array) -> Carry:
         if sched.anchor_weight > 0:  # docs/rl.md, "A robust agent anchored to the nominal one"
             anchor = Anchor(c.anchor, sched.anchor_weight, sched.anchor_width)
         actor, critic, losses, _ = ddpg_update(
-            c.actor, c.critic, batch, sched.gamma, sched.tau, key, anchor
+            c.actor, c.critic, batch, sched.gamma, sched.tau, key, anchor, sched.target_noise
         )
     return c._replace(
         actor=actor, critic=critic, losses=c.losses + losses, n_updates=c.n_updates + 1
