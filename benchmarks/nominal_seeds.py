@@ -42,6 +42,12 @@ RECIPES: dict[str, list[str]] = {
     "ftb1024": [*FT, "--batch-size", "1024"],
     "ftwidetd3": [*FT, "--init-e", "-20", "5", "--target-noise", "0.5"],
     "ftwideb1024": [*FT, "--init-e", "-20", "5", "--batch-size", "1024"],
+    # ... and, against the live actor's run-away in the first thousands of transitions: the
+    # actor held while the critic learns the wide states, a slower critic, a slower actor
+    "ftwidehold": [*FT, "--init-e", "-20", "5", "--hold-actor", "2000"],
+    "ftwideclr": [*FT, "--init-e", "-20", "5", "--critic-lr", "2e-4"],
+    "ftwidealr": [*FT, "--init-e", "-20", "5", "--actor-lr", "2e-5"],
+    "ftwideslow": [*FT, "--init-e", "-20", "5", "--critic-lr", "2e-4", "--actor-lr", "2e-5"],
 }
 
 
