@@ -15,21 +15,31 @@ episodes of ``com_episode_costs`` against IPO), beside each ingredient's own fig
 
 ``--out`` writes the greedy soup as an agent file (the SB3 zip with every network of the policy
 averaged, the first ingredient's optimiser state and spaces, and its numpy actor beside it) and
-``<out>.json`` with the ingredients, their weights and every figure printed.
+``<out>.soup.json`` with the ingredients and every figure printed. ``--ship NAME`` writes it as
+``agents/NAME.zip`` with the files ``scripts/ship_agent.py`` writes (its functions: the test
+figures with the DRL controller in the loop, the metadata, the training curve of the
+ingredients' runs), the metadata's run being the best ingredient's and ``soup`` listing all.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import importlib.util
 import json
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from sumo_acc.controllers.drl import load_policy, numpy_actor, save_numpy_actor
+from sumo_acc.controllers.drl import load_actor, load_policy, numpy_actor, save_numpy_actor
 from sumo_acc.params import GRIDS
-from sumo_acc.rl.evaluation import com_episode_costs, selection_figures, selection_states
+from sumo_acc.paths import data_dir
+from sumo_acc.rl.evaluation import (
+    com_episode_costs,
+    selection_figures,
+    selection_states,
+    validation_states,
+)
 from sumo_acc.rl.reference import increase_pct, ipo_costs
 from sumo_acc.threads import single_threaded_blas
 
@@ -131,6 +141,62 @@ def ingredients(rows_csv: Path, runs: Sequence[str]) -> list[dict[str, Any]]:
     return sorted(picks, key=lambda r: float(r["sel_score"]))
 
 
+def _ship_agent() -> Any:
+    """scripts/ship_agent.py as a module (a script, not part of the package)."""
+    path = Path(__file__).resolve().parents[1] / "scripts" / "ship_agent.py"
+    spec = importlib.util.spec_from_file_location("ship_agent", path)
+    module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+    spec.loader.exec_module(module)  # type: ignore[union-attr]
+    return module
+
+
+def ship(name: str, soup: Sequence[Path], record: dict[str, Any], args: Any) -> dict[str, Any]:
+    """``agents/NAME.*`` of the soup, as ``scripts/ship_agent.py`` writes an agent's files.
+
+    The metadata's ``training_run`` is the best ingredient's run, at the latest ingredient's
+    step (the soup needs every ingredient up to its own step); ``soup`` holds every ingredient.
+    """
+    from sumo_acc.report import training
+
+    tool = _ship_agent()
+    runs = [tool.summarise_run(Path(p).parents[1]) for p in soup]
+    agent = data_dir("agents") / f"{name}.zip"
+    write_soup(soup, agent)
+    steps = [int(Path(p).stem.split("_")[0]) for p in soup]
+    walls = [
+        next(
+            float(r["wall_s"]) for r in tool._eval_rows(Path(p).parents[1]) if int(r["steps"]) == k
+        )
+        for p, k in zip(soup, steps, strict=True)
+    ]
+    val20 = float(com_episode_costs(load_actor(agent), validation_states()).mean())
+    chosen = {
+        **runs[0],
+        "best_val_cost": val20,  # the training's validation states, as ship_agent's --select grids
+        "best_step": max(steps),
+        "wall_s_at_best": sum(walls),  # every ingredient's training up to its snapshot [s]
+        "agent_file": str(agent),
+        "selection": {
+            **{k[4:]: v for k, v in record["greedy"].items() if k[:4] == "sel_"},
+            "snapshot": f"greedy soup of {len(soup)}",
+        },
+    }
+    with single_threaded_blas():
+        figures, eval_s = tool.test_figures(agent, args.ipo_cache)
+    meta_args = argparse.Namespace(
+        name=name, select="grids", ipo_cache=args.ipo_cache, command=args.command
+    )
+    meta = tool.metadata(meta_args, runs, chosen, figures, eval_s)
+    meta["soup"] = record
+    agent.with_suffix(".json").write_text(json.dumps(meta, indent=2))
+    (agent.parent / f"{name}_per_state.json").write_text(json.dumps(figures, indent=1))
+    curve = [*map(str, sorted({Path(p).parents[1] for p in soup})), "--out"]
+    training.main(
+        [*curve, str(agent.parent / f"{name}_training.png"), "--ipo-cache", str(args.ipo_cache)]
+    )
+    return dict(meta["test"])
+
+
 def _line(label: str, figs: dict[str, float]) -> str:
     return (
         f"  {label:34s} sel {figs['sel_score']:+6.2f}  normal {figs['normal']:+6.2f}  "
@@ -148,6 +214,8 @@ def main(argv: list[str] | None = None) -> None:
         "--selection-ipo-cache", type=Path, default=Path("agents/selection_ipo_reference.json")
     )
     ap.add_argument("--out", type=Path, default=None, help="write the greedy soup here (.zip)")
+    ap.add_argument("--ship", default="", help="ship the greedy soup as agents/NAME.zip")
+    ap.add_argument("--command", default="", help="the command lines that produced the runs")
     args = ap.parse_args(argv)
     picks = ingredients(args.rows, args.runs)
     paths = [Path(r["path"]) for r in picks]
@@ -175,6 +243,9 @@ def main(argv: list[str] | None = None) -> None:
     if args.out:
         write_soup(soup, args.out)
         args.out.with_suffix(".soup.json").write_text(json.dumps(record, indent=2))
+    if args.ship:
+        test = ship(args.ship, soup, record, args)
+        print(json.dumps({k: v.get("vs_ipo_pct") for k, v in test.items() if "vs_ipo_pct" in v}))
     print(json.dumps({"greedy": greedy, "uniform": uniform, "n_greedy": len(soup)}))
 
 

@@ -33,6 +33,7 @@ AGENTS: tuple[AgentEntry, ...] = (
     AgentEntry("ddpg_paper", "paper recipe (batch norm, joint-batch TD)"),
     AgentEntry("ddpg_robust", "robust"),
     AgentEntry("ddpg_ft", "ddpg_com fine-tuned, grid-box selection"),
+    AgentEntry("ddpg_nom", "ddpg_com fine-tuned from wide states, greedy soup of 3 seeds"),
 )
 DEFAULT_AGENT = "ddpg_com"  # what ``--controller drl`` without ``--agent`` loads
 
