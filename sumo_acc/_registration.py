@@ -1,10 +1,10 @@
 """Gymnasium registration by string entry point (nothing is imported until ``gym.make``).
 
-``import sumo_acc`` registers the environments without importing gymnasium itself (about
-0.15 s, most of a command's start-up): if gymnasium is loaded already they are registered at
-once, else when it is first imported, by a one-shot import hook (docs/environments.md,
-"Registration"). Either way ``import sumo_acc; gymnasium.make("sumo_acc/CarFollowing-v0")``
-works, in either import order.
+``import sumo_acc`` registers the environments without importing gymnasium itself (with numpy,
+most of a command's start-up; docs/cli.md, "Start-up"): if gymnasium is loaded already they
+are registered at once, else when it is first imported, by a one-shot import hook
+(docs/environments.md, "Registration"). Either way, and in either import order,
+``import sumo_acc; gymnasium.make("sumo_acc/CarFollowing-v0")`` works.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ def register_envs() -> None:
             gym.register(id=env_id, entry_point=entry_point, max_episode_steps=EPISODE_STEPS)
 
 
-# Duck-typed finder and loader: importlib.abc alone costs 0.01 s of start-up to import.
+# Duck-typed finder and loader: importing importlib.abc would add to the start-up it saves.
 class _RegisteringLoader:
     """gymnasium's own loader, then :func:`register_envs` once the package has executed."""
 

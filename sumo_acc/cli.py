@@ -20,8 +20,10 @@ from sumo_acc.errors import UserInputError
 
 SIGPIPE_EXIT = 128 + 13  # the exit status of a Unix tool killed by SIGPIPE (``... | head``)
 
-# Commands load SciPy, torch, ... only when they run, after the BLAS limit below is entered;
-# threadpoolctl limits only the pools already loaded, so the late ones read it from these.
+# One BLAS thread per process, as sumo_acc.threads explains. threadpoolctl limits only the pools
+# already loaded; the libraries loaded later (numpy while the parser is built, SciPy and torch
+# when a command runs) read these at load, and OpenBLAS then starts no thread pool at all
+# (a large part of numpy's import: docs/cli.md, "Start-up").
 _THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
@@ -84,8 +86,6 @@ def _run(args: argparse.Namespace) -> int:
         return check_passed(args)
     from sumo_acc.threads import single_threaded_blas
 
-    for name in _THREAD_ENV:  # one BLAS thread per process, as sumo_acc.threads explains
-        os.environ[name] = "1"
     with single_threaded_blas():
         return int(args.run(args) or 0)
 
@@ -117,6 +117,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     the process itself once it has succeeded (:func:`_exit_now`); called with ``argv`` it
     returns.
     """
+    for name in _THREAD_ENV:  # before anything imports numpy
+        os.environ[name] = "1"
     words = sys.argv[1:] if argv is None else argv
     args = build_parser(_command_named(words)).parse_args(words)
     try:

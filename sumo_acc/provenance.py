@@ -24,7 +24,9 @@ _PACKAGES = (
 @functools.cache
 def versions() -> dict[str, str]:
     """Versions of Python and the libraries that shape results."""
-    from importlib import metadata  # 0.02 s to import: only where a result is recorded
+    from importlib import (
+        metadata,
+    )  # slow to import (email parsing): only where a result is recorded
 
     out = {"python": platform.python_version()}
     for name in _PACKAGES:

@@ -1,7 +1,7 @@
 """scipy's BLAS and LAPACK without importing the package ``scipy.linalg``.
 
-Importing ``scipy.linalg`` costs about 0.2 s (its array-API layer imports numpy.f2py and
-numpy.testing), most of an MPC episode's start-up (docs/cli.md, "Start-up"). The routines the
+Importing ``scipy.linalg`` (its array-API layer imports numpy.f2py and numpy.testing) was most
+of an MPC episode's start-up (docs/cli.md, "Start-up"). The routines the
 MPC's Newton solver calls live in extension modules of scipy that load alone in milliseconds:
 
 - ``scipy.linalg._flapack``, the f2py wrappers that ``scipy.linalg.lapack`` re-exports (the
