@@ -16,7 +16,11 @@ from sumo_acc.commands._common import dump_json
 from sumo_acc.configs import add_flags, from_flags, from_mapping
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_dir
-from sumo_acc.rl.config import SB3_BN_LAYOUTS, TrainConfig  # light: no torch, no SB3
+from sumo_acc.rl.config import (  # light: no torch, no SB3
+    SB3_BN_LAYOUTS,
+    TrainConfig,
+    jax_only_bn_fields,
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -53,6 +57,11 @@ def validate(args: argparse.Namespace) -> TrainConfig:
         raise UserInputError(  # docs/rl.md, "Why the critic runs away (eighth stop)"
             f"--bn-layout {config.bn_layout} / --bn-td {config.bn_td} need --backend jax "
             f"(the sb3 backend has --bn-layout {' / '.join(SB3_BN_LAYOUTS)}, --bn-td replay)"
+        )
+    elif jax_only_bn_fields(config):  # docs/rl.md, "Batch renormalisation and wider critics"
+        flags = " / ".join("--" + f.replace("_", "-") for f in jax_only_bn_fields(config))
+        raise UserInputError(
+            f"{flags} need --backend jax (the sb3 backend has torch's BatchNorm1d)"
         )
     elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
         raise UserInputError(

@@ -102,6 +102,55 @@ def _check_bounds(c: TrainConfig) -> None:
         raise UserInputError(f"TrainConfig.obs_scale must be at most 1e6, got {c.obs_scale!r}")
 
 
+DEFAULT_BN_MOMENTUM = 0.1  # torch's BatchNorm1d, the SB3 backend's [-]
+PLAIN_BN_CLIPS = (1.0, 0.0)  # batch renorm's r_max, d_max that make it plain batch norm [-]
+# Batch renorm's largest clips (Ioffe 2017 relaxes to r_max 3, d_max 5) and warm-up (updates).
+MAX_RENORM_CLIP, MAX_RENORM_WARMUP = 1e3, 1_000_000_000
+
+
+def _check_bn_options(c: TrainConfig) -> None:
+    """BN momentum, batch renorm and the critic's widths (docs/rl.md, "... (ninth stop)")."""
+    if not (math.isfinite(c.bn_momentum) and 0 < c.bn_momentum <= 1):
+        raise UserInputError(f"TrainConfig.bn_momentum must be in (0, 1], got {c.bn_momentum!r}")
+    clips = c.bn_renorm
+    ok = len(clips) == 2 and all(math.isfinite(v) for v in clips)
+    if not (ok and 1 <= clips[0] <= MAX_RENORM_CLIP and 0 <= clips[1] <= MAX_RENORM_CLIP):
+        raise UserInputError(
+            f"TrainConfig.bn_renorm must be R_MAX D_MAX with 1 <= R_MAX <= {MAX_RENORM_CLIP:g} "
+            f"and 0 <= D_MAX <= {MAX_RENORM_CLIP:g}, got {clips!r}"
+        )
+    w = c.bn_renorm_warmup
+    if not (isinstance(w, int) and not isinstance(w, bool) and 0 <= w <= MAX_RENORM_WARMUP):
+        raise UserInputError(
+            f"TrainConfig.bn_renorm_warmup must be an integer in [0, {MAX_RENORM_WARMUP:,}], "
+            f"got {w!r}"
+        )
+    widths = c.critic_hidden
+    if any(not (isinstance(h, int) and 1 <= h <= MAX_WIDTH) for h in widths) or (
+        len(widths) > MAX_LAYERS
+    ):
+        raise UserInputError(
+            f"TrainConfig.critic_hidden: at most {MAX_LAYERS} layers of 1 to {MAX_WIDTH} units, "
+            f"got {widths!r}"
+        )
+    bn_only = [f for f in jax_only_bn_fields(c) if f != "critic_hidden"]
+    if bn_only and not c.use_batch_norm:
+        raise UserInputError(
+            f"TrainConfig.{' / '.join(bn_only)}: only with batch norm (drop --no-batch-norm)"
+        )
+
+
+def jax_only_bn_fields(c: TrainConfig) -> list[str]:
+    """The fields of :func:`_check_bn_options` off their defaults (the sb3 backend has none)."""
+    defaults = {
+        "bn_momentum": DEFAULT_BN_MOMENTUM,
+        "bn_renorm": PLAIN_BN_CLIPS,
+        "bn_renorm_warmup": 0,
+        "critic_hidden": (),
+    }
+    return [name for name, value in defaults.items() if getattr(c, name) != value]
+
+
 RANGE_FIELDS = ("rand_delay", "rand_tau", "rand_noise", "init_e")
 # Largest randomised delay [s] and lag [s], gap error [m]: the study's delays end at 0.4 s.
 MAX_RAND_DELAY, MAX_RAND_TAU, MAX_INIT_E = 1.0, 10.0, 100.0
@@ -257,6 +306,20 @@ class TrainConfig:
         "online / separate (replay batch, Q(s', a') from the online critic in eval mode / in "
         "train mode on the (s', a') batch; jax backend)",
     )
+    # Batch renormalisation and a critic of its own width (docs/rl.md, "Batch renormalisation
+    # and wider critics (ninth stop)"; jax backend): the defaults leave the training as it was.
+    bn_momentum: float = _f(
+        DEFAULT_BN_MOMENTUM, "rate of the BN running statistics per update (jax backend)", "-"
+    )
+    bn_renorm: tuple[float, float] = _f(
+        PLAIN_BN_CLIPS,
+        "batch renorm's clips R_MAX D_MAX of r and d; 1 0 = plain BN (jax backend)",
+        "-",
+    )
+    bn_renorm_warmup: int = _f(0, "updates of plain BN before batch renorm (jax backend)", "-")
+    critic_hidden: tuple[int, ...] = _f(
+        (), "the critic's ReLU units per hidden layer; none given = --hidden (jax backend)"
+    )
     obs_scale: tuple[float, float, float] = _f(
         DEFAULT_OBS_SCALE, "observation scales E EV A", "m, m/s, m/s^2"
     )
@@ -321,6 +384,7 @@ class TrainConfig:
         self._check_options()
         _check_randomisation(self)
         _check_anchor(self)
+        _check_bn_options(self)
 
     def _check_choices(self) -> None:
         """The algorithm and the noise type are known ones."""
@@ -433,6 +497,13 @@ class TrainConfig:
         return (*self.obs_scale, *(self.obs_scale[2],) * self.obs_commands)
 
     @property
+    def net_arch(self) -> list[int] | dict[str, list[int]]:
+        """SB3's / SBX's ``net_arch``: the shared widths, or the actor's and the critic's."""
+        if not self.critic_hidden:
+            return list(self.hidden)
+        return {"pi": list(self.hidden), "qf": list(self.critic_hidden)}
+
+    @property
     def use_batch_norm(self) -> bool:
         """Whether the policy has batch norm (resolves the ``None`` default)."""
         return (self.algo != "sac") if self.batch_norm is None else bool(self.batch_norm)
@@ -442,6 +513,8 @@ class TrainConfig:
         out = asdict(self)
         out["hidden"] = list(self.hidden)
         out["obs_scale"] = list(self.obs_scale)
+        out["critic_hidden"] = list(self.critic_hidden)
+        out["bn_renorm"] = list(self.bn_renorm)
         for key in RANGE_FIELDS:
             out[key] = list(getattr(self, key))
         out["batch_norm"] = self.use_batch_norm
@@ -454,7 +527,7 @@ class TrainConfig:
         # files written before the field existed had batch norm after every hidden layer
         data.setdefault("bn_layout", "all")
         data.setdefault("bn_td", "replay")
-        for key in ("hidden", "obs_scale", *RANGE_FIELDS):
+        for key in ("hidden", "obs_scale", "critic_hidden", "bn_renorm", *RANGE_FIELDS):
             if key in data:
                 data[key] = tuple(data[key])
         try:

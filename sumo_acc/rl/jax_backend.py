@@ -42,7 +42,7 @@ from sbx.common.type_aliases import RLTrainState
 from sumo_acc.errors import UserInputError
 from sumo_acc.params import ACCParams
 from sumo_acc.rl import jax_env
-from sumo_acc.rl.config import TrainConfig
+from sumo_acc.rl.config import PLAIN_BN_CLIPS, TrainConfig
 from sumo_acc.rl.jax_policy import ACCJaxPolicy, set_learning_rate
 from sumo_acc.rl.jax_train import check_config
 from sumo_acc.rl.randomisation import (
@@ -164,7 +164,7 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
         env.observation_space,
         env.action_space,
         lambda _: config.actor_lr,
-        net_arch=list(config.hidden),
+        net_arch=config.net_arch,
         n_critics=1,
         obs_scale=config.full_obs_scale,
         pin_action=params.u_to_action(0.0) if config.pin_equilibrium else None,
@@ -172,11 +172,21 @@ def build_policy(config: TrainConfig, params: ACCParams) -> tuple[ACCJaxPolicy, 
         reward_params=params if config.reward_critic else None,
         batch_norm=config.use_batch_norm,
         bn_layout=config.bn_layout,
+        bn_options=bn_options(config),
     )
     key = policy.build(jax.random.PRNGKey(config.seed), lambda _: config.actor_lr, config.critic_lr)
     if config.init_agent:
         warm_start(policy, config.init_agent)
     return policy, key
+
+
+def bn_options(config: TrainConfig) -> Any:
+    """The BN layers' :class:`sumo_acc.rl.jax_bn.BNOptions` of ``config`` (ninth stop)."""
+    from sumo_acc.rl.jax_bn import BNOptions
+
+    r_max, d_max = config.bn_renorm
+    renorm = config.bn_renorm != PLAIN_BN_CLIPS  # clips 1 0 are plain batch norm
+    return BNOptions(config.bn_momentum, renorm, r_max, d_max, config.bn_renorm_warmup)
 
 
 def training_env(config: TrainConfig, params: ACCParams) -> Any:
@@ -572,7 +582,10 @@ class Run:
 
             self.env.close()
             self.env = DummyVecEnv([lambda: training_env(config, params)])
-        self.sb3 = build_model(config, self.env, params)
+        # the critic's own widths (TrainConfig.critic_hidden) as SB3's net_arch dict
+        self.sb3 = build_model(
+            config, self.env, params, policy_overrides={"net_arch": config.net_arch}
+        )
         self.best = float(prior.get("best_val_cost", float("inf")))
         self.best_step = int(prior.get("best_step", -1))
         self.wall_before = float(prior.get("wall_s", 0.0))

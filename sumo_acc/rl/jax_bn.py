@@ -17,6 +17,13 @@ after each hidden ``Linear`` of actor and critic, Linear -> BN -> ReLU) and its 
   running statistics copied (SB3's ``polyak_update(..., 1.0)``), or soft-updated with ``tau``
   too (``soft_stats``, the candidate of "The other candidates, measured").
 * Rollouts and validation call the nets without ``train``: eval mode, as SB3's ``predict``.
+* :class:`BNOptions` (``TrainConfig.bn_momentum``, ``bn_renorm``, ``bn_renorm_warmup``) gives
+  every BN layer its running statistics' rate and, off by default, batch renormalisation
+  (Ioffe 2017, as CrossQ uses it; docs/rl.md, "Batch renormalisation and wider critics (ninth
+  stop)"): in train mode ``(x - mu_B) / sigma_B * r + d``, ``r = sigma_B / sigma`` clipped to
+  ``[1 / r_max, r_max]`` and ``d = (mu_B - mu) / sigma`` clipped to ``[-d_max, d_max]``, both
+  without gradient, from the running ``mu``, ``sigma`` before the batch moves them; plain batch
+  norm (``r = 1``, ``d = 0``) for the layer's first ``warmup`` train-mode calls.
 * ``TrainConfig.bn_td`` chooses the batch the critic's BN normalises in the TD loss
   (:func:`critic_update`; ``crossq``: the joint batch [(s, a); (s', mu'(s'))], Bhatt et al.'s
   CrossQ), ``bn_layout`` ``actor`` / ``critic`` BN in one network only (docs/rl.md, "Why the
@@ -30,7 +37,7 @@ numpy actor folded from it) is the SB3 backend's.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import flax.linen as fnn
 import jax
@@ -49,8 +56,20 @@ TORCH_BN_MOMENTUM = 0.1  # torch.nn.BatchNorm1d's default, the SB3 backend's [-]
 TORCH_BN_EPS = 1e-5  # torch.nn.BatchNorm1d's default [-]
 
 
+class BNOptions(NamedTuple):
+    """Every BN layer's settings (see the module docstring); the defaults are torch's BN."""
+
+    momentum: float = TORCH_BN_MOMENTUM  # rate of the running statistics per train call [-]
+    renorm: bool = False  # batch renormalisation in train mode
+    r_max: float = 1.0  # batch renorm: r clipped to [1 / r_max, r_max] [-]
+    d_max: float = 0.0  # batch renorm: d clipped to [-d_max, d_max] [-]
+    warmup: int = 0  # batch renorm: train-mode calls of plain batch norm first [-]
+
+
 class TorchBatchNorm(fnn.Module):
-    """torch's ``BatchNorm1d`` over the batch axis 0 (see the module docstring)."""
+    """torch's ``BatchNorm1d`` over the batch axis 0, or batch renorm (the module docstring)."""
+
+    options: BNOptions = BNOptions()
 
     @fnn.compact
     def __call__(self, x: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
@@ -59,31 +78,56 @@ class TorchBatchNorm(fnn.Module):
         bias = self.param("bias", fnn.initializers.zeros, (n,), jnp.float32)
         mean = self.variable("batch_stats", "mean", jnp.zeros, (n,), jnp.float32)
         var = self.variable("batch_stats", "var", jnp.ones, (n,), jnp.float32)
+        if self.options.renorm:  # its train-mode calls so far (the warm-up's clock)
+            steps = self.variable("batch_stats", "steps", jnp.zeros, (), jnp.float32)
         if not train:
             return (x - mean.value) / jnp.sqrt(var.value + TORCH_BN_EPS) * scale + bias
         mu = jnp.mean(x, axis=0)
         biased = jnp.mean(jnp.square(x - mu), axis=0)
+        x_hat = (x - mu) / jnp.sqrt(biased + TORCH_BN_EPS)
+        if self.options.renorm and not self.is_initializing():
+            x_hat = self._renormalised(x_hat, mu, biased, mean.value, var.value, steps)
         if not self.is_initializing():
-            m = x.shape[0]
+            m, rate = x.shape[0], self.options.momentum
             unbiased = jax.lax.stop_gradient(biased * (m / (m - 1)))
-            mean.value = (1 - TORCH_BN_MOMENTUM) * mean.value + TORCH_BN_MOMENTUM * (
-                jax.lax.stop_gradient(mu)
-            )
-            var.value = (1 - TORCH_BN_MOMENTUM) * var.value + TORCH_BN_MOMENTUM * unbiased
-        return (x - mu) / jnp.sqrt(biased + TORCH_BN_EPS) * scale + bias
+            mean.value = (1 - rate) * mean.value + rate * (jax.lax.stop_gradient(mu))
+            var.value = (1 - rate) * var.value + rate * unbiased
+        return x_hat * scale + bias
+
+    def _renormalised(
+        self,
+        x_hat: jax.Array,
+        mu: jax.Array,
+        biased: jax.Array,
+        run_mean: jax.Array,
+        run_var: jax.Array,
+        steps: Any,
+    ) -> jax.Array:
+        """``x_hat r + d`` from the running statistics before this batch; counts the call."""
+        o = self.options
+        sigma_b = jnp.sqrt(biased + TORCH_BN_EPS)
+        sigma = jnp.sqrt(run_var + TORCH_BN_EPS)
+        r = jnp.clip(sigma_b / sigma, 1.0 / o.r_max, o.r_max)
+        d = jnp.clip((mu - run_mean) / sigma, -o.d_max, o.d_max)
+        warm = steps.value >= o.warmup
+        r = jax.lax.stop_gradient(jnp.where(warm, r, 1.0))
+        d = jax.lax.stop_gradient(jnp.where(warm, d, 0.0))
+        steps.value = steps.value + 1.0
+        return x_hat * r + d
 
 
 class BNMLP(fnn.Module):
     """Dense -> BN -> ReLU per hidden width, then a linear output (``l0``.., ``bn0``..)."""
 
     widths: Sequence[int]  # hidden widths, then the output width
+    bn: BNOptions = BNOptions()
 
     @fnn.compact
     def __call__(self, x: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
         for i, width in enumerate(self.widths):
             x = TorchDense(width, name=f"l{i}")(x)
             if i < len(self.widths) - 1:
-                x = fnn.relu(TorchBatchNorm(name=f"bn{i}")(x, train))
+                x = fnn.relu(TorchBatchNorm(self.bn, name=f"bn{i}")(x, train))
         return x
 
 
@@ -95,12 +139,14 @@ class LateActionBNMLP(fnn.Module):
     """
 
     widths: Sequence[int]  # hidden widths, then the output width
+    bn: BNOptions = BNOptions()
 
     @fnn.compact
     def __call__(  # noqa: D102
         self, x: jax.Array, action: jax.Array, train: bool = False
     ) -> jax.Array:
-        x = fnn.relu(TorchBatchNorm(name="bn0")(TorchDense(self.widths[0], name="l0")(x), train))
+        h = TorchDense(self.widths[0], name="l0")(x)
+        x = fnn.relu(TorchBatchNorm(self.bn, name="bn0")(h, train))
         x = jnp.concatenate([x, action], axis=-1)
         for i, width in enumerate(self.widths[1:], start=1):
             x = TorchDense(width, name=f"l{i}")(x)
@@ -120,11 +166,13 @@ class BNActor(fnn.Module):
     hidden: Sequence[int]
     inv_scale: Sequence[float]
     batch_stats: bool = True
+    bn: BNOptions = BNOptions()
 
     @fnn.compact
     def __call__(self, obs: jax.Array, train: bool = False) -> jax.Array:  # noqa: D102
         x = obs * jnp.asarray(self.inv_scale, jnp.float32)
-        return jnp.tanh(BNMLP((*self.hidden, 1), name="mu")(x, train and self.batch_stats))
+        mu = BNMLP((*self.hidden, 1), self.bn, name="mu")
+        return jnp.tanh(mu(x, train and self.batch_stats))
 
 
 class BNCritic(fnn.Module):
@@ -141,6 +189,7 @@ class BNCritic(fnn.Module):
     reward_params: ACCParams | None = None  # set: the reward critic
     layout: str = "all"  # "ddpg": :class:`LateActionBNMLP` heads
     batch_stats: bool = True
+    bn: BNOptions = BNOptions()
 
     @fnn.compact
     def __call__(  # noqa: D102
@@ -151,12 +200,14 @@ class BNCritic(fnn.Module):
         widths = (*self.hidden, 1)
         if self.layout == "ddpg":
             heads = [
-                LateActionBNMLP(widths, name=f"qf{i}")(x, action, train)
+                LateActionBNMLP(widths, self.bn, name=f"qf{i}")(x, action, train)
                 for i in range(self.n_critics)
             ]
         else:
             xa = jnp.concatenate([x, action], axis=-1)
-            heads = [BNMLP(widths, name=f"qf{i}")(xa, train) for i in range(self.n_critics)]
+            heads = [
+                BNMLP(widths, self.bn, name=f"qf{i}")(xa, train) for i in range(self.n_critics)
+            ]
         q = jnp.stack(heads)
         if self.reward_params is not None:
             q = q + reward(obs, action, self.reward_params)[None, :, None]
@@ -327,13 +378,17 @@ def copy_bn_to_torch(tree: Any, name: str, layers: Sequence[Any]) -> None:
 
 
 def copy_bn_from_torch(tree: Any, name: str, layers: Sequence[Any]) -> None:
-    """Inverse of :func:`copy_bn_to_torch`, into ``tree`` (a mutable copy) in place."""
+    """Inverse of :func:`copy_bn_to_torch`, into ``tree`` (a mutable copy) in place.
+
+    A batch-renorm layer's call count (``steps``, which torch has not) keeps ``tree``'s value.
+    """
     for i, layer in enumerate(layers):
         tree["params"][name][f"bn{i}"] = {
             "scale": jnp.asarray(layer.weight.detach().numpy()),
             "bias": jnp.asarray(layer.bias.detach().numpy()),
         }
         tree["batch_stats"][name][f"bn{i}"] = {
+            **tree["batch_stats"][name][f"bn{i}"],
             "mean": jnp.asarray(layer.running_mean.detach().numpy()),
             "var": jnp.asarray(layer.running_var.detach().numpy()),
         }

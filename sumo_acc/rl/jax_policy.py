@@ -141,6 +141,8 @@ class ACCJaxPolicy(TD3Policy):
         batch_norm: Batch norm after each hidden layer (:mod:`sumo_acc.rl.jax_bn`).
         bn_layout: Where the batch norm goes: ``"all"``, ``"ddpg"`` (:class:`BNCritic`), or only
             in the ``"actor"`` / the ``"critic"`` (the other's BN layers frozen, :class:`BNActor`).
+        bn_options: Every BN layer's momentum and batch renormalisation
+            (:class:`sumo_acc.rl.jax_bn.BNOptions`; None: torch's batch norm).
         **kwargs: As for ``TD3Policy``.
     """
 
@@ -153,11 +155,13 @@ class ACCJaxPolicy(TD3Policy):
         reward_params: ACCParams | None = None,
         batch_norm: bool = False,
         bn_layout: str = "all",
+        bn_options: Any = None,
         **kwargs: Any,
     ) -> None:
         super().__init__(*args, **kwargs)
         self.batch_norm = bool(batch_norm)
         self.bn_layout = str(bn_layout)
+        self.bn_options = bn_options
         self.inv_scale = tuple(float(1.0 / np.float32(s)) for s in obs_scale)
         self.pin_offset = None if pin_action is None else float(np.arctanh(pin_action))
         self.dead_zone = float(dead_zone)
@@ -191,11 +195,12 @@ class ACCJaxPolicy(TD3Policy):
         """The actor and critic modules (batch-norm ones from :mod:`sumo_acc.rl.jax_bn`)."""
         # SBX types these as its own Actor/VectorCritic; ours take the same inputs and outputs
         if self.batch_norm:
-            from sumo_acc.rl.jax_bn import BNActor, BNCritic
+            from sumo_acc.rl.jax_bn import BNActor, BNCritic, BNOptions
 
             layout = self.bn_layout  # "actor" / "critic": BN in that net only, frozen elsewhere
+            bn = self.bn_options or BNOptions()
             self.actor = BNActor(  # type: ignore[assignment]
-                self.net_arch_pi, self.inv_scale, batch_stats=layout != "critic"
+                self.net_arch_pi, self.inv_scale, batch_stats=layout != "critic", bn=bn
             )
             self.qf = BNCritic(  # type: ignore[assignment]
                 self.net_arch_qf,
@@ -204,6 +209,7 @@ class ACCJaxPolicy(TD3Policy):
                 self.reward_params,
                 layout,
                 batch_stats=layout != "actor",
+                bn=bn,
             )
             return
         self.actor = ACCActor(self.net_arch_pi, self.inv_scale, self.pin_offset, self.dead_zone)  # type: ignore[assignment]
