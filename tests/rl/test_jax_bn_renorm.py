@@ -7,6 +7,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+import torch as th
 from stable_baselines3 import DDPG
 
 from sumo_acc.cli import main
@@ -15,7 +16,7 @@ from sumo_acc.params import ACCParams
 from sumo_acc.rl.config import TrainConfig
 from sumo_acc.rl.jax_backend import JAX_STATE, Schedule, build_policy, initial_carry, load_carry
 from sumo_acc.rl.jax_bn import TORCH_BN_EPS, BNOptions, TorchBatchNorm
-from sumo_acc.rl.train import BEST_MODEL
+from sumo_acc.rl.train import CHECKPOINT
 
 P = ACCParams()
 N, F = 24, 4  # batch rows, features
@@ -69,7 +70,7 @@ CASES = {
 def test_batch_renorm_is_the_numpy_reference(case):
     options, where = CASES[case]
     x = _batch()
-    shift = 0.2 if where == "near" else 4.0
+    shift = 0.2 if where == "near" else 40.0  # d = shift / sqrt(var ratio): 9 when far
     mean = x.mean(axis=0) + shift * x.std(axis=0)
     var = x.var(axis=0) * (1.3 if where == "near" else 20.0)
     layer, variables = _variables(options, mean, var, steps=7)
@@ -94,7 +95,10 @@ def test_unit_clips_and_the_warm_up_are_plain_batch_norm(momentum):
     mean, var = x.mean(axis=0) + 3.0, x.var(axis=0) * 9.0  # far: renorm would move the output
     plain, variables = _variables(BNOptions(momentum), mean, var)
     y_plain, new_plain = plain.apply(variables, jnp.asarray(x), train=True, mutable="batch_stats")
-    for options, steps in ((BNOptions(momentum, True, 1.0, 0.0), 0), (BNOptions(momentum, True, 3.0, 5.0, 5), 4)):
+    for options, steps in (
+        (BNOptions(momentum, True, 1.0, 0.0), 0),
+        (BNOptions(momentum, True, 3.0, 5.0, 5), 4),
+    ):
         layer, v = _variables(options, mean, var, steps)
         y, new = layer.apply(v, jnp.asarray(x), train=True, mutable="batch_stats")
         np.testing.assert_allclose(np.asarray(y), np.asarray(y_plain), rtol=1e-6, atol=1e-6)
@@ -158,12 +162,17 @@ def test_renorm_and_a_wider_critic_train_into_the_agent_file(tmp_path):
         assert counts and all(float(c) == updates for c in counts)
     qf = carry.critic.params["params"]["qf0"]
     assert [qf[f"l{i}"]["kernel"].shape[1] for i in range(3)] == [48, 32, 1]
-    model = DDPG.load(tmp_path / BEST_MODEL)
+    model = DDPG.load(tmp_path / CHECKPOINT)  # the final live weights, as the JAX state's
     widths = [m.out_features for m in model.critic.q_networks[0] if hasattr(m, "out_features")]
     assert widths == [48, 32, 1]
     obs = np.random.default_rng(0).uniform(-5, 5, (20, 3)).astype(np.float32)
-    to_jax = np.asarray(carry.actor.apply_fn(carry.actor.params, jnp.asarray(obs)))
-    assert load_actor(tmp_path / BEST_MODEL)(obs).shape == to_jax.shape
+    act = np.random.default_rng(1).uniform(-1, 1, (20, 1)).astype(np.float32)
+    ours = np.asarray(carry.actor.apply_fn(carry.actor.params, jnp.asarray(obs)))
+    np.testing.assert_allclose(load_actor(tmp_path / CHECKPOINT)(obs), ours, rtol=1e-5, atol=1e-6)
+    q = carry.critic.apply_fn(carry.critic.params, jnp.asarray(obs), jnp.asarray(act))[0]
+    with th.no_grad():
+        q_sb3 = model.critic.q1_forward(th.as_tensor(obs), th.as_tensor(act)).numpy()
+    np.testing.assert_allclose(q_sb3, np.asarray(q), rtol=1e-5, atol=1e-5)
 
 
 def _is_bn(node):
