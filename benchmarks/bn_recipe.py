@@ -25,6 +25,15 @@ state's replay only (the other rows print nan). Usage::
 ``--grids RUN ...`` scores training runs' best models on the grids against IPO (each run, then
 the mean, min and max over them; docs/rl.md, "The batch-norm layout").
 
+``--stability RUN ...`` prints each JAX run's validation curve and its stability figures
+(docs/rl.md, "Batch renormalisation and wider critics (ninth stop)"): the best cost and its
+step, the largest cost after ``--after`` transitions (20k) and its ratio to the best (the
+criterion: below 3), the logged critic loss at the first and the last validation, and the
+saturated share and mean eval-mode Q(s, mu(s)) on a replay sample of the final state (Q must
+lie in [-100, 0])::
+
+    python benchmarks/bn_recipe.py --stability /work/runs/bnstable/renorm-s0
+
 ``--markers RUN ...`` prints, for each validated actor of JAX runs trained with ``--snapshots``
 (``snapshots/*_live.zip``, the whole SB3 model), the divergence markers on a replay sample of
 the transitions collected by then (from the run's final ``checkpoint_jax.npz``): validation
@@ -213,6 +222,36 @@ def markers(runs: list[Path], seed: int = 0) -> None:
         sys.stdout.flush()
 
 
+def _curves(run_dir: Path) -> tuple[list[tuple[int, float]], list[float]]:
+    """A run's (steps, validation cost) rows and its logged critic losses, in order."""
+    with (run_dir / "eval.csv").open() as fh:
+        val = [(int(r["steps"]), float(r["val_cost"])) for r in csv.DictReader(fh)]
+    with (run_dir / "progress.csv").open() as fh:
+        loss = [float(r["train/critic_loss"] or "nan") for r in csv.DictReader(fh)]
+    return val, loss
+
+
+def stability(runs: list[Path], after: int, seed: int = 0) -> None:
+    """The ``--stability`` table: each run's curve, then one row of figures per run."""
+    rows = []
+    for run_dir in runs:
+        val, loss = _curves(run_dir)
+        print(f"{run_dir.name}: " + " ".join(f"{k // 1000}k {v:.2f}" for k, v in val))
+        best_step, best = min(val, key=lambda r: r[1])
+        late = max((v for k, v in val if k > after), default=float("nan"))
+        saturated, q = _jax_markers(run_dir, seed)
+        rows.append((run_dir.name, val[-1][0], best, best_step, late, loss, saturated, q))
+    print(
+        f"\nrun              steps   best  best_at  max>{after // 1000}k  ratio  "
+        "loss_first  loss_last  saturated  Q(s,mu)"
+    )
+    for name, steps, best, best_step, late, loss, saturated, q in rows:
+        print(
+            f"{name[:15]:<15} {steps:>7} {best:6.2f} {best_step:>8} {late:8.2f} "
+            f"{late / best:6.1f} {loss[0]:11.3g} {loss[-1]:10.3g} {saturated:10.3f} {q:8.2f}"
+        )
+
+
 def run_jax(variant: str, seed: int, steps: int, eval_every: int, out: str) -> dict[str, Any]:
     """:func:`run` on the JAX backend: one ``sumo-acc train --backend jax`` run per variant."""
     import tempfile
@@ -313,11 +352,11 @@ def score_runs(runs: list[Path], ipo_cache: Path) -> None:
         table.append(pct)
         print(
             f"{str(run_dir)[-32:]:<32} {int(best['steps']):>7} {row_cost(best):5.1f}"
-            + "".join(f" {v:+8.0f}" for v in pct)
+            + "".join(f" {v:+8.1f}" for v in pct)
         )
     arr = np.array(table)
     for name, fn in (("mean", np.mean), ("min", np.min), ("max", np.max)):
-        print(f"{name:<46}" + "".join(f" {v:+8.0f}" for v in fn(arr, axis=0)))
+        print(f"{name:<46}" + "".join(f" {v:+8.1f}" for v in fn(arr, axis=0)))
 
 
 def main() -> None:
@@ -339,7 +378,14 @@ def main() -> None:
     ap.add_argument(
         "--markers", type=Path, nargs="+", help="divergence markers of JAX runs' snapshots"
     )
+    ap.add_argument(
+        "--stability", type=Path, nargs="+", help="validation curve and stability of JAX runs"
+    )
+    ap.add_argument("--after", type=int, default=20_000, help="--stability: jumps after this")
     a = ap.parse_args()
+    if a.stability:
+        stability(a.stability, a.after)
+        return
     if a.markers:
         markers(a.markers)
         return
