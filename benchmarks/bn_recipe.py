@@ -223,12 +223,25 @@ def markers(runs: list[Path], seed: int = 0) -> None:
 
 
 def _curves(run_dir: Path) -> tuple[list[tuple[int, float]], list[float]]:
-    """A run's (steps, validation cost) rows and its logged critic losses, in order."""
+    """A run's (steps, validation cost) rows and each chunk's mean critic loss, in order.
+
+    The JAX backend's carry sums the losses over the whole run (never reset), and
+    ``train/critic_loss`` is that sum over the chunk's updates; the chunk's own mean is then
+    the difference of consecutive rows' sums over its updates. The first row of a resumed
+    run's ``progress.csv`` (which restarts there) has no earlier row: nan.
+    """
     with (run_dir / "eval.csv").open() as fh:
         val = [(int(r["steps"]), float(r["val_cost"])) for r in csv.DictReader(fh)]
     with (run_dir / "progress.csv").open() as fh:
-        loss = [float(r["train/critic_loss"] or "nan") for r in csv.DictReader(fh)]
-    return val, loss
+        rows = [r for r in csv.DictReader(fh) if r["train/critic_loss"]]
+    updates = [int(r["train/n_updates"]) for r in rows]
+    eval_every = val[1][0] - val[0][0] if len(val) > 1 else val[0][0]
+    resumed = updates[0] > eval_every  # its first chunk: eval_every updates (train_freq 1)
+    chunk = np.diff([updates[0] - eval_every if resumed else 0, *updates])
+    sums = [float(r["train/critic_loss"]) * n for r, n in zip(rows, chunk, strict=True)]
+    first = float("nan") if resumed else sums[0] / chunk[0]
+    pairs = zip(sums[:-1], sums[1:], chunk[1:], strict=True)
+    return val, [first] + [(b - a) / n for a, b, n in pairs]
 
 
 def stability(runs: list[Path], after: int, seed: int = 0) -> None:
@@ -243,12 +256,13 @@ def stability(runs: list[Path], after: int, seed: int = 0) -> None:
         rows.append((run_dir.name, val[-1][0], best, best_step, late, loss, saturated, q))
     print(
         f"\nrun              steps   best  best_at  max>{after // 1000}k  ratio  "
-        "loss_first  loss_last  saturated  Q(s,mu)"
+        "loss_first  loss_last  max_later  saturated  Q(s,mu)"
     )
     for name, steps, best, best_step, late, loss, saturated, q in rows:
         print(
             f"{name[:15]:<15} {steps:>7} {best:6.2f} {best_step:>8} {late:8.2f} "
-            f"{late / best:6.1f} {loss[0]:11.3g} {loss[-1]:10.3g} {saturated:10.3f} {q:8.2f}"
+            f"{late / best:6.1f} {loss[0]:11.3g} {loss[-1]:10.3g} {np.nanmax(loss[1:]):9.3g} "
+            f"{saturated:10.3f} {q:8.2f}"
         )
 
 
