@@ -16,7 +16,11 @@ from sumo_acc.commands._common import dump_json
 from sumo_acc.configs import add_flags, from_flags, from_mapping
 from sumo_acc.errors import UserInputError
 from sumo_acc.fileio import check_output_dir
-from sumo_acc.rl.config import SB3_BN_LAYOUTS, TrainConfig  # light: no torch, no SB3
+from sumo_acc.rl.config import (  # light: no torch, no SB3
+    SB3_BN_LAYOUTS,
+    TrainConfig,
+    jax_only_bn_fields,
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -55,6 +59,11 @@ def validate(args: argparse.Namespace) -> TrainConfig:
         )
     elif config.target_noise > 0:  # docs/rl.md, "Ninth stop"
         raise UserInputError("--target-noise needs --backend jax")
+    elif jax_only_bn_fields(config):  # docs/rl.md, "Batch renormalisation and wider critics"
+        flags = " / ".join("--" + f.replace("_", "-") for f in jax_only_bn_fields(config))
+        raise UserInputError(
+            f"{flags} need --backend jax (the sb3 backend has torch's BatchNorm1d)"
+        )
     elif config.randomised:  # the randomised env is the JAX one (docs/rl.md, "The robust agent")
         raise UserInputError(
             "--rand-*, --init-e, --init-agent, --obs-commands, --delay-curriculum, "
