@@ -225,15 +225,19 @@ def markers(runs: list[Path], seed: int = 0) -> None:
 def _curves(run_dir: Path) -> tuple[list[tuple[int, float]], list[float]]:
     """A run's (steps, validation cost) rows and each chunk's mean critic loss, in order.
 
-    The JAX backend's carry sums the losses over the whole run (never reset), and
-    ``train/critic_loss`` is that sum over the chunk's updates; the chunk's own mean is then
-    the difference of consecutive rows' sums over its updates. The first row of a resumed
-    run's ``progress.csv`` (which restarts there) has no earlier row: nan.
+    A run whose ``run.json`` says ``loss_log: "chunk mean"`` logged each chunk's mean. Before
+    that, the JAX backend logged the run's loss sum (the carry's, never reset) over the chunk's
+    updates; the chunk's own mean is then the difference of consecutive rows' sums over its
+    updates, and the first row of a resumed run's ``progress.csv`` (which restarts there) has
+    no earlier row: nan.
     """
     with (run_dir / "eval.csv").open() as fh:
         val = [(int(r["steps"]), float(r["val_cost"])) for r in csv.DictReader(fh)]
     with (run_dir / "progress.csv").open() as fh:
         rows = [r for r in csv.DictReader(fh) if r["train/critic_loss"]]
+    run_json = run_dir / "run.json"
+    if run_json.is_file() and json.loads(run_json.read_text()).get("loss_log") == "chunk mean":
+        return val, [float(r["train/critic_loss"]) for r in rows]
     updates = [int(r["train/n_updates"]) for r in rows]
     eval_every = val[1][0] - val[0][0] if len(val) > 1 else val[0][0]
     resumed = updates[0] > eval_every  # its first chunk: eval_every updates (train_freq 1)

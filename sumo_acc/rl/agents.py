@@ -30,8 +30,8 @@ class AgentEntry:
 AGENTS: tuple[AgentEntry, ...] = (
     AgentEntry("ddpg_com", "shipped recipe"),
     AgentEntry("ddpg_g995", "shipped recipe, gamma 0.995"),
-    AgentEntry("ddpg_paper", "paper recipe (batch norm, joint-batch TD)"),
-    AgentEntry("ddpg_robust", "robust"),
+    AgentEntry("ddpg_paper", "paper recipe (batch norm: joint-batch TD, renorm, 256-unit critic)"),
+    AgentEntry("ddpg_robust", "robust (anchored, 0.05 s Smith predictor)"),
     AgentEntry("ddpg_ft", "ddpg_com fine-tuned, grid-box selection"),
     AgentEntry("ddpg_nom", "ddpg_com fine-tuned from wide states, greedy soup of 3 seeds"),
 )

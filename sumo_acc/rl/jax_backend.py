@@ -57,6 +57,9 @@ from sumo_acc.rl.randomisation import (
 
 # DDPG as SB3 and SBX define it: target-policy noise of 0.1 clipped to 0, i.e. none.
 TARGET_NOISE, TARGET_NOISE_CLIP = 0.1, 0.0
+# run.json's name for what progress.csv's train/*_loss hold; runs without it logged the run's
+# loss sums over the chunk's updates (docs/rl.md, "Batch renormalisation and wider critics")
+LOSS_LOG = "chunk mean"
 # TD3's clip of its target-policy noise, in stds (Fujimoto et al. 2018: 0.5 at a std of 0.2).
 TD3_CLIP_STDS = 2.5
 
@@ -86,7 +89,7 @@ class Carry(NamedTuple):
     t: jax.Array  # transitions collected
     trained_at: jax.Array  # t of the last update burst
     key: jax.Array
-    losses: jax.Array  # (critic, actor) loss summed over updates since the last read
+    losses: jax.Array  # (critic, actor) loss summed over the run's updates (SBX's scale)
     n_updates: jax.Array  # gradient steps
     # the randomised env's episode (sumo_acc.rl.randomisation.Episode); None when not randomised
     dr: Any = None
@@ -616,6 +619,7 @@ class Run:
             override_existing=not monitor.exists(),
         )
         self.ep_len = params.n_steps
+        self._updates_logged, self._losses_logged = 0, np.zeros(2)
 
     def wall(self) -> float:
         """Training wall time so far, including earlier segments of a resumed run [s]."""
@@ -676,13 +680,20 @@ class Run:
             logger.record("eval/val_cost_avg", avg_cost)
         logger.record("eval/best_val_cost", self.best)
 
+    def mark_logged(self, c: Carry) -> None:
+        """Count the updates and loss sums ``c`` holds as logged (a resumed run: its past)."""
+        self._updates_logged = int(c.n_updates)
+        self._losses_logged = np.asarray(c.losses, dtype=float)
+
     def log_chunk(self, c: Carry, done: np.ndarray, ret: np.ndarray, logger: Any) -> None:
         """Monitor rows of the episodes that ended, and the chunk's mean losses."""
         for r in ret[done]:
             self.monitor.write_row({"r": round(float(r), 6), "l": self.ep_len, "t": self.wall()})
-        critic_loss, actor_loss = np.asarray(c.losses)
-        n = int(c.n_updates) - getattr(self, "_updates_logged", 0)
-        self._updates_logged = int(c.n_updates)
+        # The carry sums the losses over the whole run: the chunk's are the growth since the
+        # last row (before the ninth stop the sum itself was divided, docs/rl.md).
+        critic_loss, actor_loss = np.asarray(c.losses, dtype=float) - self._losses_logged
+        n = int(c.n_updates) - self._updates_logged
+        self.mark_logged(c)
         if n > 0:
             # SBX's critic loss is half SB3's (0.5 * MSE); logged on SB3's scale
             logger.record("train/critic_loss", 2.0 * float(critic_loss) / n)
@@ -720,6 +731,7 @@ class Run:
             "interrupted": interrupted,
             "backend": "jax",
             "bn_soft_stats": sched.soft_stats,
+            "loss_log": LOSS_LOG,
             "jit_compile_s": compile_s,
             "jax_versions": jax_versions(),
             "xla_flags": os.environ.get("XLA_FLAGS", ""),
@@ -776,7 +788,7 @@ def train(
     if resume:
         carry = load_carry(out_dir / JAX_STATE, carry)
     run = Run(config, out_dir, params, prior)
-    run._updates_logged = int(carry.n_updates)
+    run.mark_logged(carry)
     logger = configure(str(out_dir), ["csv"] + (["tensorboard"] if tensorboard else []))
     program = Program(sched, params)
     with _Stop() as stop, _progress(progress_bar, config.total_steps, int(carry.t)) as bar:

@@ -270,6 +270,17 @@ def test_same_seed_same_agent(jax_run, tmp_path):
     assert not all(np.array_equal(x, y) for x, y in zip(a, c, strict=True))
 
 
+def test_logged_losses_are_each_chunks_mean(jax_run):
+    """progress.csv logs chunk means: weighted by the chunks' updates they sum to the run's."""
+    rows = [r for r in _rows(jax_run / "progress.csv") if r["train/critic_loss"]]
+    updates = np.diff([0] + [int(r["train/n_updates"]) for r in rows])
+    logged = np.array([[float(r["train/critic_loss"]), float(r["train/actor_loss"])] for r in rows])
+    total = np.asarray(_state(jax_run).losses, dtype=float) * [2.0, 1.0]  # critic on SB3's scale
+    assert len(rows) == 3 and (updates > 0).all()
+    np.testing.assert_allclose((logged * updates[:, None]).sum(axis=0), total, rtol=1e-5)
+    assert json.loads((jax_run / RUN_JSON).read_text())["loss_log"] == "chunk mean"
+
+
 def test_resume_continues_bit_for_bit(jax_run, tmp_path):
     """800 transitions, then --resume to 1200: the same run as 1200 in one go.
 
