@@ -31,6 +31,7 @@ from typing import Any
 
 from sumo_acc.errors import UserInputError
 from sumo_acc.paths import project_root
+from sumo_acc.rl.agents import AGENTS
 from sumo_acc.studies.platoon import (
     StringStudy,
     format_table,
@@ -96,8 +97,8 @@ def _why_drl(study: StringStudy, only: list[str]) -> None:
     p = ACCParams()
     agents = project_root() / "agents"
     cases: list[tuple[str, dict[str, Any]]] = [("linear", {}), ("mpc", {"horizon": 5.0})] + [
-        ("drl", {"agent": agents / f"{a}.zip"})
-        for a in ("ddpg_com", "ddpg_g995", "ddpg_paper", "ddpg_robust")
+        ("drl", {"agent": agents / f"{a.name}.zip"})
+        for a in AGENTS  # every shipped agent
     ]
     cases.append(("drl-safe", {}))  # the shipped agent behind mpc-safe's constraint
     cases = [c for c in cases if not only or _case_name(*c) in only]
