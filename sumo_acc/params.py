@@ -149,6 +149,10 @@ class ACCParams:
         """Inverse of :meth:`action_to_u`."""
         return 2.0 * (float(u) - self.u_min) / (self.u_max - self.u_min) - 1.0
 
+    def u_spread_to_action(self, du: float) -> float:
+        """An acceleration difference or std ``du`` [m/s^2] in :meth:`action_to_u`'s units."""
+        return du * 2.0 / (self.u_max - self.u_min)
+
 
 @dataclass(frozen=True)
 class StateRange:

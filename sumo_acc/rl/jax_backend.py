@@ -128,7 +128,7 @@ class Schedule:
     @classmethod
     def of(cls, config: TrainConfig, params: ACCParams) -> Schedule:
         """The schedule of ``config`` (SB3's noise conventions, see ``exploration_noise``)."""
-        sigma = config.noise_std * 2.0 / (params.u_max - params.u_min)
+        sigma = params.u_spread_to_action(config.noise_std)
         theta_dt = ou_scale = 0.0
         if config.noise_type == "ou" and sigma > 0:
             theta_dt = params.dt / config.noise_corr_s
@@ -161,7 +161,7 @@ class Schedule:
             anchor_weight=config.anchor_weight if config.anchor_agent else 0.0,
             anchor_width=config.anchor_width,
             bn_td=config.bn_td,
-            target_noise=config.target_noise * 2.0 / (params.u_max - params.u_min),
+            target_noise=params.u_spread_to_action(config.target_noise),
         )
 
 

@@ -128,7 +128,7 @@ def build_model(
         return SAC("MlpPolicy", env, policy_kwargs=policy_kwargs, **common)
     assert env.action_space.shape is not None  # a Box
     n_act = int(np.prod(env.action_space.shape))
-    sigma = config.noise_std * 2.0 / (params.u_max - params.u_min)  # m/s^2 -> action units
+    sigma = params.u_spread_to_action(config.noise_std)
     policy_kwargs.update(
         batch_norm=config.use_batch_norm,
         bn_layout=config.bn_layout,
