@@ -71,7 +71,7 @@ def _child_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def wall(
+def timed(
     args: tuple[str, ...], root: str | None = None, env: dict[str, str] | None = None
 ) -> tuple[float, float]:
     """Wall and CPU time [s] of one process running ``args`` (``SUMO_ACC_ROOT=root`` if given)."""
@@ -118,10 +118,10 @@ def measure(
     walls: dict[str, list[float]] = {name: [] for name, *_ in runs}
     cpus: dict[str, list[float]] = {name: [] for name, *_ in runs}
     for _name, argv, _, root in runs:
-        wall(argv, root, env)
+        timed(argv, root, env)
     for _ in range(repeats):
         for name, argv, _, root in runs:
-            w, c = wall(argv, root, env)
+            w, c = timed(argv, root, env)
             walls[name].append(w)
             cpus[name].append(c)
     return walls, cpus
